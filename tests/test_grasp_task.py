@@ -133,9 +133,9 @@ def test_batch_and_shared_task_set():
 
 @settings(deadline=None, max_examples=8)
 @given(seed=st.integers(0, 2**32 - 1), k=st.floats(0.5, 20.0))
-def test_screened_coverage_is_exact_at_the_boundary(seed, k):
+def test_fan_coverage_is_exact_at_the_boundary(seed, k):
     # task wrenches on, just inside and just outside the boundary of k W, where the
-    # single-precision screen cannot decide and the float64 test must
+    # certificates of the fan walk cannot decide and the float64 test must
     rng = np.random.default_rng(seed)
     h = force_closure_grasp(rng)
     vertices = h.points[h.vertices]
@@ -147,6 +147,6 @@ def test_screened_coverage_is_exact_at_the_boundary(seed, k):
     expected = h.contains(tasks, k)
     assert 0 < expected.sum() < len(tasks)
     shared = TaskWrenchSet(tasks)
-    order = np.argsort(np.linalg.norm(tasks, axis=1), kind="stable")
-    assert np.array_equal(shared.inside(h, k), expected[order])
+    assert np.array_equal(np.sort(shared.order), np.arange(len(tasks)))
+    assert np.array_equal(shared.inside(h, k), expected[shared.order])
     assert task_coverage(h, shared, k) == expected.mean()

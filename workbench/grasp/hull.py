@@ -175,6 +175,7 @@ class WrenchHull:
         self.rtol = float(rtol)
         self.qhull_options: str | None = None
         self.volume = 0.0
+        self._triangulation: tuple[np.ndarray, np.ndarray] | None = None
         if len(x) == 0:
             self.affine_rank = -1
             self.vertices = np.empty(0, dtype=int)
@@ -209,6 +210,7 @@ class WrenchHull:
             self.qhull_options = "default" if options is None else options
             self.vertices = np.sort(first[hull.vertices])
             self.volume = float(hull.volume)
+            self._triangulation = (first[hull.simplices], hull.neighbors)
             return hull.equations[:, :-1], -hull.equations[:, -1]
         return None
 
@@ -265,6 +267,22 @@ class WrenchHull:
             return -np.inf
         return float(np.min(self._raw[1]))
 
+    @cached_property
+    def central_fan(self):
+        """The cones over the boundary simplices (:class:`~workbench.grasp.fan.CentralFan`).
+
+        None unless the hull was built by Qhull in full dimension and contains
+        the origin strictly (:attr:`force_closure`).
+        """
+        from .fan import CentralFan  # fan needs facet_limits from this module
+
+        if self._triangulation is None or not self.force_closure:
+            return None
+        simplices, neighbors = self._triangulation
+        normals, offsets = self._raw
+        vertices = np.transpose(self.points[simplices], (0, 2, 1))
+        return CentralFan(vertices, neighbors, normals, offsets, self.min_offset, self.tol)
+
     @property
     def force_closure(self) -> bool:
         """Origin strictly inside: full-dimensional and every facet farther than ``tol``."""
@@ -320,8 +338,7 @@ class WrenchHull:
         ``scale * (b + tol)`` widened by a relative ``1e-12`` of its magnitude, so
         that a point whose gauge is ``g`` is inside ``g W`` despite rounding.
         """
-        limits = scale * (self.offsets + self.tol)
-        return limits + RELATIVE_SLACK * np.abs(limits)
+        return facet_limits(self.offsets, self.tol, scale)
 
     def scale_interval(self, x) -> tuple[np.ndarray, np.ndarray]:
         """The scales ``k >= 0`` with ``x in k W``, as a closed interval per row of ``x``.
@@ -354,6 +371,12 @@ class WrenchHull:
         numpy.ndarray, shape (k,)
         """
         return self.scale_interval(x)[0]
+
+
+def facet_limits(offsets: np.ndarray, tol: float, scale: float) -> np.ndarray:
+    """Limits ``scale (b + tol)`` of facets with offsets ``b``, widened by ``RELATIVE_SLACK``."""
+    limits = scale * (offsets + tol)
+    return limits + RELATIVE_SLACK * np.abs(limits)
 
 
 def scale_interval(values: np.ndarray, limits: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -24,33 +24,17 @@ References
 from __future__ import annotations
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from sklearn.neighbors import KDTree
 
 from ._validation import as_points, as_vector, check_positive
+from .fan import INSIDE, UNDECIDED
 from .hull import WrenchHull, scale_interval, violation
 
 BARRETT_MAX_FORCE = 20.0
 """Maximum finger force of the Barrett hand, N (paper 000, Sec. 2.3)."""
 
-_MARGIN = 1e-10
-"""Relative safety margin of the inscribed-ball certificate; borderline points are tested exactly."""
-
-_SINGLE_MARGIN = 4e-6
-"""Margin of the float32 screen per unit of ``||p|| ||x||`` (at least 8 units of 2^-24)."""
-
-_SINGLE_FLOOR = 3e-7
-"""Absolute part of the float32 margin: a few float32 spacings at 1."""
-
-_POLAR_RANGE = 1e4
-"""Largest ``max ||p_i|| max ||w||`` handled by the screened test; beyond it (``k`` near 0, or a
-grasp barely in force closure) every facet is tested directly in float64."""
-
-_SINGLE_RANGE = 1e30
-"""Magnitudes (facet limits, their inverses, task wrench norms) kept well inside float32's range."""
-
-_BLOCK = 8192
-"""Observations per block in :meth:`TaskWrenchSet.inside` (bounds the memory in use)."""
-
+_LEAF_SIZE = 8
+"""Observations per leaf of the k-d tree that orders a :class:`TaskWrenchSet`."""
 
 def _as_hull(hull_or_wrenches) -> WrenchHull:
     if isinstance(hull_or_wrenches, WrenchHull):
@@ -91,107 +75,19 @@ def k0(task_wrenches, eta_max: float = BARRETT_MAX_FORCE) -> float:
     return float(min(np.max(np.linalg.norm(w, axis=1)), eta)) if len(w) else 0.0
 
 
-def _facet_groups(polar: np.ndarray, count: int) -> np.ndarray:
-    """Group label per polar point: nearest of ``count`` seeds picked by farthest-point sampling."""
-    seeds = [int(np.argmax(np.linalg.norm(polar, axis=1)))]
-    distance = np.linalg.norm(polar - polar[seeds[0]], axis=1)
-    for _ in range(1, min(count, len(polar))):
-        seeds.append(int(np.argmax(distance)))
-        distance = np.minimum(distance, np.linalg.norm(polar - polar[seeds[-1]], axis=1))
-    centres = polar[seeds]
-    gaps = np.sum(centres ** 2, axis=1)[None, :] - 2.0 * polar @ centres.T
-    return np.argmin(gaps, axis=1)
-
-
-class _PolarScreen:
-    """Exact polar test ``max_i p_i . x <= 1`` for one grasp, screened in single precision.
-
-    ``p_i = a_i / l_i`` are the polar points of the facets ``a_i . x <= l_i``
-    (:meth:`WrenchHull.limits`). The polar points are split into groups with a
-    bounding ball (centre ``c``, radius ``r``; :func:`_facet_groups`):
-    ``c . x + r ||x|| <= 1`` proves that no facet of the group is violated, and
-    the facet of each group farthest along ``c`` is a probe whose violation
-    proves that ``x`` is outside. Only the groups that the bound leaves open are
-    evaluated facet by facet.
-
-    The screen runs in float32 on the augmented points ``[x ; ||x||]`` (see
-    :class:`TaskWrenchSet`), which is several times faster than float64 for
-    these thin (k = 6) products. A float32 value of ``p . x`` is within
-    ``8 u ||p|| ||x||`` (``u = 2^-24``) of the exact one, so a decision is kept
-    only when it clears 1 by the margin ``alpha ||x|| + beta`` with
-    ``alpha = 4e-6 P`` (``P`` the largest ``||p_i||`` or ``||c|| + r``) and
-    ``beta = 3e-7`` (float32 spacings at 1); the margin's ``||x||`` term rides
-    in the products as a seventh coordinate. The few points left undecided get
-    the float64 membership test of :meth:`WrenchHull.contains` over every
-    facet, so the count is that of testing every facet in float64.
-    """
-
-    def __init__(self, normals: np.ndarray, limits: np.ndarray):
-        self.normals, self.limits = normals, limits
-        polar = normals / limits[:, None]
-        group = _facet_groups(polar, int(np.clip(np.sqrt(len(polar)), 1, 64)))
-        members = [np.flatnonzero(group == label) for label in np.unique(group)]
-        centres = np.array([polar[m].mean(axis=0) for m in members])
-        radii = np.array([np.max(np.linalg.norm(polar[m] - c, axis=1))
-                          for m, c in zip(members, centres)])
-        probes = np.array([polar[m][np.argmax(polar[m] @ c)] for m, c in zip(members, centres)])
-        reach = max(float(np.max(np.linalg.norm(polar, axis=1))),
-                    float(np.max(np.linalg.norm(centres, axis=1) + radii)))
-        self.alpha = _SINGLE_MARGIN * reach
-        # [p, -alpha] . [x, |x|] > 1 + beta: violated for certain
-        self.polar = [np.column_stack([polar[m], np.full(len(m), -self.alpha)]).astype(np.float32)
-                      for m in members]
-        # [c, r + alpha] . [x, |x|] <= 1 - beta: no facet of the group violated, for certain
-        self.screen = np.vstack([np.column_stack([probes, np.full(len(probes), -self.alpha)]),
-                                 np.column_stack([centres, radii + self.alpha])]
-                                ).astype(np.float32)
-
-    def inside(self, x: np.ndarray, single: np.ndarray) -> np.ndarray:
-        """Membership of each row of ``x``; ``single`` is ``[x ; ||x||]`` in float32, (7, k)."""
-        above, below = np.float32(1.0 + _SINGLE_FLOOR), np.float32(1.0 - _SINGLE_FLOOR)
-        values = self.screen @ single
-        count = len(self.polar)
-        inside = np.max(values[:count], axis=0) <= above  # no probe violated for certain
-        open_groups = values[count:] > below
-        doubtful = np.zeros(len(x), dtype=bool)
-        doubled = np.float32(2.0 * self.alpha)
-        for polar, candidates in zip(self.polar, open_groups):
-            candidates &= inside
-            pick = np.flatnonzero(candidates)
-            if len(pick):
-                block = single[:, pick]
-                top = np.max(polar @ block, axis=0)
-                inside[pick] = top <= above
-                top += doubled * block[6]
-                doubtful[pick] |= top > below
-        doubtful &= inside
-        pick = np.flatnonzero(doubtful)
-        if len(pick):
-            inside[pick] = violation(self.normals, self.limits, x[pick]) <= 0.0
-        return inside
-
-
 class TaskWrenchSet:
     """Task wrench observations arranged for fast exact coverage queries by many grasps.
 
-    The observations are sorted by norm once. For a grasp whose scaled space
-    ``k W`` contains the origin strictly (all facet limits ``l_i`` of
-    :meth:`WrenchHull.limits` positive) the membership test ``a_i . w <= l_i``
-    for every facet is the polar test ``p_i . w <= 1`` with ``p_i = a_i / l_i``,
-    decided exactly by
-
-    1. the inscribed ball: observations with ``||w|| <= min_i l_i`` (a prefix of
-       the sorted set, relative margin 1e-10) are inside;
-    2. groups of facets with a bounding ball, which clear most (observation,
-       facet) pairs at once, and one probe facet per group, which settles most
-       outside observations, then the facets of the groups left open, all in
-       float32 with a margin above its rounding error (see :class:`_PolarScreen`);
-    3. the float64 test of every facet for the observations the float32 screen
-       leaves undecided (those within about 1e-6 of the boundary).
-
-    The count therefore equals that of testing every facet in float64. Grasps
-    whose ``k W`` does not contain the origin strictly, or whose scale is
-    extreme (``max ||w|| / min_i l_i > 1e4``), are tested directly in float64.
+    The observations are stored once in an order in which nearby directions
+    follow each other (the leaf order of a k-d tree over the unit directions,
+    :class:`sklearn.neighbors.KDTree`). For a grasp in force closure, membership
+    in ``k W`` is then decided point by point by a walk in the central fan of
+    the hull (:class:`~workbench.grasp.fan.CentralFan`), which starts where the
+    previous observation was located and certifies each answer; the few
+    observations within about 1e-9 of the boundary get the float64 test of
+    every facet (:meth:`WrenchHull.contains`). The count is therefore that of
+    testing every facet in float64. Grasps not in force closure, and ``k = 0``,
+    are tested against every facet directly.
 
     Parameters
     ----------
@@ -202,12 +98,14 @@ class TaskWrenchSet:
 
     Attributes
     ----------
+    order : numpy.ndarray of int, shape (T,)
+        Row of the input stored at each position.
     wrenches : numpy.ndarray, shape (T, 6)
-        The observations sorted by norm.
+        The observations, in the stored order.
     weights : numpy.ndarray, shape (T,)
         Their weights, in the same order.
     norms : numpy.ndarray, shape (T,)
-        Their norms (ascending).
+        Their norms.
     total_weight : float
     """
 
@@ -215,10 +113,11 @@ class TaskWrenchSet:
         w = as_points(task_wrenches, "task_wrenches", dim=6)
         weight = _as_weights(weights, len(w))
         norms = np.linalg.norm(w, axis=1)
-        order = np.argsort(norms, kind="stable")
-        self.wrenches, self.weights, self.norms = w[order], weight[order], norms[order]
-        self._single = np.ascontiguousarray(np.vstack([self.wrenches.T, self.norms]),
-                                            dtype=np.float32)
+        directions = w / np.where(norms > 0.0, norms, 1.0)[:, None]
+        self.order = (KDTree(directions, leaf_size=_LEAF_SIZE).get_arrays()[1].astype(int)
+                      if len(w) else np.empty(0, dtype=int))
+        self.wrenches = np.ascontiguousarray(w[self.order])
+        self.weights, self.norms = weight[self.order], norms[self.order]
         self.total_weight = float(weight.sum())
 
     def __len__(self) -> int:
@@ -244,19 +143,14 @@ class TaskWrenchSet:
         a, limits = hull.normals, hull.limits(k)
         if len(a) == 0 or len(self) == 0:
             return np.zeros(len(self), dtype=bool)
-        smallest = float(np.min(limits))
-        if not (1.0 / _SINGLE_RANGE < smallest and self.norms[-1] < _SINGLE_RANGE
-                and self.norms[-1] < _POLAR_RANGE * smallest):
+        fan = hull.central_fan
+        if fan is None or k == 0.0:
             return violation(a, limits, self.wrenches) <= 0.0
-        first = int(np.searchsorted(self.norms, smallest * (1.0 - _MARGIN), side="right"))
-        result = np.ones(len(self), dtype=bool)
-        screen = _PolarScreen(a, limits)
-        # thin products: BLAS threads only contend (ten times slower on a loaded machine)
-        with threadpool_limits(limits=1, user_api="blas"):
-            for start in range(first, len(self), _BLOCK):
-                stop = min(start + _BLOCK, len(self))
-                result[start:stop] = screen.inside(self.wrenches[start:stop],
-                                                   self._single[:, start:stop])
+        state = fan.locate(self.wrenches, self.norms, k)
+        result = state == INSIDE
+        undecided = np.flatnonzero(state == UNDECIDED)
+        if len(undecided):
+            result[undecided] = violation(a, limits, self.wrenches[undecided]) <= 0.0
         return result
 
     def covered_weight(self, hull: WrenchHull, k: float) -> float:
