@@ -3,9 +3,13 @@
 Grasps are generated as paper 002 describes (Sec. 4, Fig. 7): approach
 directions around each primitive object, the open hand moving in until it
 touches and closing its fingers (the unconstrained planner of
-:mod:`workbench.sim.baseline`); per object the best force-closure grasp of
-each of the best approach directions is kept if the hand clears the table the
-object rests on. Each grasp is then executed in a dynamic simulation (object
+:mod:`workbench.sim.baseline`, planning with the table the object rests on:
+approach lines raised and approaches stopped so that the open hand clears the
+table, closed hands below it rejected, and the hand backed off from where it
+touched by a few standoffs so that fingers can wrap a low object above the
+table). Per object the best force-closure grasp of each of the best approach
+directions is kept if the hand, preshaped for execution, also clears the table
+along the simulated approach. Each grasp is then executed in a dynamic simulation (object
 on the table, approach, close, lift) for planar pose errors ``(x, y, phi)``
 drawn from a distribution expressed with planar dual quaternions (Sec. 3.2).
 
@@ -16,7 +20,8 @@ Inputs
 Parameters
     :data:`PARAMETERS` below.
 Outputs (``reports/pose_uncertainty/``)
-    ``planner.csv`` (candidates per object, how many close and clear the table),
+    ``planner.csv`` (candidates per object, how many the planner rejected below the table, how
+    many reach force closure, how many of those the execution preshape keeps clear of the table),
     ``grasps.csv`` (the grasp descriptors of Sec. 4 and their static epsilon),
     ``samples.csv`` (every simulated sample), ``summary.csv`` (per grasp: the
     outcome at the nominal pose, then over the samples the probability of force closure, mean Q1, mean skewness (Eq. 10), mean pose
@@ -54,9 +59,12 @@ PARAMETERS = {
     "n_rolls": 8,
     # grasps kept per object: the best of each of this many approach directions
     "grasps_per_object": 2,
-    # the hand (closed, and preshaped for the approach) must stay this far above the table, m (the planner
-    # plans on the object alone, paper 002 Fig. 7; short objects leave few grasps above the table)
+    # the hand (open on the approach, closed, and preshaped for execution) must stay this far above the table
+    # the object rests on, m (paper 002 Sec. 3.2: the object on a supporting plane); the planner plans with it
     "min_table_clearance_m": 0.002,
+    # the hand is closed where it touched and backed off along the approach by these distances, m (start
+    # poses, paper 002 Sec. 4): fingers closing from further out wrap a low object (the cone) above the table
+    "standoffs_m": [0.0, 0.01, 0.02, 0.03, 0.04],
     # paper 003, Sec. 5.2 (the same hand and friction as the planning study): mu = 0.9, eight-sided pyramids
     "mu": 0.9,
     "n_edges": 8,
@@ -84,7 +92,8 @@ def _quality(params: dict) -> QualitySettings:
 
 def _plan(name: str, params: dict):
     return unconstrained_search(_object(name, params), n_directions=params["n_directions"],
-                                n_rolls=params["n_rolls"], settings=_quality(params))
+                                n_rolls=params["n_rolls"], standoffs_m=params["standoffs_m"],
+                                min_table_clearance_m=params["min_table_clearance_m"], settings=_quality(params))
 
 
 def distribution(params: dict) -> PlanarPoseDistribution:
@@ -96,19 +105,34 @@ def distribution(params: dict) -> PlanarPoseDistribution:
 def select_grasps(name: str, candidates: pd.DataFrame, params: dict) -> tuple[pd.DataFrame, dict]:
     """The best force-closure grasp of each of the best approach directions whose hand clears the table.
 
-    Returns the chosen grasps and the counts of candidates, force-closure candidates and those clear of the table.
+    The planner keeps the open hand of its approach and the closed hand above
+    the table; the execution starts ``approach_distance_m`` behind the grasp
+    pose with the fingers ``open_margin_deg`` more open
+    (:meth:`~workbench.sim.planned.PlannedGrasp.dynamic`), so that preshape
+    must clear the table at both ends of the (straight) simulated approach too.
+    ``table_clearance_m`` is the smallest of these clearances.
+
+    Returns the chosen grasps and the counts of candidates, candidates the
+    planner rejected below the table, force-closure candidates and those whose
+    execution also clears the table.
     """
     obj, margin = _object(name, params), np.radians(params["open_margin_deg"])
+    behind = DynamicsSettings().approach_distance_m
     closure = candidates[(candidates["status"] == "ok") & candidates["force_closure"]]
     clearances = []
     for _, record in closure.iterrows():
         plan = planned_grasp(record, UNCONSTRAINED)
-        clearances.append(min(table_clearance(obj, plan.wrist, spread=plan.spread, thetas=thetas)
-                              for thetas in (plan.thetas, plan.preshape(BARRETT_BH8, margin))))
+        start = plan.wrist.copy()
+        start[:3, 3] -= behind * start[:3, 2]
+        preshape = plan.preshape(BARRETT_BH8, margin)
+        clearances.append(min(record["table_clearance_m"],
+                              *(table_clearance(obj, wrist, spread=plan.spread, thetas=preshape)
+                                for wrist in (plan.wrist, start))))
     closure = closure.assign(table_clearance_m=clearances)
     clear = closure[closure["table_clearance_m"] >= params["min_table_clearance_m"]]
     best = clear.sort_values("epsilon", ascending=False, kind="stable").drop_duplicates("direction")
-    counts = {"object": name, "n_candidates": len(candidates), "n_force_closure": len(closure),
+    counts = {"object": name, "n_candidates": len(candidates),
+              "n_below_table": int((candidates["status"] == "table").sum()), "n_force_closure": len(closure),
               "n_clear_of_table": len(clear), "n_directions_clear": clear["direction"].nunique()}
     return best.head(params["grasps_per_object"]).assign(object=name).reset_index(drop=True), counts
 
@@ -122,7 +146,8 @@ def descriptors(grasps: pd.DataFrame) -> pd.DataFrame:
         rows.append({"label": g.label, "object": g.object, "grasp_type": "unconstrained (all fingers)",
                      "spread_deg": g.spread_deg, "approach_x": approach[0], "approach_y": approach[1],
                      "approach_z": approach[2], "roll_deg": g.roll_deg, "wrist_x_m": g.x_m, "wrist_y_m": g.y_m,
-                     "wrist_z_m": g.z_m, "static_epsilon": g.epsilon, "table_clearance_m": g.table_clearance_m})
+                     "wrist_z_m": g.z_m, "standoff_m": g.standoff_m, "static_epsilon": g.epsilon,
+                     "table_clearance_m": g.table_clearance_m})
     return pd.DataFrame(rows)
 
 
@@ -144,10 +169,15 @@ def discussion(summary: pd.DataFrame, comparison: pd.DataFrame, planner: pd.Data
     """The study's text, every number from the results."""
     best = summary.sort_values("success_rate", ascending=False).iloc[0]
     worst = summary.sort_values("success_rate").iloc[0]
-    missing = planner.loc[planner["n_simulated"] == 0, "object"].tolist()
-    left_out = (f"The planner, which plans on the object alone, finds no force-closure grasp with the hand "
-                f"{1e3 * params['min_table_clearance_m']:g} mm above the table for {', '.join(missing)}. "
-                if missing else "")
+    missing = planner[planner["n_simulated"] == 0]
+    reasons = "; ".join(
+        f"{row.object}: {row.n_below_table} of {row.n_candidates} candidates close below the table, and "
+        f"{row.n_force_closure - row.n_clear_of_table} of the {row.n_force_closure} force-closure grasps left "
+        f"reach below it when preshaped for execution" for row in missing.itertuples())
+    left_out = (f"The planner, which plans with the table the object rests on, finds no force-closure grasp "
+                f"that keeps the hand (open on the approach, closed, and preshaped for execution) "
+                f"{1e3 * params['min_table_clearance_m']:g} mm above the table for "
+                f"{', '.join(missing['object'])} ({reasons}). " if len(missing) else "")
     return (
         left_out +
         f"{len(summary)} grasps on {summary['object'].nunique()} objects were each simulated under {params['n_samples']} "
@@ -173,8 +203,9 @@ def run(ctx) -> None:
     selected = [select_grasps(n, plans[n].candidates, params) for n in names]
     planner = pd.DataFrame([counts for _, counts in selected]).assign(
         n_simulated=[len(g) for g, _ in selected], planner_s=[plans[n].elapsed_s for n in names])
-    ctx.table("planner", planner, "Approach-direction planner per object (paper 002 Fig. 7): candidates, force "
-              "closure, hand clear of the table, grasps simulated")
+    ctx.table("planner", planner, "Approach-direction planner per object (paper 002 Fig. 7), planning with the "
+              "table: candidates, rejected below the table, force closure, execution clear of the table, grasps "
+              "simulated")
     grasps = pd.concat([g for g, _ in selected], ignore_index=True)
     grasps["label"] = grasps["object"] + " #" + (grasps.groupby("object").cumcount() + 1).astype(str)
     ctx.table("grasps", descriptors(grasps), "Grasp descriptors (paper 002 Sec. 4) of the simulated grasps, object frame")

@@ -10,6 +10,28 @@ the same epsilon and volume as the thumb-constrained search; the distance of
 its thumb contact to a demonstrated placement, if one is given, shows how far
 the baseline's choice is from what the person did.
 
+By default the planner plans on the object alone. Given
+``min_table_clearance_m`` it plans with the table the object rests on (the
+plane ``z = min z`` of its surface, paper 002 Sec. 3.2) and keeps every point
+of the hand at least that far above it, by the analytic clearance of
+:func:`~workbench.sim.table_clearance.table_clearance`:
+
+* the approach line is raised along the table normal just enough for the open
+  hand to clear the table at the start (so a low object is approached along
+  the table rather than through it);
+* the approach stops before the open hand would come closer to the table
+  than the clearance (a translation changes the clearance linearly, so the
+  whole path is then clear); a hand that reaches that point without touching
+  the object has missed it;
+* a candidate whose closed hand is below the clearance gets the status
+  ``"table"`` (a finger that would close into the table would be stopped by
+  it short of the object, so such a grasp is not the one scored).
+
+Each touching pose is closed as it is and backed off along the approach by
+each of ``standoffs_m`` (GraspIt!-style approach distances): on an object
+that is low beside the palm, fingers closing from further away wrap it
+higher up, above the table.
+
 References
 ----------
 .. [1] Paper 002, Sec. 4 and Fig. 7 (approach directions, start poses).
@@ -30,6 +52,7 @@ from workbench.sim.grasp_types import GraspType, grasp_type
 from workbench.sim.hand_spec import BARRETT_BH8, HandSpec
 from workbench.sim.kinematics import finger_frames
 from workbench.sim.scoring import QualitySettings, grasp_record
+from workbench.sim.table_clearance import table_clearance
 from workbench.sim.thumb_search import SearchResult, rank_candidates
 from workbench.sim.world import GraspWorld, SimObject
 
@@ -80,8 +103,26 @@ def approach_start(hand: HandSpec, obj: SimObject, direction, roll: float) -> np
     return pose
 
 
+def _table_start(hand: HandSpec, obj: SimObject, start: np.ndarray, spread: float, clearance: float,
+                 max_travel: float) -> tuple[np.ndarray, float]:
+    """Start pose raised until the open hand clears the table, and the travel that keeps it clear.
+
+    Returns the start and the longest travel along the wrist's ``z`` axis
+    after which the open hand is still ``clearance`` above the table (0 if it
+    cannot move at all).
+    """
+    start = start.copy()
+    start[2, 3] += max(0.0, clearance - table_clearance(obj, start, spread=spread, thetas={}, hand=hand))
+    descent = -start[2, 2]
+    if descent > 0:
+        margin = table_clearance(obj, start, spread=spread, thetas={}, hand=hand) - clearance
+        max_travel = min(max_travel, max(0.0, margin) / descent)
+    return start, max_travel
+
+
 def _baseline_item(item, *, hand: HandSpec, obj: SimObject, gtype: GraspType, rolls: np.ndarray,
-                   spreads: np.ndarray, settings: QualitySettings, thumb_point) -> pd.DataFrame:
+                   spreads: np.ndarray, standoffs: np.ndarray, settings: QualitySettings, thumb_point,
+                   min_clearance: float | None) -> pd.DataFrame:
     index, direction = item
     rows = []
     thumb = gtype.thumb_finger(hand)
@@ -89,21 +130,34 @@ def _baseline_item(item, *, hand: HandSpec, obj: SimObject, gtype: GraspType, ro
         for roll in rolls:
             for spread in spreads:
                 start = approach_start(hand, obj, direction, roll)
-                world.hand.set_configuration(spread, {})
                 travel = 2.0 * float(np.linalg.norm(start[:3, 3] - obj.center_mass))
-                wrist, touched = approach_until_contact(world, start, max_travel=travel)
+                if min_clearance is not None:
+                    start, travel = _table_start(hand, obj, start, spread, min_clearance, travel)
+                world.hand.set_configuration(spread, {})
+                touching, touched = approach_until_contact(world, start, max_travel=travel)
                 if not touched:
                     continue
-                closed = close_hand(world, wrist, spread=spread, preshape={},
-                                    closing=(thumb, *gtype.closing_fingers(hand)),
-                                    palm_tol=settings.palm_tol, penetration_tol=settings.penetration_tol)
-                record = grasp_record(closed, gtype, obj, settings, thumb=thumb, thumb_point=thumb_point)
-                rows.append({**record, "direction": index, "roll_deg": float(np.degrees(roll))})
+                for standoff in standoffs:
+                    wrist = touching.copy()
+                    wrist[:3, 3] -= standoff * wrist[:3, 2]
+                    closed = close_hand(world, wrist, spread=spread, preshape={},
+                                        closing=(thumb, *gtype.closing_fingers(hand)),
+                                        palm_tol=settings.palm_tol, penetration_tol=settings.penetration_tol)
+                    record = grasp_record(closed, gtype, obj, settings, thumb=thumb, thumb_point=thumb_point)
+                    if min_clearance is not None:
+                        clearance = table_clearance(obj, wrist, spread=spread, thetas=closed.thetas, hand=hand)
+                        record["table_clearance_m"] = clearance
+                        if clearance < min_clearance:
+                            record.update(status="table", epsilon=0.0, volume=0.0, force_closure=False,
+                                          stable=False)
+                    rows.append({**record, "direction": index, "roll_deg": float(np.degrees(roll)),
+                                 "standoff_m": float(standoff)})
     return pd.DataFrame(rows)
 
 
 def unconstrained_search(obj: SimObject, *, hand: HandSpec = BARRETT_BH8, n_directions: int = 26,
-                         n_rolls: int = 8, spreads_deg=(0.0,), gtype: str | GraspType = UNCONSTRAINED,
+                         n_rolls: int = 8, spreads_deg=(0.0,), standoffs_m=(0.0,),
+                         min_table_clearance_m: float | None = None, gtype: str | GraspType = UNCONSTRAINED,
                          thumb_point=None, settings: QualitySettings = QualitySettings(),
                          n_jobs: int | None = 1, scheduler: str | None = None) -> SearchResult:
     """Baseline search over approach directions and rolls; the best epsilon wins.
@@ -118,6 +172,12 @@ def unconstrained_search(obj: SimObject, *, hand: HandSpec = BARRETT_BH8, n_dire
         Approach directions (Fibonacci lattice) and rolls per direction.
     spreads_deg
         Spread preshapes tried per pose, degrees.
+    standoffs_m
+        Distances the hand is backed off along the approach from where it
+        touched before the fingers close, m (0: close where it touched).
+    min_table_clearance_m
+        Plan with the table the object rests on, keeping the hand at least
+        this far above it, m (module docstring); None plans on the object alone.
     gtype
         Grasp type whose palm rule applies (default: none).
     thumb_point
@@ -131,14 +191,21 @@ def unconstrained_search(obj: SimObject, *, hand: HandSpec = BARRETT_BH8, n_dire
     Returns
     -------
     SearchResult
-        Candidates with ``direction`` and ``roll_deg``; poses where the hand
-        missed the object are not candidates.
+        Candidates with ``direction``, ``roll_deg`` and ``standoff_m`` (and,
+        with a table, ``table_clearance_m`` of the closed hand); poses where
+        the hand missed the object are not candidates.
     """
+    if min_table_clearance_m is not None and not np.isfinite(min_table_clearance_m):
+        raise ValueError(f"min_table_clearance_m must be finite or None, got {min_table_clearance_m!r}")
+    standoffs = np.asarray(standoffs_m, dtype=float).reshape(-1)
+    if not len(standoffs) or not np.all(np.isfinite(standoffs)) or (standoffs < 0).any():
+        raise ValueError(f"standoffs_m must be non-empty, finite and >= 0, got {standoffs_m!r}")
     gtype = grasp_type(gtype)
     rolls = np.radians(np.arange(n_rolls) * 360.0 / n_rolls)
     work = partial(_baseline_item, hand=hand, obj=obj, gtype=gtype, rolls=rolls,
-                   spreads=np.radians(np.asarray(spreads_deg, dtype=float)), settings=settings,
-                   thumb_point=None if thumb_point is None else np.asarray(thumb_point, dtype=float))
+                   spreads=np.radians(np.asarray(spreads_deg, dtype=float)), standoffs=standoffs,
+                   settings=settings, thumb_point=None if thumb_point is None else np.asarray(thumb_point, dtype=float),
+                   min_clearance=None if min_table_clearance_m is None else float(min_table_clearance_m))
     start = time.perf_counter()
     frames = parallel_map(work, list(enumerate(approach_directions(n_directions))), n_jobs=n_jobs,
                           scheduler=scheduler, desc="unconstrained search")

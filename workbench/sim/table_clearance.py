@@ -2,7 +2,9 @@
 
 A grasp planned on an object alone may pass through the table the object
 stands on in a dynamic simulation (paper 002 Sec. 3.2: objects rest on a
-planar surface in a stable pose). With the object in its frame's
+planar surface in a stable pose); the unconstrained planner uses this
+clearance to plan with the table (:func:`~workbench.sim.baseline.unconstrained_search`,
+``min_table_clearance_m``). With the object in its frame's
 orientation on the plane ``z = min z`` of its surface
 (:meth:`~workbench.sim.dynamics.DynamicWorld.resting_pose`), the clearance of
 a hand configuration is the height of its lowest point above that plane:
