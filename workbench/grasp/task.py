@@ -24,7 +24,7 @@ References
 from __future__ import annotations
 
 import numpy as np
-from sklearn.neighbors import KDTree
+from scipy.spatial import cKDTree
 
 from ._validation import as_points, as_vector, check_positive
 from .fan import INSIDE, UNDECIDED
@@ -80,7 +80,7 @@ class TaskWrenchSet:
 
     The observations are stored once in an order in which nearby directions
     follow each other (the leaf order of a k-d tree over the unit directions,
-    :class:`sklearn.neighbors.KDTree`). For a grasp in force closure, membership
+    :attr:`scipy.spatial.cKDTree.indices`). For a grasp in force closure, membership
     in ``k W`` is then decided point by point by a walk in the central fan of
     the hull (:class:`~workbench.grasp.fan.CentralFan`), which starts where the
     previous observation was located and certifies each answer; the few
@@ -114,7 +114,7 @@ class TaskWrenchSet:
         weight = _as_weights(weights, len(w))
         norms = np.linalg.norm(w, axis=1)
         directions = w / np.where(norms > 0.0, norms, 1.0)[:, None]
-        self.order = (KDTree(directions, leaf_size=_LEAF_SIZE).get_arrays()[1].astype(int)
+        self.order = (cKDTree(directions, leafsize=_LEAF_SIZE).indices.astype(int)
                       if len(w) else np.empty(0, dtype=int))
         self.wrenches = np.ascontiguousarray(w[self.order])
         self.weights, self.norms = weight[self.order], norms[self.order]
