@@ -26,10 +26,13 @@ the float64 test of every facet (:meth:`WrenchHull.contains`):
 - outside: the facet's value must exceed its limit (the limit of
   :meth:`WrenchHull.limits`) by ``1e-9 (||x|| + k R)`` (``R`` the largest vertex
   norm), far above the rounding of either computation;
-- points left undecided by the margins, points whose walk reaches a
-  degenerate (zero-volume) simplex of the triangulation and cannot leave it,
-  and walks longer than ``max_steps`` (possible in a non-Delaunay
-  triangulation) are returned as undecided for the caller's exact test.
+- points left undecided by the margins, and points whose walk is longer
+  than ``max_steps``, are returned as undecided for the caller's exact test.
+
+Qhull triangulates the coplanar facets that wrench sets are full of, and some
+of its simplices have zero volume; the walk leaves such a simplex across a
+ridge chosen by a seeded pseudo-random step, which also breaks the cycles a
+deterministic walk can fall into in a triangulation that is not Delaunay.
 
 References
 ----------
@@ -61,6 +64,12 @@ INSIDE, OUTSIDE, UNDECIDED = 1, 0, -1
 @njit(cache=True, nogil=True)
 def _walk(x, norms, ball, inverses, residual, degenerate, neighbors, normals, limits, eps, k,
           slack, max_steps, state):  # pragma: no cover - compiled
+    """Walk every point of ``x`` in turn from where the previous one was located; fill ``state``.
+
+    ``ball``: norms at most this are inside (the inscribed ball of ``k W``);
+    ``limits``: facet limits of ``k W`` per simplex; ``slack``: the absolute
+    part of the outside margin; the other arrays as in :class:`CentralFan`.
+    """
     dim = x.shape[1]
     beta = np.empty(dim)
     simplex = 0
