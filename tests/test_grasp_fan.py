@@ -1,5 +1,7 @@
 """The central fan of a hull: certified membership by a walk, degenerate simplices, inverses."""
 
+import pickle
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -96,3 +98,11 @@ def test_the_origin_and_the_inscribed_ball_are_inside():
     h = cross_polytope()
     x = np.vstack([np.zeros(6), np.full(6, 0.4 / np.sqrt(6) / np.sqrt(6))])
     assert np.all(h.central_fan.locate(x, np.linalg.norm(x, axis=1), 1.0) == INSIDE)
+
+
+def test_a_pickled_hull_leaves_its_fan_behind_and_rebuilds_it():
+    h = cross_polytope()
+    fan = h.central_fan
+    copy = pickle.loads(pickle.dumps(h))
+    assert "central_fan" not in copy.__dict__ and len(pickle.dumps(h)) < fan.inverses.nbytes
+    np.testing.assert_array_equal(copy.central_fan.inverses, fan.inverses)

@@ -195,6 +195,12 @@ class WrenchHull:
         self.affine_rank = rank
         self._raw = (normals, offsets + normals @ center)
 
+    def __getstate__(self) -> dict:
+        """Pickled without :attr:`central_fan`, which is rebuilt on demand and is larger than the hull."""
+        state = self.__dict__.copy()
+        state.pop("central_fan", None)
+        return state
+
     def _full(self, centred: np.ndarray, first: np.ndarray):
         """Hull of a full-rank set; None if Qhull fails even with joggling."""
         if self.dim == 1:
