@@ -5,15 +5,17 @@ with 10 rigid bodies and 20 markers in millimetres, with occlusions, then
 
 - times ``read_recording(path, "mocap")`` against
   ``pandas.read_csv(path, engine="pyarrow", skiprows=7, header=None)`` of the same
-  file (best of ``--repeat`` runs each, side by side);
+  file (best of ``--repeat`` runs each, the two alternating so that a change in
+  the machine's load hits both);
 - measures, each in a fresh process, the peak anonymous resident memory that each
   read adds (``RssAnon`` of ``/proc/self/status`` sampled every 2 ms, Linux; the
   page cache of the memory-mapped file is not counted), against the size of the
-  resulting DataFrame.
+  resulting DataFrame; ``--memory-repeat`` fresh processes each, reporting the
+  median and the largest ratio.
 
 Targets: time at most 2x the baseline, peak memory at most 3x the DataFrame.
 
-Run: ``python benchmarks/bench_ingest_mocap.py [--frames N] [--repeat R]``.
+Run: ``python benchmarks/bench_ingest_mocap.py [--frames N] [--repeat R] [--memory-repeat M]``.
 """
 
 from __future__ import annotations
@@ -79,13 +81,15 @@ def make_take(n_frames: int, n_bodies: int, n_markers: int, seed: int) -> pd.Dat
     return pd.DataFrame(columns)
 
 
-def best_time(function, repeat: int) -> float:
-    times = []
+def best_times(functions, repeat: int) -> list[float]:
+    """Best of ``repeat`` runs of each function, the functions taking turns."""
+    times = [[] for _ in functions]
     for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for function, runs in zip(functions, times):
+            start = time.perf_counter()
+            function()
+            runs.append(time.perf_counter() - start)
+    return [min(runs) for runs in times]
 
 
 def peak_memory(path: Path, reader: str) -> tuple[int, int]:
@@ -101,6 +105,7 @@ def main() -> None:
     parser.add_argument("--bodies", type=int, default=10)
     parser.add_argument("--markers", type=int, default=20)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--memory-repeat", type=int, default=3)
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory() as folder:
@@ -115,22 +120,32 @@ def main() -> None:
 
         recording = read_recording(path, "mocap")
         assert recording.n_samples == args.frames
-        baseline = best_time(lambda: pd.read_csv(path, engine="pyarrow", skiprows=7, header=None), args.repeat)
-        ours = best_time(lambda: read_recording(path, "mocap"), args.repeat)
+        baseline, ours = best_times(
+            [
+                lambda: pd.read_csv(path, engine="pyarrow", skiprows=7, header=None),
+                lambda: read_recording(path, "mocap"),
+            ],
+            args.repeat,
+        )
         print(f"{'':28s}{'time (s)':>10s}{'MB/s':>9s}")
         print(f"{'pandas.read_csv(pyarrow)':28s}{baseline:10.3f}{size_mb / baseline:9.1f}")
         print(f"{'read_recording motive-csv':28s}{ours:10.3f}{size_mb / ours:9.1f}")
         print(f"time ratio: {ours / baseline:.2f}x the baseline (target <= 2x)")
 
-        base_peak, base_frame = peak_memory(path, "pandas")
-        our_peak, our_frame = peak_memory(path, "workbench")
-        print(f"{'':28s}{'peak added (MB)':>16s}{'DataFrame (MB)':>16s}{'ratio':>8s}")
-        for label, peak, size in (
-            ("pandas.read_csv(pyarrow)", base_peak, base_frame),
-            ("read_recording motive-csv", our_peak, our_frame),
-        ):
-            print(f"{label:28s}{peak / 1e6:16.1f}{size / 1e6:16.1f}{peak / size:8.2f}")
-        print(f"memory ratio: {our_peak / our_frame:.2f}x the DataFrame (target <= 3x)")
+        probes = {"pandas": [], "workbench": []}
+        for _ in range(args.memory_repeat):  # alternating, one fresh process per probe
+            for reader, runs in probes.items():
+                runs.append(peak_memory(path, reader))
+        print(f"{'':28s}{'max peak added (MB)':>20s}{'DataFrame (MB)':>16s}{'median ratio':>14s}{'max ratio':>11s}")
+        ratios = {}
+        for label, reader in (("pandas.read_csv(pyarrow)", "pandas"), ("read_recording motive-csv", "workbench")):
+            ratios[reader] = sorted(peak / size for peak, size in probes[reader])
+            peak = max(peak for peak, _ in probes[reader])
+            size = probes[reader][0][1]
+            print(f"{label:28s}{peak / 1e6:20.1f}{size / 1e6:16.1f}"
+                  f"{float(np.median(ratios[reader])):14.2f}{ratios[reader][-1]:11.2f}")
+        print(f"memory ratio: {float(np.median(ratios['workbench'])):.2f}x the DataFrame (median of "
+              f"{args.memory_repeat} runs), at most {ratios['workbench'][-1]:.2f}x (target <= 3x)")
 
 
 if __name__ == "__main__":

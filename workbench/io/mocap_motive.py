@@ -78,7 +78,7 @@ from workbench.io.text import (
     build_recording,
     data_row_line,
     read_header_lines,
-    read_numeric_table,
+    read_numeric_columns,
     split_fields,
 )
 
@@ -326,25 +326,24 @@ def read_motive_csv(
     rotation_type, sequence = _rotation_spec(header, euler, path)
     factor = _length_factor(header, path)
     column_names, described, bodies, markers = _columns(rows, rotation_type, path)
-    samples = read_numeric_table(
+    names, values = read_numeric_columns(
         path, skip_lines=HEADER_LINES, names=["frame", "time_s", *column_names], allow_missing=True
     )
+    n_frames = values.shape[1]
     expected = header.get("Total Exported Frames")
-    if check_frame_count and expected not in (None, "") and str(len(samples)) != expected:
+    if check_frame_count and expected not in (None, "") and str(n_frames) != expected:
         raise IngestError(
-            f"file has {len(samples)} frames, the header says {expected} (is it cut off?)",
+            f"file has {n_frames} frames, the header says {expected} (is it cut off?)",
             path=path,
-            line=data_row_line(path, HEADER_LINES + 1, len(samples) - 1),
+            line=data_row_line(path, HEADER_LINES + 1, n_frames - 1),
             field="Total Exported Frames",
         )
-    samples = samples.drop(columns="frame")
-    # the parser's freed buffers go back to the system before the samples are scaled, and the
-    # replaced columns before the Recording validates (and copies) the samples: a lower peak
-    pa.default_memory_pool().release_unused()
     if factor != 1.0:
-        for column in [c for c in samples.columns if c.endswith("_m")]:  # one column at a time: no copy of the table
-            samples[column] = samples[column].to_numpy() * factor
-        pa.default_memory_pool().release_unused()
+        for k, name in enumerate(names):
+            if name.endswith("_m"):
+                values[k] *= factor  # in place: the samples exist once
+    # without the frame number column (a view: row 0 of the array is that column)
+    samples = pd.DataFrame(values[1:].T, columns=names[1:], copy=False)
     if sequence is not None:
         samples = _euler_to_quaternion(samples, bodies, sequence)
     _check_quaternions(samples, bodies, path)

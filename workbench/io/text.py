@@ -5,10 +5,15 @@ Instrument logs are a few header lines followed by a block of numbers.
 :func:`read_numeric_table` parses the numeric block with :mod:`pyarrow.csv`
 (the fast path) and, when that fails, scans the block line by line with the
 :mod:`csv` module to raise an :class:`~workbench.errors.IngestError` that names
-the 1-based file line and the field at fault. :func:`build_recording` turns a
-reader's samples into a :class:`~workbench.data.Recording`, merging the
-caller's labels and mapping a validation failure in sample ``k`` back to the
-file line it came from.
+the 1-based file line and the field at fault. The fast path streams the block
+(:func:`pyarrow.csv.open_csv`, about 1 MB of text per batch; a large block in
+one piece per CPU, side by side) into one float64 array preallocated from the
+count of line ends (:func:`read_numeric_columns`), and the DataFrame is made on
+that array without a copy: the whole file never exists as an Arrow table, and
+the peak memory is the samples plus a few batches. :func:`read_numeric_arrow`
+parses in one go, for readers that want an Arrow table. :func:`build_recording` turns a reader's samples into a
+:class:`~workbench.data.Recording`, merging the caller's labels and mapping a
+validation failure in sample ``k`` back to the file line it came from.
 
 Parsing rules of the numeric block
 ----------------------------------
@@ -26,6 +31,7 @@ from __future__ import annotations
 import csv
 import json
 import tomllib
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, Callable, Iterator, Mapping
 
@@ -45,12 +51,21 @@ __all__ = [
     "key_value",
     "read_header_lines",
     "read_numeric_arrow",
+    "read_numeric_columns",
     "read_numeric_table",
     "split_fields",
 ]
 
 _BOM = b"\xef\xbb\xbf"
 _BLANKS = " \t"
+#: Bytes of text per batch (pyarrow's default block size), for both parses: a row longer than this is refused.
+_BLOCK_SIZE = pacsv.ReadOptions().block_size
+#: Bytes per look when counting line ends.
+_COUNT_CHUNK = 1 << 20
+#: Least bytes of text per piece parsed side by side (a smaller block is one piece).
+_PIECE_BYTES = 8 << 20
+#: ``RecordBatch.to_tensor`` with ``null_to_nan`` and ``row_major`` (pyarrow 16 and later).
+_TO_TENSOR = hasattr(pa.RecordBatch, "to_tensor")
 
 
 def read_header_lines(path: str | Path, n: int) -> list[str]:
@@ -176,7 +191,7 @@ def read_numeric_table(
         file cut off mid-row, a wrong delimiter), a duplicated column name,
         or no data rows at all.
     """
-    table = read_numeric_arrow(
+    names, values = read_numeric_columns(
         path,
         skip_lines=skip_lines,
         names=names,
@@ -184,7 +199,37 @@ def read_numeric_table(
         allow_missing=allow_missing,
         first_line_number=first_line_number,
     )
-    return table.to_pandas(split_blocks=True, self_destruct=True)
+    return pd.DataFrame(values.T, columns=names, copy=False)
+
+
+def read_numeric_columns(
+    path: str | Path,
+    *,
+    skip_lines: int,
+    names: list[str] | None = None,
+    delimiter: str = ",",
+    allow_missing: bool = False,
+    first_line_number: int | None = None,
+) -> tuple[list[str], np.ndarray]:
+    """:func:`read_numeric_table` as a 2-D array, one row per column: what the DataFrame is made of.
+
+    For readers that transform columns in place before making their
+    DataFrame (``pandas.DataFrame(values.T, columns=names, copy=False)``
+    makes it without a copy). Parameters and errors as :func:`read_numeric_table`.
+
+    Returns
+    -------
+    names : list of str
+        The column names (given, or read from the header row).
+    values : numpy.ndarray
+        C-contiguous float64, shape ``(len(names), n_rows)``: ``values[k]`` is
+        column ``names[k]``, blank cells ``NaN``. The caller owns it (writable).
+    """
+    path, offset, line, names = _block_start(path, skip_lines, names, delimiter, first_line_number)
+    values = _parse_or_locate(_stream_parse, path, offset, line, names, delimiter, allow_missing)
+    if values.shape[1] == 0:
+        raise IngestError("no data rows", path=path, line=line)
+    return names, values
 
 
 def read_numeric_arrow(
@@ -199,8 +244,20 @@ def read_numeric_arrow(
     """:func:`read_numeric_table` without the conversion to pandas: a :class:`pyarrow.Table` of float64 columns.
 
     For readers that copy the columns into arrays of their own (the DataFrame
-    would be one more copy). Parameters and errors as :func:`read_numeric_table`.
+    would be one more copy). The whole block is parsed in one go (the table is
+    the result); parameters and errors as :func:`read_numeric_table`.
     """
+    path, offset, line, names = _block_start(path, skip_lines, names, delimiter, first_line_number)
+    table = _parse_or_locate(_fast_parse, path, offset, line, names, delimiter, allow_missing)
+    if table.num_rows == 0:
+        raise IngestError("no data rows", path=path, line=line)
+    return table
+
+
+def _block_start(
+    path: str | Path, skip_lines: int, names: list[str] | None, delimiter: str, first_line_number: int | None
+) -> tuple[Path, int, int, list[str]]:
+    """Check the arguments; the byte offset and 1-based line of the first data line, and the column names."""
     if skip_lines < 0:
         raise ValueError(f"skip_lines must be non-negative, got {skip_lines}")
     if len(delimiter) != 1 or delimiter in "\r\n\"":
@@ -218,14 +275,18 @@ def read_numeric_arrow(
         names = list(names)
         if not names or len(set(names)) != len(names):
             raise ValueError(f"names must be distinct and at least one, got {names}")
+    return path, offset, line, names
+
+
+def _parse_or_locate(
+    parse: Callable[..., Any], path: Path, offset: int, line: int, names: list[str], delimiter: str, allow_missing: bool
+) -> Any:
+    """``parse(...)``; when pyarrow refuses the block, an IngestError naming the line and field at fault."""
     try:
-        table = _fast_parse(path, offset, names, delimiter, allow_missing)
+        return parse(path, offset, names, delimiter, allow_missing)
     except (pa.ArrowInvalid, pa.ArrowException) as exc:
         _locate_problem(path, offset, line, names, delimiter, allow_missing)
         raise IngestError(f"cannot parse the data: {exc}", path=path, line=line) from None
-    if table.num_rows == 0:
-        raise IngestError("no data rows", path=path, line=line)
-    return table
 
 
 def data_row_line(path: str | Path, first_data_line: int, row: int) -> int:
@@ -367,20 +428,186 @@ def _header_row(path: Path, offset: int, line: int, delimiter: str) -> tuple[lis
     return split_fields(_decode(raw, path, line).rstrip("\r\n"), delimiter), end
 
 
+def _csv_options(
+    names: list[str], delimiter: str, allow_missing: bool
+) -> tuple[pacsv.ReadOptions, pacsv.ParseOptions, pacsv.ConvertOptions]:
+    """The options of both parses (streaming and one-go), so that they read the same."""
+    return (
+        pacsv.ReadOptions(column_names=names, use_threads=True, block_size=_BLOCK_SIZE),
+        pacsv.ParseOptions(delimiter=delimiter),
+        pacsv.ConvertOptions(
+            column_types={name: pa.float64() for name in names},
+            null_values=[""] if allow_missing else [],
+            strings_can_be_null=allow_missing,
+            quoted_strings_can_be_null=allow_missing,
+        ),
+    )
+
+
 def _fast_parse(path: Path, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> pa.Table:
+    read, parse, convert = _csv_options(names, delimiter, allow_missing)
     with pa.memory_map(str(path)) as source:
         source.seek(offset)
-        return pacsv.read_csv(
-            source,
-            read_options=pacsv.ReadOptions(column_names=names, use_threads=True),
-            parse_options=pacsv.ParseOptions(delimiter=delimiter),
-            convert_options=pacsv.ConvertOptions(
-                column_types={name: pa.float64() for name in names},
-                null_values=[""] if allow_missing else [],
-                strings_can_be_null=allow_missing,
-                quoted_strings_can_be_null=allow_missing,
-            ),
-        )
+        return pacsv.read_csv(source, read_options=read, parse_options=parse, convert_options=convert)
+
+
+def _stream_parse(path: Path, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> np.ndarray:
+    """The block as ``(len(names), n_rows)`` float64, copied batch by batch into one preallocated array.
+
+    A large block is cut after line ends into one piece per CPU, streamed side
+    by side (unless a line is longer than half a block: see below). Each piece
+    has room for as many rows as it has ``\\n`` line ends (an upper bound:
+    empty lines are skipped, and the unused room is given up in place at the
+    end); lines ended by a lone ``\\r``, which pyarrow also accepts, are not
+    counted ahead: the block is then streamed again as one piece, in an array
+    that grows. As one piece, the batches fall where the blocks of a one-go
+    parse (:func:`read_numeric_arrow`) fall, so pyarrow accepts or refuses the
+    same lines (a line longer than a block may straddle two).
+    """
+    options = _csv_options(names, delimiter, allow_missing)
+    with pa.memory_map(str(path)) as source:
+        text = source.read_buffer()  # the whole file, mapped: no copy
+        pieces = _pieces(text, offset)
+        lines = [_line_ends(text, start, end) for start, end in pieces]
+        if len(pieces) > 1 and max(longest for _, longest in lines) > _BLOCK_SIZE // 2:
+            # a line near the block size: whether pyarrow accepts it depends on where the blocks fall, and
+            # they fall where they do in one go only when the block is streamed as one piece
+            pieces, lines = [(offset, text.size)], [_line_ends(text, offset, text.size)]
+        capacities = [count for count, _ in lines]
+        try:
+            filled = _fill(text, pieces, capacities, len(names), options, grow=len(pieces) == 1)
+        except _Overflow:
+            filled = None  # retried after the except clause, which holds on to the first array
+        if filled is None:
+            capacities = [sum(capacities)]
+            filled = _fill(text, [(offset, text.size)], capacities, len(names), options, grow=True)
+        del text
+    values, starts, rows = filled
+    del filled
+    pa.default_memory_pool().release_unused()  # the batches' buffers go back to the system
+    return _compact(values, starts, rows)
+
+
+class _Overflow(Exception):
+    """A piece holds more rows than it has ``\\n`` line ends."""
+
+
+def _pieces(text: pa.Buffer, offset: int) -> list[tuple[int, int]]:
+    """Byte ranges ``[start, end)`` covering ``text`` from ``offset``, each but the last ending just after a ``\\n``."""
+    size = text.size
+    count = max(1, min(pa.cpu_count(), (size - offset) // _PIECE_BYTES))
+    bounds = [offset]
+    for k in range(1, count):
+        cut = _after_newline(text, max(bounds[-1], offset + (size - offset) * k // count))
+        if cut >= size:
+            break
+        if cut > bounds[-1]:
+            bounds.append(cut)
+    bounds.append(size)
+    return list(zip(bounds[:-1], bounds[1:]))
+
+
+def _after_newline(text: pa.Buffer, at: int) -> int:
+    """The offset just after the first ``\\n`` at or after ``at`` (the size of ``text`` if there is none)."""
+    bytes_ = np.frombuffer(text, dtype=np.uint8)
+    while at < len(bytes_):
+        found = np.flatnonzero(bytes_[at : at + _COUNT_CHUNK] == ord("\n"))
+        if len(found):
+            return at + int(found[0]) + 1
+        at += _COUNT_CHUNK
+    return len(bytes_)
+
+
+def _fill(
+    text: pa.Buffer,
+    pieces: list[tuple[int, int]],
+    capacities: list[int],
+    width: int,
+    options: tuple[pacsv.ReadOptions, pacsv.ParseOptions, pacsv.ConvertOptions],
+    *,
+    grow: bool,
+) -> tuple[np.ndarray, list[int], list[int]]:
+    """Stream every piece into its own stretch of one array; the array, each stretch's start and its rows.
+
+    Piece ``k`` has room for ``capacities[k]`` rows. With ``grow`` (one piece
+    only) the array grows when the rows outnumber that; otherwise that raises
+    :class:`_Overflow`.
+    """
+    starts = [int(k) for k in np.cumsum([0, *capacities[:-1]])]
+    state = {"values": np.empty((width, sum(capacities)))}
+    read, parse, convert = options
+
+    def stream(piece: int) -> int:
+        start, end = pieces[piece]
+        base, capacity, rows = starts[piece], capacities[piece], 0
+        reader = pa.BufferReader(text.slice(start, end - start))
+        for batch in pacsv.open_csv(reader, read_options=read, parse_options=parse, convert_options=convert):
+            stop = rows + batch.num_rows
+            if stop > capacity:
+                if not grow:
+                    raise _Overflow
+                capacity = max(stop, 2 * capacity)
+                grown = np.empty((width, capacity))
+                grown[:, :rows] = state["values"][:, :rows]
+                state["values"] = grown
+            _copy_batch(batch, state["values"][:, base + rows : base + stop])
+            rows = stop
+        return rows
+
+    if len(pieces) == 1:
+        rows = [stream(0)]
+    else:
+        with ThreadPoolExecutor(len(pieces)) as pool:
+            rows = list(pool.map(stream, range(len(pieces))))
+    return state["values"], starts, rows
+
+
+def _copy_batch(batch: pa.RecordBatch, out: np.ndarray) -> None:
+    """Copy a batch of float64 columns into ``out``, shape ``(n_columns, n_rows)``, nulls as ``NaN``."""
+    if _TO_TENSOR:  # one call, without the GIL: pieces copy side by side
+        out[...] = np.asarray(batch.to_tensor(null_to_nan=True, row_major=False)).T
+    else:
+        for k, column in enumerate(batch.columns):
+            out[k] = column.to_numpy(zero_copy_only=False)
+
+
+def _line_ends(text: pa.Buffer, start: int, end: int) -> tuple[int, int]:
+    """Lines in bytes ``[start, end)`` of ``text`` and the longest of them, in bytes with its line end.
+
+    Lines end with ``\\n``; an unterminated last line counts too.
+    """
+    bytes_ = np.frombuffer(text, dtype=np.uint8)
+    count, longest, line_start = 0, 0, start
+    for at in range(start, end, _COUNT_CHUNK):
+        ends = np.flatnonzero(bytes_[at : min(at + _COUNT_CHUNK, end)] == ord("\n"))
+        if len(ends):
+            count += len(ends)
+            longest = max(longest, at + int(ends[0]) + 1 - line_start, int(np.diff(ends).max(initial=0)))
+            line_start = at + int(ends[-1]) + 1
+    if end > line_start:
+        count += 1
+        longest = max(longest, end - line_start)
+    return count, longest
+
+
+def _compact(values: np.ndarray, starts: list[int], rows: list[int]) -> np.ndarray:
+    """Gather the stretches ``values[:, start : start + n]`` at the front of the same buffer, column after column.
+
+    Every move goes to a lower address than its source and past every source
+    already moved, so no second array is needed.
+    """
+    n_rows = sum(rows)
+    width = values.shape[1]
+    if n_rows == width:
+        return values
+    flat = values.reshape(-1)
+    at = 0
+    for k in range(values.shape[0]):
+        for start, count in zip(starts, rows):
+            source = k * width + start
+            flat[at : at + count] = flat[source : source + count]
+            at += count
+    return flat[:at].reshape(values.shape[0], n_rows)
 
 
 def _locate_problem(
