@@ -42,9 +42,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
+
+if TYPE_CHECKING:
+    from .fan import CentralFan
 
 _CHUNK_ELEMENTS = 1 << 20
 """Largest (facets x points) block evaluated at once."""
@@ -274,7 +278,7 @@ class WrenchHull:
         return float(np.min(self._raw[1]))
 
     @cached_property
-    def central_fan(self):
+    def central_fan(self) -> CentralFan | None:
         """The cones over the boundary simplices (:class:`~workbench.grasp.fan.CentralFan`).
 
         None unless the hull was built by Qhull in full dimension and contains
