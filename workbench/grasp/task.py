@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.spatial import cKDTree
+from threadpoolctl import ThreadpoolController
 
 from ._validation import as_points, as_vector, check_positive
 from .fan import INSIDE, UNDECIDED
@@ -35,6 +36,9 @@ BARRETT_MAX_FORCE = 20.0
 
 _LEAF_SIZE = 8
 """Observations per leaf of the k-d tree that orders a :class:`TaskWrenchSet`."""
+
+_THREADPOOLS = ThreadpoolController()
+"""numpy's BLAS, found once (``threadpool_limits`` looks for it again on every call, about 1 ms)."""
 
 def _as_hull(hull_or_wrenches) -> WrenchHull:
     if isinstance(hull_or_wrenches, WrenchHull):
@@ -150,7 +154,9 @@ class TaskWrenchSet:
         result = state == INSIDE
         undecided = np.flatnonzero(state == UNDECIDED)
         if len(undecided):
-            result[undecided] = violation(a, limits, self.wrenches[undecided]) <= 0.0
+            # a few dozen points: BLAS threads would only spin beside the next walk
+            with _THREADPOOLS.limit(limits=1, user_api="blas"):
+                result[undecided] = violation(a, limits, self.wrenches[undecided]) <= 0.0
         return result
 
     def covered_weight(self, hull: WrenchHull, k: float) -> float:
