@@ -40,6 +40,7 @@ _LEAF_SIZE = 8
 _THREADPOOLS = ThreadpoolController()
 """numpy's BLAS, found once (``threadpool_limits`` looks for it again on every call, about 1 ms)."""
 
+
 def _as_hull(hull_or_wrenches) -> WrenchHull:
     if isinstance(hull_or_wrenches, WrenchHull):
         return hull_or_wrenches
