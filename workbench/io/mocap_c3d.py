@@ -32,7 +32,7 @@ import pandas as pd
 from workbench.data import Recording
 from workbench.data.units import to_si
 from workbench.errors import IngestError
-from workbench.io.pose_columns import FIELD_UNITS, POSITION, entities, unique_prefixes
+from workbench.io.pose_columns import POSITION, column_units, entities, unique_prefixes
 from workbench.io.registry import Format, register_format
 from workbench.io.text import build_recording
 
@@ -116,7 +116,7 @@ def read_c3d(path: str | Path, *, meta: Mapping[str, Any] | None = None) -> Reco
     return build_recording(
         samples,
         modality="mocap",
-        units={c: "s" if c == "time_s" else FIELD_UNITS[c.rpartition(".")[2]] for c in samples},
+        units=column_units(samples),
         path=path,
         format=FORMAT_ID,
         labels=meta,

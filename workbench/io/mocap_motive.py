@@ -66,9 +66,9 @@ from workbench.data import Recording
 from workbench.data.units import to_si
 from workbench.errors import FormatError, IngestError, UsageError
 from workbench.io.pose_columns import (
-    FIELD_UNITS,
     POSITION,
     QUATERNION,
+    column_units,
     entities,
     first_bad_quaternion,
     unique_prefixes,
@@ -365,7 +365,7 @@ def read_motive_csv(
     return build_recording(
         samples,
         modality="mocap",
-        units={column: "s" if column == "time_s" else FIELD_UNITS[column.rpartition(".")[2]] for column in samples},
+        units=column_units(samples),
         path=path,
         format=FORMAT_ID,
         labels=meta,

@@ -43,6 +43,22 @@ FIELD_UNITS: Final[dict[str, str]] = {
 }
 
 
+def column_units(columns: Iterable[str]) -> dict[str, str]:
+    """Unit of each pose column (``time_s`` and ``<entity>.<field>`` names), for a Recording.
+
+    Parameters
+    ----------
+    columns
+        Column names: ``time_s`` and names whose field is in :data:`FIELD_UNITS`.
+
+    Returns
+    -------
+    dict
+        ``{column: unit}``.
+    """
+    return {c: "s" if c == "time_s" else FIELD_UNITS[c.rpartition(".")[2]] for c in columns}
+
+
 def unique_prefixes(names: Sequence[str], fallback: str = "entity") -> list[str]:
     """Column prefixes for source names: slugified, made unique in order.
 

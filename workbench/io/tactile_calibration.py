@@ -218,6 +218,7 @@ class TactileCalibration:
 #: The documented default parameters (module docstring).
 DEFAULT_CALIBRATION = TactileCalibration()
 
+
 def read_tactile_calibration(path: str | Path) -> TactileCalibration:
     """Read a calibration file (format in the module docstring).
 
