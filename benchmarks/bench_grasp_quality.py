@@ -39,6 +39,7 @@ from scipy.spatial import ConvexHull
 
 from workbench.grasp import (TaskWrenchSet, grasp_epsilon_quality, grasp_wrench_space, k0,
                              primitive_wrenches, quality_measures, task_coverage_batch)
+from workbench.grasp.reduction import hull_contacts
 from workbench.parallel import parallel_map
 
 MU = 0.4
@@ -144,6 +145,12 @@ def bench_region_150(rng):
     print(f"150-tactel region (7 faces): all of Q1-Q6 in {1e3 * t:.1f} ms "
           f"(Q1 = {q.q1:.4f}, Q2 = {q.q2:.4g}, force closure {q.force_closure}); "
           f"Q1 only in {1e3 * e_t:.1f} ms (Q1 = {e.q1:.4f}, {len(e.subset)} wrenches hulled)")
+    keep = hull_contacts(p, n)
+    reduced = primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3))
+    q_t, hull = timed(ConvexHull, reduced - reduced.mean(axis=0), repeat=3)
+    print(f"  of which Qhull alone (for Q2): {1e3 * q_t:.1f} ms for the {len(keep)} contacts left by the "
+          f"shared-normal reduction ({len(reduced)} wrenches, {len(hull.vertices)} of them vertices, "
+          f"{len(hull.simplices)} simplices)")
 
 
 def bench_region_q1(rng, quick):
