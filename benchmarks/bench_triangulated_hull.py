@@ -185,7 +185,7 @@ def _simplex_facets(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 @njit(cache=False, nogil=True)
-def _grown(a, size):  # pragma: no cover - compiled
+def _grown(a, size):
     """A copy of ``a`` with ``size`` rows, the first ``len(a)`` copied."""
     out = np.empty((size,) + a.shape[1:], a.dtype)
     out[:a.shape[0]] = a
@@ -193,7 +193,7 @@ def _grown(a, size):  # pragma: no cover - compiled
 
 
 @njit(cache=False, nogil=True)
-def _push(keys, items, size, key, item):  # pragma: no cover - compiled
+def _push(keys, items, size, key, item):
     """Push onto a binary max-heap; returns the new size."""
     i = size
     keys[i], items[i] = key, item
@@ -208,7 +208,7 @@ def _push(keys, items, size, key, item):  # pragma: no cover - compiled
 
 
 @njit(cache=False, nogil=True)
-def _pop(keys, items, size):  # pragma: no cover - compiled
+def _pop(keys, items, size):
     """Remove the top of a binary max-heap; returns the new size."""
     size -= 1
     keys[0], items[0] = keys[size], items[size]
@@ -228,7 +228,7 @@ def _pop(keys, items, size):  # pragma: no cover - compiled
 
 
 @njit(cache=False, nogil=True)
-def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):  # pragma: no cover
+def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
     """Steps 1-4 of the module docstring; the facet arrays grow as needed up to ``max_facets``.
 
     Per facet slot: ``verts`` and ``nbrs`` (the vertex opposite each ridge and
@@ -463,7 +463,7 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):  # pr
 
 
 @njit(cache=False, nogil=True)
-def _det(work):  # pragma: no cover - compiled
+def _det(work):
     """``det work`` by Gaussian elimination with partial pivoting (overwrites ``work``)."""
     d = work.shape[0]
     det = 1.0
@@ -487,7 +487,7 @@ def _det(work):  # pragma: no cover - compiled
 
 
 @njit(cache=False, nogil=True)
-def _locally_convex(x, simplices, neighbors, normals, offsets, tol, s):  # pragma: no cover
+def _locally_convex(x, simplices, neighbors, normals, offsets, tol, s):
     """Checks of simplex ``s``: reciprocal neighbours, its vertices on its hyperplane and
     each neighbour's far vertex below it, within ``tol``."""
     d = simplices.shape[1]
@@ -514,7 +514,7 @@ def _locally_convex(x, simplices, neighbors, normals, offsets, tol, s):  # pragm
 
 
 @njit(cache=False, nogil=True, parallel=True)
-def _finish(x, verts, nbrs, plane, alive, count, apex, tol):  # pragma: no cover - compiled
+def _finish(x, verts, nbrs, plane, alive, count, apex, tol):
     """The live simplices renumbered, checked (:func:`_locally_convex`), their cone volumes summed.
 
     Returns ``(simplices, neighbors, normals, offsets, is_vertex, volume, ok)``.
@@ -562,7 +562,7 @@ def _finish(x, verts, nbrs, plane, alive, count, apex, tol):  # pragma: no cover
 
 
 @njit(cache=False, nogil=True, parallel=True)
-def _highest(x, normals, offsets):  # pragma: no cover - compiled
+def _highest(x, normals, offsets):
     """Largest ``normals @ x - offsets`` over every point and simplex (the global check)."""
     m, d = normals.shape
     out = np.full(x.shape[0], -np.inf)
