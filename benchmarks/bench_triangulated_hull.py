@@ -71,7 +71,7 @@ from numba import njit, prange
 from scipy.spatial import ConvexHull
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_grasp_quality import MU, shell_region  # noqa: E402
+from bench_grasp_quality import MU, shell_region, timed  # noqa: E402
 
 from workbench.grasp import primitive_wrenches  # noqa: E402
 from workbench.grasp.reduction import hull_contacts  # noqa: E402
@@ -258,6 +258,7 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
     following = np.full(n, -1, np.int64)         # next point in the same outside set
     table = np.zeros((1 << 12, 4), np.int64)     # step, key, facet, position
     ridge = np.empty(d, np.int64)
+    work = np.empty((d, d))
     n_free, n_heap, count = 0, 0, d + 1
     for i in range(d + 1):
         k = 0
@@ -267,7 +268,6 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
                 k += 1
         plane[i, :d], plane[i, d], alive[i] = normals0[i], offsets0[i], True
         state[i, 1], state[i, 2] = -1, -1
-        work = np.empty((d, d))
         for r in range(d):
             for c in range(d):
                 work[r, c] = x[verts[i, r], c] - interior[c]
@@ -578,7 +578,10 @@ def _highest(x, normals, offsets):
 
 
 def region_sets(rng, count):
-    """Centred distinct wrenches of tactile regions of 50-200 tactels, without and with reduction."""
+    """(label, distinct wrenches) of tactile regions of 50-200 tactels, with and without reduction.
+
+    The first region has 150 tactels, the issue's case.
+    """
     sets = []
     for i in range(count):
         p, n = shell_region(rng, int(rng.integers(50, 201)) if i else 150)
@@ -588,16 +591,6 @@ def region_sets(rng, count):
                           axis=0)
             sets.append((f"{len(p)} tactels{' reduced' if reduce else ''}", w))
     return sets
-
-
-def best_time(function, *args, repeat=3):
-    """Best of ``repeat`` wall-clock times and the last result."""
-    best = np.inf
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = function(*args)
-        best = min(best, time.perf_counter() - start)
-    return best, result
 
 
 def main():
@@ -614,8 +607,8 @@ def main():
     refused = 0
     for label, w in sets:
         centred = w - w.mean(axis=0)
-        ours_t, ours = best_time(quickhull, centred)
-        qhull_t, reference = best_time(ConvexHull, centred)
+        ours_t, ours = timed(quickhull, centred, repeat=3)
+        qhull_t, reference = timed(ConvexHull, centred, repeat=3)
         if ours is None:
             refused += 1
             print(f"{label:>22} {len(w):>8} refused by the checks; Qhull {1e3 * qhull_t:.1f} ms")
