@@ -10,8 +10,9 @@ decagonal shell. The baseline is the way older toolkits do it: the hull of all
 primitive wrenches, force closure by a linear program, and Q1 as the smallest
 distance from the origin to a facet, one quadratic program per facet
 (scipy.optimize SLSQP). For the tactile regions the per-facet programs would take
-minutes, so that baseline keeps its hull of all wrenches and reads Q1 from the
-facet offsets; the difference is the shared-normal reduction.
+minutes, so that baseline keeps its Qhull hull of all wrenches and reads Q1
+from the facet offsets; the differences are the shared-normal reduction and the
+hull builder (:mod:`workbench.grasp.quickhull`).
 
 Q1 only: :func:`grasp_epsilon_quality` (cutting planes on a subset of the
 wrenches) against Q1 read from the whole hull, for the same tactile regions.
@@ -39,6 +40,7 @@ from scipy.spatial import ConvexHull
 
 from workbench.grasp import (TaskWrenchSet, grasp_epsilon_quality, grasp_wrench_space, k0,
                              primitive_wrenches, quality_measures, task_coverage_batch)
+from workbench.grasp.quickhull import quickhull
 from workbench.grasp.reduction import hull_contacts
 from workbench.parallel import parallel_map
 
@@ -147,10 +149,13 @@ def bench_region_150(rng):
           f"Q1 only in {1e3 * e_t:.1f} ms (Q1 = {e.q1:.4f}, {len(e.subset)} wrenches hulled)")
     keep = hull_contacts(p, n)
     reduced = primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3))
-    q_t, hull = timed(ConvexHull, reduced - reduced.mean(axis=0), repeat=3)
-    print(f"  of which Qhull alone (for Q2): {1e3 * q_t:.1f} ms for the {len(keep)} contacts left by the "
-          f"shared-normal reduction ({len(reduced)} wrenches, {len(hull.vertices)} of them vertices, "
-          f"{len(hull.simplices)} simplices)")
+    centred = reduced - reduced.mean(axis=0)
+    h_t, ours = timed(quickhull, centred, repeat=3)
+    q_t, hull = timed(ConvexHull, centred, repeat=3)
+    print(f"  of which the hull (for Q2): {1e3 * h_t:.1f} ms (Qhull: {1e3 * q_t:.1f} ms, ratio "
+          f"{q_t / h_t:.1f}) for the {len(keep)} contacts left by the shared-normal reduction "
+          f"({len(reduced)} wrenches, {len(ours.vertices)} of them vertices, "
+          f"{len(ours.simplices)} simplices, |dV|/V {abs(ours.volume / hull.volume - 1):.1e})")
 
 
 def bench_region_q1(rng, quick):

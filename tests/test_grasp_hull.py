@@ -178,6 +178,7 @@ def test_qhull_precision_errors_are_retried_with_joggle_then_treated_as_flat(mon
     import workbench.grasp.hull as hull_module
 
     real, calls = hull_module.ConvexHull, []
+    monkeypatch.setattr(hull_module, "quickhull", lambda points: None)
 
     def failing_once(points, qhull_options=None):
         calls.append(qhull_options)

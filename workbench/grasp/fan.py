@@ -1,7 +1,7 @@
 """Exact membership of many points in a scaled convex hull, by walking its central fan.
 
 When the origin is strictly inside a full-dimensional hull ``W``, the cones
-from the origin over its boundary simplices (Qhull's triangulated facets) cover
+from the origin over its boundary simplices (its triangulated facets) cover
 the space: every point ``x`` lies in the cone of some simplex ``s`` with vertices
 ``v_1 ... v_d``, that is ``x = V_s beta`` with ``beta >= 0``. Such a ``beta`` is a
 certificate of membership that needs no other facet: by convexity (the origin
@@ -29,8 +29,9 @@ the float64 test of every facet (:meth:`WrenchHull.contains`):
 - points left undecided by the margins, and points whose walk is longer
   than ``max_steps``, are returned as undecided for the caller's exact test.
 
-Qhull triangulates the coplanar facets that wrench sets are full of, and some
-of its simplices have zero volume; the walk leaves such a simplex across a
+The facets that wrench sets are full of are triangulated (by
+:mod:`~workbench.grasp.quickhull` or by Qhull), and a triangulation can contain
+simplices of zero volume; the walk leaves such a simplex across a
 ridge chosen by a seeded pseudo-random step, which also breaks the cycles a
 deterministic walk can fall into in a triangulation that is not Delaunay.
 
@@ -186,7 +187,7 @@ class CentralFan:
         Vertex coordinates of each boundary simplex, one vertex per column.
     neighbors : numpy.ndarray of int, shape (m, d)
         ``neighbors[s, j]``: the simplex across the ridge opposite vertex ``j``
-        of ``s`` (Qhull's ``neighbors``).
+        of ``s`` (Qhull's convention for ``neighbors``).
     normals, offsets : numpy.ndarray, shapes (m, d) and (m,)
         Hyperplane of each simplex, ``normals @ x <= offsets`` on the hull, unit
         normals, ``offsets > 0``.

@@ -1,14 +1,16 @@
 """Convex hulls of wrench sets (or of any point set), robust to degeneracy.
 
-:class:`WrenchHull` wraps Qhull (``scipy.spatial.ConvexHull``) and adds the rules
-a grasp analysis needs when the point set is not in general position.
+:class:`WrenchHull` builds the hull with the triangulating Quickhull of
+:mod:`workbench.grasp.quickhull`, falls back on Qhull (``scipy.spatial.ConvexHull``)
+when that refuses a set, and adds the rules a grasp analysis needs when the
+point set is not in general position.
 
 Rules
 -----
 1. Duplicated points are removed before anything else (they change nothing).
 2. The affine rank ``r`` of the points is the number of singular values of the
    centred points above ``rtol`` times the largest one. Only when ``r`` equals
-   the dimension ``d`` is Qhull called; a flat set has zero volume and no
+   the dimension ``d`` is a hull built; a flat set has zero volume and no
    interior, so it is never force closure and its ``q1`` is 0. This is what
    keeps two hard contacts (wrench rank 5) from reaching Qhull, which would fail
    or, with joggling, invent a sliver of volume.
@@ -17,10 +19,12 @@ Rules
    dimensions and completed by the equalities that pin the span, written as
    pairs of opposite inequalities. Membership and gauges are therefore defined
    for every rank.
-4. If Qhull still reports a precision error for a set of full rank, it is
-   retried with joggled input (``QJ``): the rank test has shown the volume is
-   real, so joggling can only move it by a relative amount of the order of the
-   joggle (about 1e-11). If that fails too, the set is treated as flat.
+4. A set of full rank goes to :func:`~workbench.grasp.quickhull.quickhull`
+   first. If its checks refuse the result, Qhull is run with its default
+   options; if Qhull reports a precision error, it is retried with joggled
+   input (``QJ``): the rank test has shown the volume is real, so joggling can
+   only move it by a relative amount of the order of the joggle (about
+   1e-11). If that fails too, the set is treated as flat.
 5. The origin counts as strictly inside (force closure) only when every facet
    is farther than ``tol`` from it; ``tol`` defaults to ``rtol`` times the
    largest point norm. An origin on a facet, within ``tol``, is not inside.
@@ -46,6 +50,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
+
+from .quickhull import quickhull
 
 if TYPE_CHECKING:
     from .fan import CentralFan
@@ -165,7 +171,8 @@ class WrenchHull:
         Boundary tolerance in use.
     qhull_options : str or None
         Options of the Qhull run that built the hull (None when Qhull was not
-        needed in ``d`` dimensions).
+        needed in ``d`` dimensions: a flat set, or one that
+        :func:`~workbench.grasp.quickhull.quickhull` built).
 
     References
     ----------
@@ -206,12 +213,18 @@ class WrenchHull:
         return state
 
     def _full(self, centred: np.ndarray, first: np.ndarray):
-        """Hull of a full-rank set; None if Qhull fails even with joggling."""
+        """Hull of a full-rank set (rule 4); None if every method fails."""
         if self.dim == 1:
             lo, hi = np.argmin(centred[:, 0]), np.argmax(centred[:, 0])
             self.vertices = np.unique(first[[lo, hi]])
             self.volume = float(centred[hi, 0] - centred[lo, 0])
             return np.array([[1.0], [-1.0]]), np.array([centred[hi, 0], -centred[lo, 0]])
+        triangulation = quickhull(centred)
+        if triangulation is not None:
+            self.vertices = np.sort(first[triangulation.vertices])
+            self.volume = triangulation.volume
+            self._triangulation = (first[triangulation.simplices], triangulation.neighbors)
+            return triangulation.normals, triangulation.offsets
         for options in (None, "QJ"):
             try:
                 hull = ConvexHull(centred, qhull_options=options)
@@ -281,8 +294,8 @@ class WrenchHull:
     def central_fan(self) -> CentralFan | None:
         """The cones over the boundary simplices (:class:`~workbench.grasp.fan.CentralFan`).
 
-        None unless the hull was built by Qhull in full dimension and contains
-        the origin strictly (:attr:`force_closure`).
+        None unless the hull was built in full dimension and contains the
+        origin strictly (:attr:`force_closure`).
         """
         from .fan import CentralFan  # fan needs facet_limits from this module
 
