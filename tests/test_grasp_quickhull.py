@@ -137,3 +137,12 @@ def test_wrench_hull_uses_it_and_falls_back_on_qhull(monkeypatch):
     assert fallback.volume == pytest.approx(built.volume, rel=1e-12)
     np.testing.assert_allclose(distinct_planes(fallback.normals, fallback.offsets),
                                distinct_planes(built.normals, built.offsets), atol=1e-12)
+
+
+def test_a_hull_that_outgrows_its_facet_budget_is_refused(monkeypatch):
+    import workbench.grasp.quickhull as quickhull_module
+
+    x = np.random.default_rng(5).normal(size=(80, 6))
+    assert quickhull(x) is not None
+    monkeypatch.setattr(quickhull_module, "MAX_FACETS", 64)
+    assert quickhull(x) is None

@@ -27,30 +27,30 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
    signed distances of ``p``: it holds the ridge (on both hyperplanes) and
    ``p`` exactly, is outward (a positive combination of outward normals), and
    needs no linear solve, so a simplex with a tiny height over its ridge gets a
-   hyperplane as accurate as its parents'. Neighbours across the other ridges
+   hyperplane as accurate as its parents'. When ``p`` is coplanar with ``G``
+   (``|d_G| <= tol``) the new simplex takes ``G``'s hyperplane unchanged: a flat
+   facet keeps the one hyperplane of its first simplex, where the combination
+   would tilt each added simplex by up to ``tol`` over its width (enough to
+   move the distance from the origin to the nearest facet, Q1, by 1e-12
+   relative on tactile-region wrench sets). Neighbours across the other ridges
    of the new simplices are matched by hashing their ``d - 2`` shared
    vertices; the neighbour across ``r`` is ``G``.
 4. The outside points of the deleted facets go to the first new facet they lie
    above; the others are inside the new hull and are dropped.
-5. Simplices of one flat facet (neighbours each of whose far vertex lies within
-   ``tol`` of the other's hyperplane) get one hyperplane, fitted to all of the
-   facet's vertices (:func:`_refit`). Without this step the small terms
-   ``d_G a_F`` of step 3 tilt the simplices of a large flat facet by up to
-   ``tol`` over its width, which moves the distance from the origin to the
-   nearest facet (Q1) by about 1e-12 relative.
-6. The volume is the signed sum of the cones from an interior point over the
+5. The volume is the signed sum of the cones from an interior point over the
    simplices (:func:`_finish`).
 
-Checks that make :func:`quickhull` refuse the set (return None): a sub-ridge
-shared by more than two new simplices or by one, new simplices that are not
-connected (a hidden island in the visible region), a hyperplane that leaves
-the interior point outside; on the finished hull, a neighbour that is not
-reciprocal, a vertex off its simplex's hyperplane or a neighbour's far vertex
-above it (local convexity), and a point that is not a vertex above any
-hyperplane, each by more than ``CHECK_FACTOR * tol``. Vertices are not tested
-against every simplex: a closed hypersurface that is convex across every
-ridge bounds a convex body (van Heijenoort's theorem [3]_), so the local test
-covers them.
+Checks that make :func:`quickhull` refuse the set (return None), each with
+the allowance ``CHECK_FACTOR * tol``: a sub-ridge shared by more than two new
+simplices or by one; new simplices that are not connected (a hidden island in
+the visible region); a hyperplane that leaves the interior point outside; two
+neighbouring simplices either of whose far vertex lies above the other's
+hyperplane (local convexity, tested when the later of the two is created);
+and, on the finished hull, a neighbour that is not live or a point that is
+not a vertex above any hyperplane. A simplex's own vertices lie on its
+hyperplane by construction (step 3). Vertices are not tested against every
+simplex: a closed hypersurface that is convex across every ridge bounds a
+convex body (van Heijenoort's theorem [3]_), so the local test covers them.
 
 References
 ----------
@@ -116,7 +116,7 @@ class Triangulation:
 
 
 def quickhull(points, tol: float | None = None) -> Triangulation | None:
-    """Triangulated convex hull of a full-rank point set (steps 1-6 of the module docstring).
+    """Triangulated convex hull of a full-rank point set (steps 1-5 of the module docstring).
 
     Parameters
     ----------
@@ -148,16 +148,16 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
         return None
     if not np.all(np.isfinite(normals)) or np.max(normals @ interior - offsets) >= -limit:
         return None
-    status, verts, nbrs, plane, alive, count = _build(x, start, normals, offsets, interior,
-                                                     limit, bits, MAX_FACETS)
+    status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
+                                             CHECK_FACTOR * limit, bits, MAX_FACETS)
     if status != _OK:
         return None
-    simplices, neighbors, normals, offsets, is_vertex, volume, ok = _finish(
-        x, verts, nbrs, plane, alive, count, interior, limit, CHECK_FACTOR * limit)
-    if not ok or _highest(x[~is_vertex], normals, offsets) > CHECK_FACTOR * limit:
+    simplices, neighbors, planes, is_vertex, volume, ok = _finish(x, topo, geo, alive, count,
+                                                                  interior)
+    if not ok or _highest(x[~is_vertex], planes) > CHECK_FACTOR * limit:
         return None
-    return Triangulation(simplices, neighbors, normals, offsets, np.flatnonzero(is_vertex),
-                         float(volume))
+    return Triangulation(simplices, neighbors, planes[:, :-1], planes[:, -1],
+                         np.flatnonzero(is_vertex), float(volume))
 
 
 def _initial_simplex(x: np.ndarray) -> np.ndarray:
@@ -227,27 +227,34 @@ def _pop(keys, items, size):
 
 
 @njit(cache=True, nogil=True)
-def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
+def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_facets):
     """Steps 1-4 of the module docstring; the facet arrays grow as needed up to ``max_facets``.
 
-    Per facet slot: ``verts`` and ``nbrs`` (the vertex opposite each ridge and
-    the facet across it), ``plane`` (unit normal, then offset), ``alive``,
-    ``state`` (the step that last classified it, negated if it was hidden
-    then; its first outside point; its farthest one) and ``dist`` (the
-    farthest outside point's distance; the current apex's distance).
+    A facet slot is one row of ``geo`` (unit normal, offset, and the step that
+    last classified it, negated if it was hidden then) and one row of ``topo``
+    (int32: the ``d`` vertices; the ``d`` neighbours, neighbour ``j`` across
+    the ridge opposite vertex ``j``; the first outside point; the farthest
+    one; the step that last reached it in the connectivity search; one column
+    of padding), plus the farthest outside point's distance ``far`` and
+    ``alive``. In 6-D either row is 64 bytes, one cache line: the visibility
+    search reads the ``geo`` rows of neighbours in no particular order, one
+    line each, and the ``topo`` rows only of the facets found visible.
 
-    Returns ``(status, verts, nbrs, plane, alive, count)``; slots ``< count``
-    with ``alive`` set are the hull's simplices.
+    Neighbouring simplices are checked for local convexity when the later of
+    the two is created (each one's far vertex at most ``check_tol`` above the
+    other's hyperplane); a failure, like a failed consistency check, returns
+    ``_BROKEN``.
+
+    Returns ``(status, topo, geo, alive, count)``; slots ``< count`` with
+    ``alive`` set are the hull's simplices.
     """
     n, d = x.shape
-    capacity = 64 * n + 1024
-    verts = np.empty((capacity, d), np.int64)
-    nbrs = np.empty((capacity, d), np.int64)
-    plane = np.empty((capacity, d + 1))
+    head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
+    capacity = min(64 * n + 1024, max_facets)
+    topo = np.zeros((capacity, 2 * d + 4), np.int32)
+    geo = np.zeros((capacity, d + 2))
+    far = np.zeros(capacity)
     alive = np.zeros(capacity, np.bool_)
-    state = np.zeros((capacity, 3), np.int64)
-    dist = np.zeros((capacity, 2))
-    reach = np.zeros(capacity, np.int64)
     free = np.empty(capacity, np.int64)
     queue = np.empty(capacity, np.int64)
     visible = np.empty(capacity, np.int64)
@@ -264,16 +271,16 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
         k = 0
         for j in range(d + 1):
             if j != i:
-                verts[i, k], nbrs[i, k] = start[j], j
+                topo[i, k], topo[i, d + k] = start[j], j
                 k += 1
-        plane[i, :d], plane[i, d], alive[i] = normals0[i], offsets0[i], True
-        state[i, 1], state[i, 2] = -1, -1
+        geo[i, :d], geo[i, d], alive[i] = normals0[i], offsets0[i], True
+        topo[i, head], topo[i, farthest] = -1, -1
         for r in range(d):
             for c in range(d):
-                work[r, c] = x[verts[i, r], c] - interior[c]
+                work[r, c] = x[topo[i, r], c] - interior[c]
         if _factor(work, pivots) < 0.0:
-            verts[i, 0], verts[i, 1] = verts[i, 1], verts[i, 0]
-            nbrs[i, 0], nbrs[i, 1] = nbrs[i, 1], nbrs[i, 0]
+            topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
+            topo[i, d], topo[i, d + 1] = topo[i, d + 1], topo[i, d]
     corner = np.zeros(n, np.bool_)
     for j in range(d + 1):
         corner[start[j]] = True
@@ -282,44 +289,39 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
             continue
         best, owner = tol, -1
         for f in range(d + 1):
-            value = -plane[f, d]
-            for c in range(d):
-                value += plane[f, c] * x[q, c]
+            value = _height(geo, f, x[q])
             if value > best:
                 best, owner = value, f
         if owner >= 0:
-            following[q], state[owner, 1] = state[owner, 1], q
-            if best > dist[owner, 0]:
-                dist[owner, 0], state[owner, 2] = best, q
+            following[q], topo[owner, head] = topo[owner, head], q
+            if best > far[owner]:
+                far[owner], topo[owner, farthest] = best, q
     for f in range(d + 1):
-        if state[f, 1] >= 0:
-            n_heap = _push(heap_keys, heap_items, n_heap, dist[f, 0], f)
+        if topo[f, head] >= 0:
+            n_heap = _push(heap_keys, heap_items, n_heap, far[f], f)
     step = 0
     while n_heap > 0:
         top = heap_items[0]
         n_heap = _pop(heap_keys, heap_items, n_heap)
-        if not alive[top] or state[top, 1] < 0:
+        if not alive[top] or topo[top, head] < 0:
             continue
         step += 1
-        apex = state[top, 2]
+        apex = topo[top, farthest]
+        point = x[apex]
         # the facets visible from the apex, searched from the one that owns it
         n_visible, n_queue, n_horizon = 0, 1, 0
-        queue[0], state[top, 0], dist[top, 1] = top, step, dist[top, 0]
+        queue[0], geo[top, d + 1] = top, step
         while n_queue > 0:
             n_queue -= 1
             f = queue[n_queue]
             visible[n_visible] = f
             n_visible += 1
             for j in range(d):
-                g = nbrs[f, j]
-                mark = state[g, 0]
+                g = topo[f, d + j]
+                mark = geo[g, d + 1]
                 if mark != step and mark != -step:
-                    value = -plane[g, d]
-                    for c in range(d):
-                        value += plane[g, c] * x[apex, c]
-                    dist[g, 1] = value
-                    mark = step if value > tol else -step
-                    state[g, 0] = mark
+                    mark = step if _height(geo, g, point) > tol else -step
+                    geo[g, d + 1] = mark
                     if mark == step:
                         queue[n_queue] = g
                         n_queue += 1
@@ -328,14 +330,12 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
         if count + n_horizon > capacity:
             capacity = max(2 * capacity, count + n_horizon)
             if capacity > max_facets:
-                return _FULL, verts, nbrs, plane, alive, count
-            verts, nbrs, plane, alive = (_grown(verts, capacity), _grown(nbrs, capacity),
-                                         _grown(plane, capacity), _grown(alive, capacity))
-            state, dist, free, queue = (_grown(state, capacity), _grown(dist, capacity),
-                                        _grown(free, capacity), _grown(queue, capacity))
+                return _FULL, topo, geo, alive, count
+            topo, geo, far, alive = (_grown(topo, capacity), _grown(geo, capacity),
+                                     _grown(far, capacity), _grown(alive, capacity))
+            free, queue = _grown(free, capacity), _grown(queue, capacity)
             visible, created = _grown(visible, capacity), _grown(created, capacity)
-            reach = _grown(reach, capacity)
-            alive[count:], state[count:], reach[count:] = False, 0, 0
+            alive[count:], topo[count:], geo[count:] = False, 0, 0.0
         size = 1
         while size < 2 * n_horizon * d:
             size *= 2
@@ -345,9 +345,10 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
         n_created = 0
         for a in range(n_visible):
             f = visible[a]
+            above = _height(geo, f, point)
             for j in range(d):
-                g = nbrs[f, j]
-                if state[g, 0] == step:
+                g = topo[f, d + j]
+                if geo[g, d + 1] == step:
                     continue
                 if n_free > 0:
                     n_free -= 1
@@ -358,36 +359,35 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
                 created[n_created] = h
                 n_created += 1
                 alive[h] = True
-                state[h, 0], state[h, 1], state[h, 2], dist[h, 0] = -step, -1, -1, 0.0
+                topo[h, head], topo[h, farthest], far[h] = -1, -1, 0.0
                 for c in range(d):
-                    verts[h, c], nbrs[h, c] = verts[f, c], -1
-                verts[h, j], nbrs[h, j] = apex, g
-                for c in range(d):
-                    if nbrs[g, c] == f:
-                        nbrs[g, c] = h
-                if dist[g, 1] >= -tol:
-                    for c in range(d + 1):
-                        plane[h, c] = plane[g, c]
+                    topo[h, c], topo[h, d + c] = topo[f, c], -1
+                topo[h, j], topo[h, d + j] = apex, g
+                below = _height(geo, g, point)
+                if below >= -tol:
+                    geo[h, :d + 1] = geo[g, :d + 1]
                 else:
-                    alpha, beta = -dist[g, 1], dist[f, 1]
                     norm = 0.0
                     for c in range(d + 1):
-                        plane[h, c] = alpha * plane[f, c] + beta * plane[g, c]
+                        geo[h, c] = above * geo[g, c] - below * geo[f, c]
                     for c in range(d):
-                        norm += plane[h, c] * plane[h, c]
+                        norm += geo[h, c] * geo[h, c]
                     norm = np.sqrt(norm)
                     for c in range(d + 1):
-                        plane[h, c] /= norm
-                side = -plane[h, d]
+                        geo[h, c] /= norm
+                geo[h, d + 1] = -step
+                if not _height(geo, h, interior) < 0.0:
+                    return _BROKEN, topo, geo, alive, count
                 for c in range(d):
-                    side += plane[h, c] * interior[c]
-                if not side < 0.0:
-                    return _BROKEN, verts, nbrs, plane, alive, count
+                    if topo[g, d + c] == f:
+                        topo[g, d + c] = h
+                        if _height(geo, h, x[topo[g, c]]) > check_tol:
+                            return _BROKEN, topo, geo, alive, count
                 # the ridge's vertices, sorted once; each sub-ridge leaves one out
                 m = 0
                 for c in range(d):
                     if c != j:
-                        ridge[m] = verts[h, c]
+                        ridge[m] = topo[h, c]
                         m += 1
                 for r in range(1, m):
                     value_r, s = ridge[r], r - 1
@@ -398,7 +398,7 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
                 for i in range(d):
                     if i == j:
                         continue
-                    left_out, key = verts[h, i], 0
+                    left_out, key = topo[h, i], 0
                     for r in range(m):
                         if ridge[r] != left_out:
                             key = (key << bits) | ridge[r]
@@ -409,61 +409,62 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets):
                             table[slot, 2], table[slot, 3] = h, i
                             break
                         if table[slot, 1] == key:
-                            other = table[slot, 2]
+                            other, at = table[slot, 2], table[slot, 3]
                             if other < 0:
-                                return _BROKEN, verts, nbrs, plane, alive, count
-                            nbrs[h, i], nbrs[other, table[slot, 3]] = other, h
+                                return _BROKEN, topo, geo, alive, count
+                            topo[h, d + i], topo[other, d + at] = other, h
                             table[slot, 2] = -1
+                            if (_height(geo, h, x[topo[other, at]]) > check_tol
+                                    or _height(geo, other, x[left_out]) > check_tol):
+                                return _BROKEN, topo, geo, alive, count
                             break
                         slot = (slot + 1) & (size - 1)
         for a in range(n_created):
             for c in range(d):
-                if nbrs[created[a], c] < 0:
-                    return _BROKEN, verts, nbrs, plane, alive, count
+                if topo[created[a], d + c] < 0:
+                    return _BROKEN, topo, geo, alive, count
         # one horizon: the new facets are connected (a hidden island would leave two)
-        reach[created[0]], queue[0], n_queue, n_reached = step, created[0], 1, 1
+        topo[created[0], reach], queue[0], n_queue, n_reached = step, created[0], 1, 1
         while n_queue > 0:
             n_queue -= 1
             h = queue[n_queue]
             for c in range(d):
-                g = nbrs[h, c]
-                if verts[h, c] != apex and reach[g] != step:
-                    reach[g] = step
+                g = topo[h, d + c]
+                if topo[h, c] != apex and topo[g, reach] != step:
+                    topo[g, reach] = step
                     queue[n_queue] = g
                     n_queue += 1
                     n_reached += 1
         if n_reached != n_created:
-            return _BROKEN, verts, nbrs, plane, alive, count
+            return _BROKEN, topo, geo, alive, count
         # the outside points of the deleted facets go to the first new facet they see
         for a in range(n_visible):
             f = visible[a]
             alive[f] = False
-            q = state[f, 1]
+            q = topo[f, head]
             while q >= 0:
                 after = following[q]
                 if q != apex:
                     for b in range(n_created):
                         h = created[b]
-                        value = -plane[h, d]
-                        for c in range(d):
-                            value += plane[h, c] * x[q, c]
+                        value = _height(geo, h, x[q])
                         if value > tol:
-                            following[q], state[h, 1] = state[h, 1], q
-                            if value > dist[h, 0]:
-                                dist[h, 0], state[h, 2] = value, q
+                            following[q], topo[h, head] = topo[h, head], q
+                            if value > far[h]:
+                                far[h], topo[h, farthest] = value, q
                             break
                 q = after
-            state[f, 1] = -1
+            topo[f, head] = -1
             free[n_free] = f
             n_free += 1
         for b in range(n_created):
             h = created[b]
-            if state[h, 1] >= 0:
+            if topo[h, head] >= 0:
                 if n_heap == len(heap_keys):
                     heap_keys = _grown(heap_keys, 2 * n_heap)
                     heap_items = _grown(heap_items, 2 * n_heap)
-                n_heap = _push(heap_keys, heap_items, n_heap, dist[h, 0], h)
-    return _OK, verts, nbrs, plane, alive, count
+                n_heap = _push(heap_keys, heap_items, n_heap, far[h], h)
+    return _OK, topo, geo, alive, count
 
 
 @njit(cache=True, nogil=True)
@@ -497,50 +498,26 @@ def _factor(work, pivots):
 
 
 @njit(cache=True, nogil=True)
-def _height(normals, offsets, s, point):
-    """Signed distance of ``point`` above the hyperplane of simplex ``s``."""
-    value = -offsets[s]
-    for c in range(normals.shape[1]):
-        value += normals[s, c] * point[c]
+def _height(planes, s, point):
+    """Signed distance of ``point`` above hyperplane ``s`` (row: unit normal, then offset)."""
+    d = point.shape[0]
+    value = -planes[s, d]
+    for c in range(d):
+        value += planes[s, c] * point[c]
     return value
 
 
 @njit(cache=True, nogil=True)
-def _across(neighbors, s, j):
-    """Position in its own rows of ``s`` in the neighbour across ridge ``j`` (-1 if not reciprocal)."""
-    g = neighbors[s, j]
-    for k in range(neighbors.shape[1]):
-        if neighbors[g, k] == s:
-            return k
-    return -1
+def _finish(x, topo, geo, alive, count, interior):
+    """The live simplices renumbered and their cone volumes summed (step 5).
 
-
-@njit(cache=True, nogil=True)
-def _locally_convex(x, simplices, neighbors, normals, offsets, interior, tol, s):
-    """Checks of simplex ``s``: the interior point below its hyperplane, reciprocal neighbours,
-    its vertices on its hyperplane and each neighbour's far vertex below it, within ``tol``."""
-    if not _height(normals, offsets, s, interior) < 0.0:
-        return False
-    for j in range(simplices.shape[1]):
-        if abs(_height(normals, offsets, s, x[simplices[s, j]])) > tol:
-            return False
-        back = _across(neighbors, s, j)
-        if back < 0 or _height(normals, offsets, s, x[simplices[neighbors[s, j], back]]) > tol:
-            return False
-    return True
-
-
-@njit(cache=True, nogil=True, parallel=True)
-def _finish(x, verts, nbrs, plane, alive, count, interior, tol, check_tol):
-    """The live simplices renumbered, their flat facets refitted (step 5), checked
-    (:func:`_locally_convex`) and their cone volumes summed (step 6).
-
-    Returns ``(simplices, neighbors, normals, offsets, is_vertex, volume, ok)``.
-    The volume is the sum of the signed ``det(v_j - interior) / d!``: the vertex
-    order keeps the orientation of the initial simplex's facets (a new simplex
-    takes its visible parent's order with the apex in place of the vertex off
-    the horizon ridge), so simplices folded over one another inside a flat
-    facet, which inconsistent coplanarity decisions can leave, cancel out.
+    Returns ``(simplices, neighbors, planes, is_vertex, volume, ok)``, ``ok``
+    False if a neighbour is not live. The volume is the sum of the signed
+    ``det(v_j - interior) / d!``: the vertex order keeps the orientation of the
+    initial simplex's facets (a new simplex takes its visible parent's order
+    with the apex in place of the vertex off the horizon ridge), so simplices
+    folded over one another inside a flat facet, which inconsistent
+    coplanarity decisions can leave, cancel out.
     """
     n, d = x.shape
     slot = np.full(count, -1, np.int64)
@@ -551,47 +528,41 @@ def _finish(x, verts, nbrs, plane, alive, count, interior, tol, check_tol):
             m += 1
     simplices = np.empty((m, d), np.int64)
     neighbors = np.empty((m, d), np.int64)
-    normals = np.empty((m, d))
-    offsets = np.empty(m)
+    planes = np.empty((m, d + 1))
     is_vertex = np.zeros(n, np.bool_)
+    ok = True
     for f in range(count):
         s = slot[f]
         if s >= 0:
-            offsets[s] = plane[f, d]
+            planes[s] = geo[f, :d + 1]
             for j in range(d):
-                simplices[s, j], neighbors[s, j] = verts[f, j], slot[nbrs[f, j]]
-                normals[s, j] = plane[f, j]
-                is_vertex[verts[f, j]] = True
+                simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
+                is_vertex[topo[f, j]] = True
+                ok &= neighbors[s, j] >= 0
+    volume, carry = 0.0, 0.0                # Neumaier's compensated sum
+    work = np.empty((d, d))
+    pivots = np.empty(d, np.int64)
     for s in range(m):
-        for j in range(d):
-            if neighbors[s, j] < 0:
-                return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
-    good = np.ones(m, np.bool_)
-    cones = np.zeros(m)
-    chunks = 8
-    for chunk in prange(chunks):
-        work = np.empty((d, d))
-        pivots = np.empty(d, np.int64)
-        for s in range(chunk * m // chunks, (chunk + 1) * m // chunks):
-            good[s] = _locally_convex(x, simplices, neighbors, normals, offsets, interior,
-                                      check_tol, s)
-            for r in range(d):
-                for c in range(d):
-                    work[r, c] = x[simplices[s, r], c] - interior[c]
-            cones[s] = _factor(work, pivots)
-    volume = cones.sum()
+        for r in range(d):
+            for c in range(d):
+                work[r, c] = x[simplices[s, r], c] - interior[c]
+        cone = _factor(work, pivots)
+        total = volume + cone
+        carry += (volume - total) + cone if abs(volume) >= abs(cone) else (cone - total) + volume
+        volume = total
+    volume += carry
     for k in range(2, d + 1):
         volume /= k
-    return simplices, neighbors, normals, offsets, is_vertex, volume, good.all()
+    return simplices, neighbors, planes, is_vertex, volume, ok
 
 
 @njit(cache=True, nogil=True, parallel=True)
-def _highest(x, normals, offsets):
-    """Largest ``normals @ x - offsets`` over every row of ``x`` and every simplex (-inf for none)."""
+def _highest(x, planes):
+    """Largest height of a row of ``x`` above a hyperplane of ``planes`` (-inf for no rows)."""
     out = np.full(x.shape[0], -np.inf)
     for q in prange(x.shape[0]):
         best = -np.inf
-        for s in range(normals.shape[0]):
-            best = max(best, _height(normals, offsets, s, x[q]))
+        for s in range(planes.shape[0]):
+            best = max(best, _height(planes, s, x[q]))
         out[q] = best
     return out.max() if x.shape[0] else -np.inf
