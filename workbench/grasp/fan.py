@@ -49,6 +49,7 @@ import numpy as np
 from numba import njit
 
 from .hull import facet_limits
+from .quickhull import partial_pivot
 
 __all__ = ["CentralFan"]
 
@@ -139,16 +140,10 @@ def _invert(vertices, inverses, degenerate, residual):  # pragma: no cover - com
                 work[r, dim + c] = 1.0 if r == c else 0.0
         determinant = 1.0
         for c in range(dim):
-            pivot = c
-            for r in range(c + 1, dim):
-                if abs(work[r, c]) > abs(work[pivot, c]):
-                    pivot = r
-            if work[pivot, c] == 0.0:
+            partial_pivot(work, c)
+            if work[c, c] == 0.0:
                 determinant = 0.0
                 break
-            if pivot != c:
-                for q in range(2 * dim):
-                    work[c, q], work[pivot, q] = work[pivot, q], work[c, q]
             value = work[c, c]
             determinant *= abs(value)
             for q in range(2 * dim):

@@ -265,7 +265,6 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
     table = np.zeros((1 << 12, 4), np.int64)     # step, key, facet, position
     ridge = np.empty(d, np.int64)
     work = np.empty((d, d))
-    pivots = np.empty(d, np.int64)
     n_free, n_heap, count = 0, 0, d + 1
     for i in range(d + 1):
         k = 0
@@ -278,7 +277,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
         for r in range(d):
             for c in range(d):
                 work[r, c] = x[topo[i, r], c] - interior[c]
-        if _factor(work, pivots) < 0.0:
+        if _det(work) < 0.0:
             topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
             topo[i, d], topo[i, d + 1] = topo[i, d + 1], topo[i, d]
     corner = np.zeros(n, np.bool_)
@@ -468,30 +467,34 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
 
 
 @njit(cache=True, nogil=True)
-def _factor(work, pivots):
-    """LU factorisation of ``work`` in place, with partial pivoting; returns ``det work``.
+def partial_pivot(work, c):
+    """Swap into row ``c`` of ``work`` the row at or below it with the largest ``|work[r, c]|``.
 
-    ``pivots[c]`` is the row swapped with row ``c``; the determinant is 0 (and
-    the factorisation incomplete) when a pivot is exactly 0.
+    Returns the index of the row swapped in (``c`` if none was).
     """
+    pivot = c
+    for r in range(c + 1, work.shape[0]):
+        if abs(work[r, c]) > abs(work[pivot, c]):
+            pivot = r
+    if pivot != c:
+        for q in range(work.shape[1]):
+            work[c, q], work[pivot, q] = work[pivot, q], work[c, q]
+    return pivot
+
+
+@njit(cache=True, nogil=True)
+def _det(work):
+    """``det work`` by Gaussian elimination with partial pivoting (overwrites ``work``)."""
     d = work.shape[0]
     det = 1.0
     for c in range(d):
-        pivot = c
-        for r in range(c + 1, d):
-            if abs(work[r, c]) > abs(work[pivot, c]):
-                pivot = r
-        pivots[c] = pivot
-        if work[pivot, c] == 0.0:
-            return 0.0
-        if pivot != c:
+        if partial_pivot(work, c) != c:
             det = -det
-            for q in range(d):
-                work[c, q], work[pivot, q] = work[pivot, q], work[c, q]
+        if work[c, c] == 0.0:
+            return 0.0
         det *= work[c, c]
         for r in range(c + 1, d):
             factor = work[r, c] / work[c, c]
-            work[r, c] = factor
             for q in range(c + 1, d):
                 work[r, q] -= factor * work[c, q]
     return det
@@ -541,12 +544,11 @@ def _finish(x, topo, geo, alive, count, interior):
                 ok &= neighbors[s, j] >= 0
     volume, carry = 0.0, 0.0                # Neumaier's compensated sum
     work = np.empty((d, d))
-    pivots = np.empty(d, np.int64)
     for s in range(m):
         for r in range(d):
             for c in range(d):
                 work[r, c] = x[simplices[s, r], c] - interior[c]
-        cone = _factor(work, pivots)
+        cone = _det(work)
         total = volume + cone
         carry += (volume - total) + cone if abs(volume) >= abs(cone) else (cone - total) + volume
         volume = total
