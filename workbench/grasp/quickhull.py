@@ -140,13 +140,8 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
     if dim < 2 or n <= dim or (dim - 2) * bits > 62:
         return None
     limit = PLANE_RTOL * float(np.max(np.linalg.norm(x, axis=1))) if tol is None else float(tol)
-    start = _initial_simplex(x)
-    interior = x[start].mean(axis=0)
-    try:
-        normals, offsets = _simplex_facets(x[start])
-    except np.linalg.LinAlgError:
-        return None
-    if not np.all(np.isfinite(normals)) or np.max(normals @ interior - offsets) >= -limit:
+    start, normals, offsets, interior, ok = _initial_simplex(x, limit)
+    if not ok:
         return None
     status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
                                              CHECK_FACTOR * limit, bits, MAX_FACETS)
@@ -160,27 +155,49 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
                          np.flatnonzero(is_vertex), float(volume))
 
 
-def _initial_simplex(x: np.ndarray) -> np.ndarray:
-    """Step 1: ``d + 1`` points, each the farthest from the affine span of the previous ones."""
-    chosen = [int(np.argmax(np.linalg.norm(x - x.mean(axis=0), axis=1)))]
-    residual = x - x[chosen[0]]
-    for _ in range(x.shape[1]):
-        chosen.append(int(np.argmax(np.linalg.norm(residual, axis=1))))
-        direction = residual[chosen[-1]] / np.linalg.norm(residual[chosen[-1]])
-        residual = residual - np.outer(residual @ direction, direction)
-    return np.array(chosen, dtype=np.int64)
+@njit(cache=True, nogil=True)
+def _initial_simplex(x, tol):
+    """Step 1: ``d + 1`` points, each the farthest from the affine span of the previous ones.
 
-
-def _simplex_facets(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Outward unit normals and offsets of the facets of a simplex; facet ``i`` omits corner ``i``.
-
-    Column ``i`` of the inverse of ``[corners, 1]`` is the affine function that
-    is 1 at corner ``i`` and 0 at the others (a barycentric coordinate).
+    Returns ``(start, normals, offsets, interior, ok)``: the points' indices,
+    the outward unit normals and offsets of the simplex's facets (facet ``i``
+    omits corner ``i``), its centroid, and False if the simplex is too flat
+    (its centroid within ``tol`` of a facet). Column ``i`` of the inverse of
+    ``[corners, 1]`` is the affine function that is 1 at corner ``i`` and 0 at
+    the others (a barycentric coordinate); its gradient is the inward normal
+    of facet ``i``.
     """
-    barycentric = np.linalg.inv(np.column_stack([corners, np.ones(len(corners))]))
-    gradient, constant = barycentric[:-1].T, barycentric[-1]
-    scale = np.linalg.norm(gradient, axis=1)
-    return -gradient / scale[:, None], constant / scale
+    n, d = x.shape
+    residual = np.empty((n, d))
+    for c in range(d):
+        residual[:, c] = x[:, c] - x[:, c].mean()
+    start = np.empty(d + 1, np.int64)
+    start[0] = np.argmax(np.sum(residual * residual, axis=1))
+    residual = x - x[start[0]]
+    corners = np.ones((d + 1, d + 1))
+    corners[0, :d] = x[start[0]]
+    for k in range(1, d + 1):
+        lengths = np.sum(residual * residual, axis=1)
+        start[k] = np.argmax(lengths)
+        corners[k, :d] = x[start[k]]
+        if lengths[start[k]] == 0.0:
+            return start, corners[:, :d], corners[:, 0], corners[0, :d], False
+        direction = residual[start[k]] / np.sqrt(lengths[start[k]])
+        residual = residual - np.outer(residual @ direction, direction)
+    interior = corners[:, :d].sum(axis=0) / (d + 1)
+    if _det(corners.copy()) == 0.0:
+        return start, corners[:, :d], corners[:, 0], interior, False
+    barycentric = np.linalg.inv(corners)
+    normals = np.empty((d + 1, d))
+    offsets = np.empty(d + 1)
+    ok = True
+    for i in range(d + 1):
+        scale = np.sqrt(np.sum(barycentric[:d, i] ** 2))
+        normals[i] = -barycentric[:d, i] / scale
+        offsets[i] = barycentric[d, i] / scale
+        height = np.sum(normals[i] * interior) - offsets[i]
+        ok &= np.isfinite(height) and height < -tol
+    return start, normals, offsets, interior, ok
 
 
 @njit(cache=True, nogil=True)
