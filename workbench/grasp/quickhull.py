@@ -151,8 +151,8 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
                                                                   interior)
     if not ok or _highest(x[~is_vertex], planes) > CHECK_FACTOR * limit:
         return None
-    return Triangulation(simplices, neighbors, planes[:, :-1], planes[:, -1],
-                         np.flatnonzero(is_vertex), float(volume))
+    return Triangulation(simplices, neighbors, np.ascontiguousarray(planes[:, :-1]),
+                         planes[:, -1].copy(), np.flatnonzero(is_vertex), float(volume))
 
 
 @njit(cache=True, nogil=True)
