@@ -7,7 +7,7 @@ in a 2-plane, so each contact gives a flat ``m``-gon in wrench space); Qhull
 spends most of its time merging the facets such points create, whereas a
 *placing* triangulation needs no merging at all. On the wrenches of a
 150-tactel contact region (224 after the shared-normal reduction, 28,000
-boundary simplices) this is 4-7 times faster than Qhull
+boundary simplices) this is 5-8 times faster than Qhull
 (``benchmarks/bench_triangulated_hull.py``).
 
 The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
@@ -69,13 +69,13 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-__all__ = ["PLANE_RTOL", "Triangulation", "quickhull"]
+__all__ = ["PLANE_RTOL", "Triangulation", "partial_pivot", "quickhull"]
 
 PLANE_RTOL = 1e-11
 """Distance, relative to the largest point norm, below which a point does not see a facet."""
 
 CHECK_FACTOR = 100.0
-"""The checks on the finished hull allow ``CHECK_FACTOR`` times the visibility tolerance."""
+"""The consistency checks allow ``CHECK_FACTOR`` times the visibility tolerance."""
 
 _OK, _FULL, _BROKEN = 0, 1, 2
 """Status of :func:`_build`: done, out of facet slots, inconsistent (refused)."""
