@@ -51,7 +51,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-from .quickhull import quickhull
+from .quickhull import Triangulation, quickhull
 
 if TYPE_CHECKING:
     from .fan import CentralFan
@@ -219,22 +219,27 @@ class WrenchHull:
             self.vertices = np.unique(first[[lo, hi]])
             self.volume = float(centred[hi, 0] - centred[lo, 0])
             return np.array([[1.0], [-1.0]]), np.array([centred[hi, 0], -centred[lo, 0]])
-        triangulation = quickhull(centred)
-        if triangulation is not None:
-            self.vertices = np.sort(first[triangulation.vertices])
-            self.volume = triangulation.volume
-            self._triangulation = (first[triangulation.simplices], triangulation.neighbors)
-            return triangulation.normals, triangulation.offsets
+        built = quickhull(centred)
+        if built is None:
+            built = self._qhull(centred)
+        if built is None:
+            return None
+        self.vertices = np.sort(first[built.vertices])
+        self.volume = built.volume
+        self._triangulation = (first[built.simplices], built.neighbors)
+        return built.normals, built.offsets
+
+    def _qhull(self, centred: np.ndarray) -> Triangulation | None:
+        """Qhull's hull of a full-rank set, retried with joggling (rule 4); None if both fail."""
         for options in (None, "QJ"):
             try:
                 hull = ConvexHull(centred, qhull_options=options)
             except QhullError:
                 continue
             self.qhull_options = "default" if options is None else options
-            self.vertices = np.sort(first[hull.vertices])
-            self.volume = float(hull.volume)
-            self._triangulation = (first[hull.simplices], hull.neighbors)
-            return hull.equations[:, :-1], -hull.equations[:, -1]
+            return Triangulation(hull.simplices, hull.neighbors, hull.equations[:, :-1],
+                                 -hull.equations[:, -1], np.sort(hull.vertices),
+                                 float(hull.volume))
         return None
 
     def _flat(self, centred, first, vt, rank):

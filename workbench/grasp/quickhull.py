@@ -291,10 +291,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
                 k += 1
         geo[i, :d], geo[i, d], alive[i] = normals0[i], offsets0[i], True
         topo[i, head], topo[i, farthest] = -1, -1
-        for r in range(d):
-            for c in range(d):
-                work[r, c] = x[topo[i, r], c] - interior[c]
-        if _det(work) < 0.0:
+        if _cone(x, topo[i, :d], interior, work) < 0.0:
             topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
             topo[i, d], topo[i, d + 1] = topo[i, d + 1], topo[i, d]
     corner = np.zeros(n, np.bool_)
@@ -518,6 +515,16 @@ def _det(work):
 
 
 @njit(cache=True, nogil=True)
+def _cone(x, corners, interior, work):
+    """``det(x[corners] - interior)``, ``d!`` times the signed volume of the cone (uses ``work``)."""
+    d = x.shape[1]
+    for r in range(d):
+        for c in range(d):
+            work[r, c] = x[corners[r], c] - interior[c]
+    return _det(work)
+
+
+@njit(cache=True, nogil=True)
 def _height(planes, s, point):
     """Signed distance of ``point`` above hyperplane ``s`` (row: unit normal, then offset)."""
     d = point.shape[0]
@@ -562,10 +569,7 @@ def _finish(x, topo, geo, alive, count, interior):
     volume, carry = 0.0, 0.0                # Neumaier's compensated sum
     work = np.empty((d, d))
     for s in range(m):
-        for r in range(d):
-            for c in range(d):
-                work[r, c] = x[simplices[s, r], c] - interior[c]
-        cone = _det(work)
+        cone = _cone(x, simplices[s], interior, work)
         total = volume + cone
         carry += (volume - total) + cone if abs(volume) >= abs(cone) else (cone - total) + volume
         volume = total
