@@ -197,3 +197,21 @@ def test_qhull_precision_errors_are_retried_with_joggle_then_treated_as_flat(mon
     monkeypatch.setattr(hull_module, "ConvexHull", always_failing)
     flat = WrenchHull(cube(3))
     assert flat.affine_rank == 2 and flat.volume == 0.0 and not flat.force_closure
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 40), st.integers(1, 4), st.integers(0, 2 ** 32 - 1))
+def test_distinct_rows_is_numpy_unique_by_rows(n, d, seed):
+    from workbench.grasp.hull import distinct_rows
+
+    rng = np.random.default_rng(seed)
+    x = rng.integers(-2, 3, size=(n, d)) * 0.5
+    x[rng.random(n) < 0.2] *= -0.0                       # -0.0 and 0.0 are the same number
+    first, inverse = distinct_rows(x)
+    if n == 0:
+        assert len(first) == 0 and len(inverse) == 0
+        return
+    _, index, reference = np.unique(x, axis=0, return_index=True, return_inverse=True)
+    assert list(first) == list(index)
+    assert list(inverse) == list(reference.ravel())
+    np.testing.assert_array_equal(x[first][inverse], x)

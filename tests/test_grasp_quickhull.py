@@ -146,3 +146,37 @@ def test_a_hull_that_outgrows_its_facet_budget_is_refused(monkeypatch):
     assert quickhull(x) is not None
     monkeypatch.setattr(quickhull_module, "MAX_FACETS", 64)
     assert quickhull(x) is None
+
+
+def build_cube(d):
+    """The internal arrays of a cube's hull, before :func:`_finish` checks them."""
+    import workbench.grasp.quickhull as q
+
+    x = cube(d)
+    tol = q.PLANE_RTOL * np.sqrt(d)
+    start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
+    bits = int(len(x) - 1).bit_length()
+    status, topo, geo, alive, count = q._build(x, start, normals, offsets, interior, tol, bits,
+                                               q.MAX_FACETS, (0,) * d)
+    assert ok and status == q._OK
+    return x, topo, geo, alive, count, interior, q.CHECK_FACTOR * tol
+
+
+@pytest.mark.parametrize("tamper", ["none", "shift", "flip", "link"])
+def test_the_finished_hull_checks_refuse_a_tampered_triangulation(tamper):
+    from workbench.grasp.quickhull import _finish
+
+    d = 4
+    x, topo, geo, alive, count, interior, check_tol = build_cube(d)
+    f = int(np.flatnonzero(alive[:count])[0])
+    if tamper == "shift":           # its neighbours in the same cube facet now 1e-6 above it
+        geo[f, d] -= 1e-6
+    elif tamper == "flip":          # the interior point outside
+        geo[f, :d + 1] *= -1.0
+    elif tamper == "link":          # a neighbour that does not list the simplex back
+        g = topo[f, d]
+        topo[f, d] = next(h for h in np.flatnonzero(alive[:count]) if h not in (f, g))
+    *_, volume, ok = _finish(x, topo, geo, alive, count, interior, check_tol, (0,) * d)
+    assert ok == (tamper == "none")
+    if ok:
+        assert volume == pytest.approx(2.0 ** d, rel=1e-13)

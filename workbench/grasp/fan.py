@@ -140,7 +140,7 @@ def _invert(vertices, inverses, degenerate, residual):  # pragma: no cover - com
                 work[r, dim + c] = 1.0 if r == c else 0.0
         determinant = 1.0
         for c in range(dim):
-            partial_pivot(work, c)
+            partial_pivot(work, c, dim, 2 * dim)
             if work[c, c] == 0.0:
                 determinant = 0.0
                 break

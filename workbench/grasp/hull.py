@@ -88,6 +88,35 @@ def check_point_set(points, rtol: float, tol: float | None, name: str
     return x, radius, limit
 
 
+def distinct_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows of a 2-D array, in lexicographic order.
+
+    The same as ``numpy.unique(points, axis=0, return_index=True,
+    return_inverse=True)[1:]`` (rows compare as numbers, so ``-0.0 == 0.0``)
+    from one ``numpy.lexsort``, several times faster on the small arrays of
+    contact sets than ``unique``'s sort of structured rows.
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (n, d)
+
+    Returns
+    -------
+    first : numpy.ndarray of int, shape (u,)
+        Index of the first occurrence of each distinct row, in the order of
+        the sorted rows.
+    inverse : numpy.ndarray of int, shape (n,)
+        For each row, the position of its distinct row in ``first``.
+    """
+    order = np.lexsort(points.T[::-1])
+    ranked = points[order]
+    new = np.ones(len(order), dtype=bool)
+    new[1:] = np.any(ranked[1:] != ranked[:-1], axis=1)
+    inverse = np.empty(len(order), dtype=int)
+    inverse[order] = np.cumsum(new) - 1
+    return order[new], inverse
+
+
 @dataclass(frozen=True)
 class AffineSpan:
     """Distinct points of a set, centred, with the principal axes of their affine span.
@@ -130,7 +159,8 @@ def affine_span(points: np.ndarray, rtol: float) -> AffineSpan:
     -------
     AffineSpan
     """
-    unique, first = np.unique(points, axis=0, return_index=True)
+    first, _ = distinct_rows(points)
+    unique = points[first]
     center = unique.mean(axis=0)
     centred = unique - center
     dim = points.shape[1]
@@ -265,8 +295,7 @@ class WrenchHull:
             return normals, offsets
         scale = max(self.radius, np.finfo(float).tiny)
         key = np.round(np.column_stack([normals, offsets / scale]), 12)
-        _, keep = np.unique(key, axis=0, return_index=True)
-        keep = np.sort(keep)
+        keep = np.sort(distinct_rows(key)[0])
         return normals[keep], offsets[keep]
 
     @property

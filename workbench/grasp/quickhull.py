@@ -40,17 +40,20 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
 5. The volume is the signed sum of the cones from an interior point over the
    simplices (:func:`_finish`).
 
-Checks that make :func:`quickhull` refuse the set (return None), each with
-the allowance ``CHECK_FACTOR * tol``: a sub-ridge shared by more than two new
-simplices or by one; new simplices that are not connected (a hidden island in
-the visible region); a hyperplane that leaves the interior point outside; two
-neighbouring simplices either of whose far vertex lies above the other's
-hyperplane (local convexity, tested when the later of the two is created);
-and, on the finished hull, a neighbour that is not live or a point that is
-not a vertex above any hyperplane. A simplex's own vertices lie on its
-hyperplane by construction (step 3). Vertices are not tested against every
-simplex: a closed hypersurface that is convex across every ridge bounds a
-convex body (van Heijenoort's theorem [3]_), so the local test covers them.
+Checks that make :func:`quickhull` refuse the set (return None). While it
+builds: a sub-ridge shared by more than two new simplices or by one, and new
+simplices that are not connected (a hidden island in the visible region).
+On the finished hull, each with the allowance ``CHECK_FACTOR * tol``: a
+neighbour that is not live or does not list the simplex back; a hyperplane
+that leaves the interior point outside; two neighbouring simplices either of
+whose far vertex lies above the other's hyperplane (local convexity); and a
+point that is not a vertex above any hyperplane. A simplex's own vertices lie
+on its hyperplane by construction (step 3). Vertices are not tested against
+every simplex: a closed hypersurface that is convex across every ridge bounds
+a convex body (van Heijenoort's theorem [3]_), so the local test covers them.
+Geometric checks are left to the finished hull because it alone is the
+answer: a point that a faulty intermediate facet dropped too early is caught
+by the last test.
 
 References
 ----------
@@ -140,16 +143,18 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
     if dim < 2 or n <= dim or (dim - 2) * bits > 62:
         return None
     limit = PLANE_RTOL * float(np.max(np.linalg.norm(x, axis=1))) if tol is None else float(tol)
+    axes = (0,) * dim
     start, normals, offsets, interior, ok = _initial_simplex(x, limit)
     if not ok:
         return None
-    status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
-                                             CHECK_FACTOR * limit, bits, MAX_FACETS)
+    status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit, bits,
+                                             MAX_FACETS, axes)
     if status != _OK:
         return None
-    simplices, neighbors, planes, is_vertex, volume, ok = _finish(x, topo, geo, alive, count,
-                                                                  interior)
-    if not ok or _highest(x[~is_vertex], planes) > CHECK_FACTOR * limit:
+    simplices, neighbors, planes, is_vertex, volume, ok = _finish(
+        x, topo, geo, alive, count, interior, CHECK_FACTOR * limit, axes)
+    inner = x[~is_vertex]
+    if not ok or (len(inner) and _highest(inner, planes, axes) > CHECK_FACTOR * limit):
         return None
     return Triangulation(simplices, neighbors, np.ascontiguousarray(planes[:, :-1]),
                          planes[:, -1].copy(), np.flatnonzero(is_vertex), float(volume))
@@ -185,7 +190,7 @@ def _initial_simplex(x, tol):
         direction = residual[start[k]] / np.sqrt(lengths[start[k]])
         residual = residual - np.outer(residual @ direction, direction)
     interior = corners[:, :d].sum(axis=0) / (d + 1)
-    if _det(corners.copy()) == 0.0:
+    if _det(corners.copy(), d + 1) == 0.0:
         return start, corners[:, :d], corners[:, 0], interior, False
     barycentric = np.linalg.inv(corners)
     normals = np.empty((d + 1, d))
@@ -244,7 +249,7 @@ def _pop(keys, items, size):
 
 
 @njit(cache=True, nogil=True)
-def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_facets):
+def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
     """Steps 1-4 of the module docstring; the facet arrays grow as needed up to ``max_facets``.
 
     A facet slot is one row of ``geo`` (unit normal, offset, and the step that
@@ -257,15 +262,18 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
     search reads the ``geo`` rows of neighbours in no particular order, one
     line each, and the ``topo`` rows only of the facets found visible.
 
-    Neighbouring simplices are checked for local convexity when the later of
-    the two is created (each one's far vertex at most ``check_tol`` above the
-    other's hyperplane); a failure, like a failed consistency check, returns
-    ``_BROKEN``.
+    A failed combinatorial check (module docstring) returns ``_BROKEN``; the
+    geometric ones are :func:`_finish`'s.
+
+    ``axes`` is any tuple of ``d`` items: numba compiles one specialisation of
+    this function (and of :func:`_finish` and :func:`_highest`) per tuple
+    length, so that every loop over coordinates has a constant trip count and
+    is unrolled.
 
     Returns ``(status, topo, geo, alive, count)``; slots ``< count`` with
     ``alive`` set are the hull's simplices.
     """
-    n, d = x.shape
+    n, d = x.shape[0], len(axes)
     head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
     capacity = min(64 * n + 1024, max_facets)
     topo = np.zeros((capacity, 2 * d + 4), np.int32)
@@ -291,7 +299,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
                 k += 1
         geo[i, :d], geo[i, d], alive[i] = normals0[i], offsets0[i], True
         topo[i, head], topo[i, farthest] = -1, -1
-        if _cone(x, topo[i, :d], interior, work) < 0.0:
+        if _cone(x, topo, i, interior, work, d) < 0.0:
             topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
             topo[i, d], topo[i, d + 1] = topo[i, d + 1], topo[i, d]
     corner = np.zeros(n, np.bool_)
@@ -302,7 +310,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
             continue
         best, owner = tol, -1
         for f in range(d + 1):
-            value = _height(geo, f, x[q])
+            value = _height(geo, f, x[q], d)
             if value > best:
                 best, owner = value, f
         if owner >= 0:
@@ -333,7 +341,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
                 g = topo[f, d + j]
                 mark = geo[g, d + 1]
                 if mark != step and mark != -step:
-                    mark = step if _height(geo, g, point) > tol else -step
+                    mark = step if _height(geo, g, point, d) > tol else -step
                     geo[g, d + 1] = mark
                     if mark == step:
                         queue[n_queue] = g
@@ -358,7 +366,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
         n_created = 0
         for a in range(n_visible):
             f = visible[a]
-            above = _height(geo, f, point)
+            above = _height(geo, f, point, d)
             for j in range(d):
                 g = topo[f, d + j]
                 if geo[g, d + 1] == step:
@@ -376,7 +384,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
                 for c in range(d):
                     topo[h, c], topo[h, d + c] = topo[f, c], -1
                 topo[h, j], topo[h, d + j] = apex, g
-                below = _height(geo, g, point)
+                below = _height(geo, g, point, d)
                 if below >= -tol:
                     geo[h, :d + 1] = geo[g, :d + 1]
                 else:
@@ -389,13 +397,10 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
                     for c in range(d + 1):
                         geo[h, c] /= norm
                 geo[h, d + 1] = -step
-                if not _height(geo, h, interior) < 0.0:
-                    return _BROKEN, topo, geo, alive, count
                 for c in range(d):
                     if topo[g, d + c] == f:
                         topo[g, d + c] = h
-                        if _height(geo, h, x[topo[g, c]]) > check_tol:
-                            return _BROKEN, topo, geo, alive, count
+                        break
                 # the ridge's vertices, sorted once; each sub-ridge leaves one out
                 m = 0
                 for c in range(d):
@@ -427,9 +432,6 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
                                 return _BROKEN, topo, geo, alive, count
                             topo[h, d + i], topo[other, d + at] = other, h
                             table[slot, 2] = -1
-                            if (_height(geo, h, x[topo[other, at]]) > check_tol
-                                    or _height(geo, other, x[left_out]) > check_tol):
-                                return _BROKEN, topo, geo, alive, count
                             break
                         slot = (slot + 1) & (size - 1)
         for a in range(n_created):
@@ -460,7 +462,7 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
                 if q != apex:
                     for b in range(n_created):
                         h = created[b]
-                        value = _height(geo, h, x[q])
+                        value = _height(geo, h, x[q], d)
                         if value > tol:
                             following[q], topo[h, head] = topo[h, head], q
                             if value > far[h]:
@@ -481,72 +483,82 @@ def _build(x, start, normals0, offsets0, interior, tol, check_tol, bits, max_fac
 
 
 @njit(cache=True, nogil=True)
-def partial_pivot(work, c):
-    """Swap into row ``c`` of ``work`` the row at or below it with the largest ``|work[r, c]|``.
+def partial_pivot(work, c, rows, columns):
+    """Swap into row ``c`` of ``work`` the row ``c .. rows - 1`` of largest ``|work[r, c]|``.
 
-    Returns the index of the row swapped in (``c`` if none was).
+    Only columns ``c .. columns - 1`` are swapped: in elimination the earlier
+    ones are zero in those rows. Returns the index of the row swapped in
+    (``c`` if none was).
     """
-    pivot = c
-    for r in range(c + 1, work.shape[0]):
-        if abs(work[r, c]) > abs(work[pivot, c]):
-            pivot = r
+    pivot, largest = c, abs(work[c, c])
+    for r in range(c + 1, rows):
+        if abs(work[r, c]) > largest:
+            pivot, largest = r, abs(work[r, c])
     if pivot != c:
-        for q in range(work.shape[1]):
+        for q in range(c, columns):
             work[c, q], work[pivot, q] = work[pivot, q], work[c, q]
     return pivot
 
 
 @njit(cache=True, nogil=True)
-def _det(work):
-    """``det work`` by Gaussian elimination with partial pivoting (overwrites ``work``)."""
-    d = work.shape[0]
+def _det(work, d):
+    """``det work`` (``d x d``) by Gaussian elimination with partial pivoting (overwrites it)."""
     det = 1.0
     for c in range(d):
-        if partial_pivot(work, c) != c:
+        if partial_pivot(work, c, d, d) != c:
             det = -det
         if work[c, c] == 0.0:
             return 0.0
         det *= work[c, c]
+        inverse = 1.0 / work[c, c]
         for r in range(c + 1, d):
-            factor = work[r, c] / work[c, c]
+            factor = work[r, c] * inverse
             for q in range(c + 1, d):
                 work[r, q] -= factor * work[c, q]
     return det
 
 
 @njit(cache=True, nogil=True)
-def _cone(x, corners, interior, work):
-    """``det(x[corners] - interior)``, ``d!`` times the signed volume of the cone (uses ``work``)."""
-    d = x.shape[1]
+def _cone(x, simplices, s, interior, work, d):
+    """``det(x[simplices[s]] - interior)``: ``d!`` times a cone's signed volume (uses ``work``)."""
     for r in range(d):
+        corner = simplices[s, r]
         for c in range(d):
-            work[r, c] = x[corners[r], c] - interior[c]
-    return _det(work)
+            work[r, c] = x[corner, c] - interior[c]
+    return _det(work, d)
 
 
 @njit(cache=True, nogil=True)
-def _height(planes, s, point):
+def _height(planes, s, point, d):
     """Signed distance of ``point`` above hyperplane ``s`` (row: unit normal, then offset)."""
-    d = point.shape[0]
     value = -planes[s, d]
     for c in range(d):
         value += planes[s, c] * point[c]
     return value
 
 
-@njit(cache=True, nogil=True)
-def _finish(x, topo, geo, alive, count, interior):
-    """The live simplices renumbered and their cone volumes summed (step 5).
+_CHUNK = 1024
+"""Simplices per task of the parallel loop in :func:`_finish`."""
 
-    Returns ``(simplices, neighbors, planes, is_vertex, volume, ok)``, ``ok``
-    False if a neighbour is not live. The volume is the sum of the signed
+
+@njit(cache=True, nogil=True, parallel=True)
+def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
+    """The live simplices renumbered, checked, and their cone volumes summed (step 5).
+
+    Returns ``(simplices, neighbors, planes, is_vertex, volume, ok)``. ``ok``
+    is False if a neighbour is not live, a hyperplane leaves ``interior``
+    outside, or two neighbouring simplices are not locally convex (the vertex
+    of either that is off their shared ridge more than ``check_tol`` above the
+    other's hyperplane). The volume is the sum of the signed
     ``det(v_j - interior) / d!``: the vertex order keeps the orientation of the
     initial simplex's facets (a new simplex takes its visible parent's order
     with the apex in place of the vertex off the horizon ridge), so simplices
     folded over one another inside a flat facet, which inconsistent
-    coplanarity decisions can leave, cancel out.
+    coplanarity decisions can leave, cancel out. The determinants and checks
+    run in parallel; the sum is serial, so the result does not depend on the
+    number of threads.
     """
-    n, d = x.shape
+    n, d = x.shape[0], len(axes)
     slot = np.full(count, -1, np.int64)
     m = 0
     for f in range(count):
@@ -557,35 +569,56 @@ def _finish(x, topo, geo, alive, count, interior):
     neighbors = np.empty((m, d), np.int64)
     planes = np.empty((m, d + 1))
     is_vertex = np.zeros(n, np.bool_)
-    ok = True
+    linked = True
     for f in range(count):
         s = slot[f]
         if s >= 0:
-            planes[s] = geo[f, :d + 1]
+            for c in range(d + 1):
+                planes[s, c] = geo[f, c]
             for j in range(d):
                 simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
                 is_vertex[topo[f, j]] = True
-                ok &= neighbors[s, j] >= 0
+                linked &= neighbors[s, j] >= 0
+    if not linked:
+        return simplices, neighbors, planes, is_vertex, 0.0, False
+    cones = np.empty(m)
+    n_chunks = (m + _CHUNK - 1) // _CHUNK
+    convex = np.ones(n_chunks, np.bool_)
+    for k in prange(n_chunks):
+        work = np.empty((d, d))
+        ok = True
+        for s in range(k * _CHUNK, min(m, (k + 1) * _CHUNK)):
+            cones[s] = _cone(x, simplices, s, interior, work, d)
+            ok &= _height(planes, s, interior, d) < 0.0
+            for j in range(d):
+                t = neighbors[s, j]
+                at = 0
+                while at < d - 1 and neighbors[t, at] != s:
+                    at += 1
+                ok &= neighbors[t, at] == s
+                ok &= _height(planes, s, x[simplices[t, at]], d) <= check_tol
+        convex[k] = ok
     volume, carry = 0.0, 0.0                # Neumaier's compensated sum
-    work = np.empty((d, d))
     for s in range(m):
-        cone = _cone(x, simplices[s], interior, work)
-        total = volume + cone
-        carry += (volume - total) + cone if abs(volume) >= abs(cone) else (cone - total) + volume
+        total = volume + cones[s]
+        if abs(volume) >= abs(cones[s]):
+            carry += (volume - total) + cones[s]
+        else:
+            carry += (cones[s] - total) + volume
         volume = total
     volume += carry
     for k in range(2, d + 1):
         volume /= k
-    return simplices, neighbors, planes, is_vertex, volume, ok
+    return simplices, neighbors, planes, is_vertex, volume, convex.all()
 
 
 @njit(cache=True, nogil=True, parallel=True)
-def _highest(x, planes):
+def _highest(x, planes, axes):
     """Largest height of a row of ``x`` above a hyperplane of ``planes`` (-inf for no rows)."""
     out = np.full(x.shape[0], -np.inf)
     for q in prange(x.shape[0]):
         best = -np.inf
         for s in range(planes.shape[0]):
-            best = max(best, _height(planes, s, x[q]))
+            best = max(best, _height(planes, s, x[q], len(axes)))
         out[q] = best
     return out.max() if x.shape[0] else -np.inf

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._validation import as_points
-from .hull import WrenchHull
+from .hull import WrenchHull, distinct_rows
 
 
 def hull_contacts(points, normals, tangents=None) -> np.ndarray:
@@ -44,7 +44,7 @@ def hull_contacts(points, normals, tangents=None) -> np.ndarray:
     key = n if tangents is None else np.column_stack([n, as_points(tangents, "tangents")])
     if len(p) == 0:
         return np.empty(0, dtype=int)
-    _, group = np.unique(key, axis=0, return_inverse=True)
+    _, group = distinct_rows(key)
     order = np.argsort(group, kind="stable")
     bounds = np.flatnonzero(np.diff(group[order])) + 1
     kept = []
