@@ -215,3 +215,16 @@ def test_distinct_rows_is_numpy_unique_by_rows(n, d, seed):
     assert list(first) == list(index)
     assert list(inverse) == list(reference.ravel())
     np.testing.assert_array_equal(x[first][inverse], x)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 4), st.integers(0, 4), st.integers(1, 30), st.integers(0, 2 ** 32 - 1))
+def test_hull_vertices_are_the_wrench_hull_vertices_for_every_rank(d, rank, n, seed):
+    from workbench.grasp.hull import hull_vertices
+
+    rng = np.random.default_rng(seed)
+    rank = min(rank, d)
+    basis = np.linalg.qr(rng.normal(size=(d, d)))[0][:rank]
+    x = rng.normal(size=(n, rank)) @ basis + rng.normal(size=d)
+    x = np.vstack([x, x[: n // 3]])                      # duplicates change nothing
+    assert list(hull_vertices(x)) == list(WrenchHull(x).vertices)

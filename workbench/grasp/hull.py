@@ -170,6 +170,40 @@ def affine_span(points: np.ndarray, rtol: float) -> AffineSpan:
     return AffineSpan(first, center, centred, s, vt, rank)
 
 
+def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
+    """Indices of the vertices of the convex hull of a point set of any affine rank.
+
+    The same as ``WrenchHull(points, rtol=rtol).vertices`` (rules 1-4) without
+    the facets: the distinct points are projected once onto their affine span
+    and hulled there. Several times faster on the small sets of
+    :func:`~workbench.grasp.reduction.hull_contacts` (tactels on a face).
+
+    Parameters
+    ----------
+    points : array_like, shape (n, d)
+    rtol : float, default 1e-9
+        Relative tolerance of the rank test.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        Sorted indices into ``points``.
+    """
+    x, _, _ = check_point_set(points, rtol, None, "points")
+    if len(x) == 0:
+        return np.empty(0, dtype=int)
+    span = affine_span(x, rtol)
+    if span.rank == 0:
+        return span.first[:1]
+    inside = span.centred @ span.basis[:span.rank].T
+    if span.rank == 1:
+        return np.unique(span.first[[np.argmin(inside[:, 0]), np.argmax(inside[:, 0])]])
+    built = quickhull(inside)
+    if built is None:
+        return WrenchHull(x, rtol=rtol).vertices
+    return np.sort(span.first[built.vertices])
+
+
 class WrenchHull:
     """Convex hull of a finite point set in ``d`` dimensions (wrenches: d = 6).
 

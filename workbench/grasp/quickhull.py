@@ -96,9 +96,9 @@ class Triangulation:
 
     Attributes
     ----------
-    simplices : numpy.ndarray of int, shape (m, d)
+    simplices : numpy.ndarray of int32, shape (m, d)
         Point indices of each boundary simplex.
-    neighbors : numpy.ndarray of int, shape (m, d)
+    neighbors : numpy.ndarray of int32, shape (m, d)
         ``neighbors[s, j]``: the simplex across the ridge opposite vertex ``j``.
     normals : numpy.ndarray, shape (m, d)
         Unit outward normals, ``normals @ x <= offsets`` on the hull; the
@@ -151,13 +151,12 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
                                              MAX_FACETS, axes)
     if status != _OK:
         return None
-    simplices, neighbors, planes, is_vertex, volume, ok = _finish(
+    simplices, neighbors, normals, offsets, is_vertex, volume, ok = _finish(
         x, topo, geo, alive, count, interior, CHECK_FACTOR * limit, axes)
-    inner = x[~is_vertex]
-    if not ok or (len(inner) and _highest(inner, planes, axes) > CHECK_FACTOR * limit):
+    if not ok:
         return None
-    return Triangulation(simplices, neighbors, np.ascontiguousarray(planes[:, :-1]),
-                         planes[:, -1].copy(), np.flatnonzero(is_vertex), float(volume))
+    return Triangulation(simplices, neighbors, normals, offsets, np.flatnonzero(is_vertex),
+                         float(volume))
 
 
 @njit(cache=True, nogil=True)
@@ -260,13 +259,17 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
     of padding), plus the farthest outside point's distance ``far`` and
     ``alive``. In 6-D either row is 64 bytes, one cache line: the visibility
     search reads the ``geo`` rows of neighbours in no particular order, one
-    line each, and the ``topo`` rows only of the facets found visible.
+    line each, and the ``topo`` rows only of the facets found visible. The
+    arrays are allocated uninitialised with room for ``128 n + 1024`` slots;
+    a slot is written in full when it is created, so only the memory of the
+    slots in use is ever touched (fresh pages cost a page fault each, which
+    on the 224-wrench region set was about a sixth of the time).
 
     A failed combinatorial check (module docstring) returns ``_BROKEN``; the
     geometric ones are :func:`_finish`'s.
 
     ``axes`` is any tuple of ``d`` items: numba compiles one specialisation of
-    this function (and of :func:`_finish` and :func:`_highest`) per tuple
+    this function (and of :func:`_finish`) per tuple
     length, so that every loop over coordinates has a constant trip count and
     is unrolled.
 
@@ -275,11 +278,11 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
     """
     n, d = x.shape[0], len(axes)
     head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
-    capacity = min(64 * n + 1024, max_facets)
-    topo = np.zeros((capacity, 2 * d + 4), np.int32)
-    geo = np.zeros((capacity, d + 2))
-    far = np.zeros(capacity)
-    alive = np.zeros(capacity, np.bool_)
+    capacity = min(128 * n + 1024, max_facets)
+    topo = np.empty((capacity, 2 * d + 4), np.int32)
+    geo = np.empty((capacity, d + 2))
+    far = np.empty(capacity)
+    alive = np.empty(capacity, np.bool_)
     free = np.empty(capacity, np.int64)
     queue = np.empty(capacity, np.int64)
     visible = np.empty(capacity, np.int64)
@@ -297,8 +300,8 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
             if j != i:
                 topo[i, k], topo[i, d + k] = start[j], j
                 k += 1
-        geo[i, :d], geo[i, d], alive[i] = normals0[i], offsets0[i], True
-        topo[i, head], topo[i, farthest] = -1, -1
+        geo[i, :d], geo[i, d], geo[i, d + 1] = normals0[i], offsets0[i], 0.0
+        topo[i, head], topo[i, farthest], topo[i, reach], far[i], alive[i] = -1, -1, 0, 0.0, True
         if _cone(x, topo, i, interior, work, d) < 0.0:
             topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
             topo[i, d], topo[i, d + 1] = topo[i, d + 1], topo[i, d]
@@ -356,7 +359,6 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
                                      _grown(far, capacity), _grown(alive, capacity))
             free, queue = _grown(free, capacity), _grown(queue, capacity)
             visible, created = _grown(visible, capacity), _grown(created, capacity)
-            alive[count:], topo[count:], geo[count:] = False, 0, 0.0
         size = 1
         while size < 2 * n_horizon * d:
             size *= 2
@@ -380,7 +382,7 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
                 created[n_created] = h
                 n_created += 1
                 alive[h] = True
-                topo[h, head], topo[h, farthest], far[h] = -1, -1, 0.0
+                topo[h, head], topo[h, farthest], topo[h, reach], far[h] = -1, -1, 0, 0.0
                 for c in range(d):
                     topo[h, c], topo[h, d + c] = topo[f, c], -1
                 topo[h, j], topo[h, d + j] = apex, g
@@ -538,66 +540,85 @@ def _height(planes, s, point, d):
 
 
 _CHUNK = 1024
-"""Simplices per task of the parallel loop in :func:`_finish`."""
+"""Simplices (or points) per task of the parallel loops in :func:`_finish`."""
 
 
 @njit(cache=True, nogil=True, parallel=True)
 def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
     """The live simplices renumbered, checked, and their cone volumes summed (step 5).
 
-    Returns ``(simplices, neighbors, planes, is_vertex, volume, ok)``. ``ok``
-    is False if a neighbour is not live, a hyperplane leaves ``interior``
-    outside, or two neighbouring simplices are not locally convex (the vertex
-    of either that is off their shared ridge more than ``check_tol`` above the
-    other's hyperplane). The volume is the sum of the signed
-    ``det(v_j - interior) / d!``: the vertex order keeps the orientation of the
-    initial simplex's facets (a new simplex takes its visible parent's order
-    with the apex in place of the vertex off the horizon ridge), so simplices
-    folded over one another inside a flat facet, which inconsistent
-    coplanarity decisions can leave, cancel out. The determinants and checks
-    run in parallel; the sum is serial, so the result does not depend on the
-    number of threads.
+    Returns ``(simplices, neighbors, normals, offsets, is_vertex, volume,
+    ok)``, the first two as ``int32`` like Qhull's. ``ok`` is False if a
+    neighbour is not live or does not list the simplex back, a hyperplane
+    leaves ``interior`` outside, two neighbouring simplices are not locally
+    convex (the vertex of either that is off their shared ridge more than
+    ``check_tol`` above the other's hyperplane), or a point that is not a
+    vertex lies more than ``check_tol`` above a hyperplane. The volume is the
+    sum of the signed ``det(v_j - interior) / d!``: the vertex order keeps the
+    orientation of the initial simplex's facets (a new simplex takes its
+    visible parent's order with the apex in place of the vertex off the
+    horizon ridge), so simplices folded over one another inside a flat facet,
+    which inconsistent coplanarity decisions can leave, cancel out. The
+    copies, determinants and checks run in parallel; the sum is serial, so
+    the result does not depend on the number of threads.
     """
     n, d = x.shape[0], len(axes)
-    slot = np.full(count, -1, np.int64)
+    slot = np.empty(count, np.int64)
     m = 0
     for f in range(count):
-        if alive[f]:
-            slot[f] = m
-            m += 1
-    simplices = np.empty((m, d), np.int64)
-    neighbors = np.empty((m, d), np.int64)
-    planes = np.empty((m, d + 1))
-    is_vertex = np.zeros(n, np.bool_)
-    linked = True
+        slot[f] = m if alive[f] else -1
+        m += alive[f]
+    live = np.empty(m, np.int64)
     for f in range(count):
-        s = slot[f]
-        if s >= 0:
-            for c in range(d + 1):
-                planes[s, c] = geo[f, c]
-            for j in range(d):
-                simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
-                is_vertex[topo[f, j]] = True
-                linked &= neighbors[s, j] >= 0
-    if not linked:
-        return simplices, neighbors, planes, is_vertex, 0.0, False
+        if slot[f] >= 0:
+            live[slot[f]] = f
+    simplices = np.empty((m, d), np.int32)
+    neighbors = np.empty((m, d), np.int32)
+    normals = np.empty((m, d))
+    offsets = np.empty(m)
+    is_vertex = np.zeros(n, np.bool_)
     cones = np.empty(m)
     n_chunks = (m + _CHUNK - 1) // _CHUNK
-    convex = np.ones(n_chunks, np.bool_)
+    valid = np.ones(n_chunks, np.bool_)
+    for k in prange(n_chunks):
+        ok = True
+        for s in range(k * _CHUNK, min(m, (k + 1) * _CHUNK)):
+            f = live[s]
+            for c in range(d):
+                normals[s, c] = geo[f, c]
+            offsets[s] = geo[f, d]
+            for j in range(d):
+                simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
+                ok &= neighbors[s, j] >= 0
+        valid[k] = ok
+    if not valid.all():
+        return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+    for s in range(m):
+        for j in range(d):
+            is_vertex[simplices[s, j]] = True
     for k in prange(n_chunks):
         work = np.empty((d, d))
         ok = True
         for s in range(k * _CHUNK, min(m, (k + 1) * _CHUNK)):
+            f = live[s]
             cones[s] = _cone(x, simplices, s, interior, work, d)
-            ok &= _height(planes, s, interior, d) < 0.0
+            ok &= _height(geo, f, interior, d) < 0.0
             for j in range(d):
                 t = neighbors[s, j]
                 at = 0
                 while at < d - 1 and neighbors[t, at] != s:
                     at += 1
                 ok &= neighbors[t, at] == s
-                ok &= _height(planes, s, x[simplices[t, at]], d) <= check_tol
-        convex[k] = ok
+                ok &= _height(geo, f, x[simplices[t, at]], d) <= check_tol
+        valid[k] = ok
+    inner = np.flatnonzero(~is_vertex)
+    below = np.ones(len(inner), np.bool_)
+    for i in prange(len(inner)):
+        point = x[inner[i]]
+        for s in range(m):
+            if _height(geo, live[s], point, d) > check_tol:
+                below[i] = False
+                break
     volume, carry = 0.0, 0.0                # Neumaier's compensated sum
     for s in range(m):
         total = volume + cones[s]
@@ -609,16 +630,4 @@ def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
     volume += carry
     for k in range(2, d + 1):
         volume /= k
-    return simplices, neighbors, planes, is_vertex, volume, convex.all()
-
-
-@njit(cache=True, nogil=True, parallel=True)
-def _highest(x, planes, axes):
-    """Largest height of a row of ``x`` above a hyperplane of ``planes`` (-inf for no rows)."""
-    out = np.full(x.shape[0], -np.inf)
-    for q in prange(x.shape[0]):
-        best = -np.inf
-        for s in range(planes.shape[0]):
-            best = max(best, _height(planes, s, x[q], len(axes)))
-        out[q] = best
-    return out.max() if x.shape[0] else -np.inf
+    return simplices, neighbors, normals, offsets, is_vertex, volume, valid.all() and below.all()

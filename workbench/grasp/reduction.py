@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._validation import as_points
-from .hull import WrenchHull, distinct_rows
+from .hull import distinct_rows, hull_vertices
 
 
 def hull_contacts(points, normals, tangents=None) -> np.ndarray:
@@ -25,7 +25,7 @@ def hull_contacts(points, normals, tangents=None) -> np.ndarray:
     Contacts are grouped by identical normal rows (and identical tangent rows
     when ``tangents`` is given); within each group only the vertices of the
     convex hull of the positions are kept (computed in the group's affine span,
-    see :class:`WrenchHull`).
+    see :func:`~workbench.grasp.hull.hull_vertices`).
 
     Parameters
     ----------
@@ -52,5 +52,5 @@ def hull_contacts(points, normals, tangents=None) -> np.ndarray:
         if len(members) <= 2:
             kept.append(members)
         else:
-            kept.append(members[WrenchHull(p[members]).vertices])
+            kept.append(members[hull_vertices(p[members])])
     return np.sort(np.concatenate(kept))
