@@ -32,9 +32,11 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
    facet keeps the one hyperplane of its first simplex, where the combination
    would tilt each added simplex by up to ``tol`` over its width (enough to
    move the distance from the origin to the nearest facet, Q1, by 1e-12
-   relative on tactile-region wrench sets). Neighbours across the other ridges
-   of the new simplices are matched by hashing their ``d - 2`` shared
-   vertices; the neighbour across ``r`` is ``G``.
+   relative on tactile-region wrench sets). The neighbour across ``r`` is
+   ``G``. Two new simplices over two horizon ridges of one visible facet are
+   neighbours across the ridge through the apex and the ridges' common
+   ``d - 3`` face; the other neighbours are matched by hashing their
+   ``d - 2`` shared vertices.
 4. The outside points of the deleted facets go to the first new facet they lie
    above; the others are inside the new hull and are dropped.
 5. The volume is the signed sum of the cones from an interior point over the
@@ -292,6 +294,7 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
     following = np.full(n, -1, np.int64)         # next point in the same outside set
     table = np.zeros((1 << 12, 4), np.int64)     # step, key, facet, position
     ridge = np.empty(d, np.int64)
+    own = np.empty(d, np.int64)                  # the new simplex over each ridge of a facet
     work = np.empty((d, d))
     n_free, n_heap, count = 0, 0, d + 1
     for i in range(d + 1):
@@ -415,8 +418,14 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
                         ridge[s + 1] = ridge[s]
                         s -= 1
                     ridge[s + 1] = value_r
+                own[j] = h
                 for i in range(d):
                     if i == j:
+                        continue
+                    if geo[topo[f, d + i], d + 1] == -step:
+                        # ridge i of f is on the horizon too: its cone is the neighbour
+                        if i < j:
+                            topo[h, d + i], topo[own[i], d + j] = own[i], h
                         continue
                     left_out, key = topo[h, i], 0
                     for r in range(m):
