@@ -140,22 +140,36 @@ def bench_measures(rng, quick):
           "Q1 from its facet offsets)")
 
 
-def bench_region_150(rng):
-    p, n = shell_region(rng, 150)
-    t, q = timed(quality_measures, p, n, mu=MU, center_of_mass=np.zeros(3), repeat=3)
-    e_t, e = timed(grasp_epsilon_quality, p, n, mu=MU, center_of_mass=np.zeros(3), repeat=3)
-    print(f"150-tactel region (7 faces): all of Q1-Q6 in {1e3 * t:.1f} ms "
-          f"(Q1 = {q.q1:.4f}, Q2 = {q.q2:.4g}, force closure {q.force_closure}); "
-          f"Q1 only in {1e3 * e_t:.1f} ms (Q1 = {e.q1:.4f}, {len(e.subset)} wrenches hulled)")
-    keep = hull_contacts(p, n)
-    reduced = primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3))
-    centred = reduced - reduced.mean(axis=0)
-    h_t, ours = timed(quickhull, centred, repeat=3)
-    q_t, hull = timed(ConvexHull, centred, repeat=3)
-    print(f"  of which the hull (for Q2): {1e3 * h_t:.1f} ms (Qhull: {1e3 * q_t:.1f} ms, ratio "
-          f"{q_t / h_t:.1f}) for the {len(keep)} contacts left by the shared-normal reduction "
-          f"({len(reduced)} wrenches, {len(ours.vertices)} of them vertices, "
-          f"{len(ours.simplices)} simplices, |dV|/V {abs(ours.volume / hull.volume - 1):.1e})")
+def bench_region_150(rng, quick):
+    """The issue's target: Q1 + Q2 + force closure of a 150-tactel region in under 50 ms."""
+    count = 3 if quick else 8
+    print(f"150-tactel regions (7 faces), {count} regions, best of 3 runs each:")
+    measures, wrench_space, hulls, qhulls = [], [], [], []
+    for _ in range(count):
+        p, n = shell_region(rng, 150)
+        t, q = timed(quality_measures, p, n, mu=MU, center_of_mass=np.zeros(3), repeat=3)
+        g_t, space = timed(grasp_wrench_space, p, n, mu=MU, center_of_mass=np.zeros(3),
+                           repeat=3)
+        keep = hull_contacts(p, n)
+        reduced = primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3))
+        centred = reduced - reduced.mean(axis=0)
+        h_t, ours = timed(quickhull, centred, repeat=3)
+        q_t, hull = timed(ConvexHull, centred, repeat=3)
+        assert abs(ours.volume / hull.volume - 1) < 1e-12 and space.q1 == q.q1
+        measures.append(t)
+        wrench_space.append(g_t)
+        hulls.append(h_t)
+        qhulls.append(q_t)
+    for label, times in [("Q1 + Q2 + force closure (grasp_wrench_space)", wrench_space),
+                         ("all of Q1-Q6 (quality_measures)", measures),
+                         ("  of which the hull of the reduced wrenches", hulls),
+                         ("  the same hull by Qhull", qhulls)]:
+        ms = 1e3 * np.array(times)
+        print(f"  {label:<46} median {np.median(ms):6.1f} ms, max {np.max(ms):6.1f} ms")
+    print(f"  hull speed-up over Qhull: median {np.median(np.array(qhulls) / hulls):.1f}; "
+          f"{len(keep)} contacts left by the shared-normal reduction ({len(reduced)} wrenches, "
+          f"{len(ours.simplices)} simplices); last region Q1 = {q.q1:.4f}, Q2 = {q.q2:.4g}, "
+          f"force closure {q.force_closure}")
 
 
 def bench_region_q1(rng, quick):
@@ -251,7 +265,7 @@ def main():
     rng = np.random.default_rng(args.seed)
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     bench_measures(rng, args.quick)
-    bench_region_150(rng)
+    bench_region_150(rng, args.quick)
     bench_region_q1(rng, args.quick)
     bench_coverage(rng, args.quick)
 
