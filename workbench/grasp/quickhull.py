@@ -264,16 +264,16 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
     line each, and the ``topo`` rows only of the facets found visible. The
     arrays are allocated uninitialised with room for ``128 n + 1024`` slots;
     a slot is written in full when it is created, so only the memory of the
-    slots in use is ever touched (fresh pages cost a page fault each, which
-    on the 224-wrench region set was about a sixth of the time).
+    slots in use is ever touched (each fresh page costs a page fault; zeroing
+    the whole capacity cost about a sixth of the time on the 224-wrench
+    region set).
 
     A failed combinatorial check (module docstring) returns ``_BROKEN``; the
     geometric ones are :func:`_finish`'s.
 
     ``axes`` is any tuple of ``d`` items: numba compiles one specialisation of
-    this function (and of :func:`_finish`) per tuple
-    length, so that every loop over coordinates has a constant trip count and
-    is unrolled.
+    this function (and of :func:`_finish`) per tuple length, so that every
+    loop over coordinates has a constant trip count and is unrolled.
 
     Returns ``(status, topo, geo, alive, count)``; slots ``< count`` with
     ``alive`` set are the hull's simplices.
