@@ -14,8 +14,12 @@ minutes, so that baseline keeps its Qhull hull of all wrenches and reads Q1
 from the facet offsets; the differences are the shared-normal reduction and the
 hull builder (:mod:`workbench.grasp.quickhull`).
 
+150-tactel regions: Q1 + Q2 + force closure and all of Q1-Q6 (median and
+maximum over several regions), with the hull's time next to Qhull's for the
+same wrenches, which shows how fast the machine is at the moment.
+
 Q1 only: :func:`grasp_epsilon_quality` (cutting planes on a subset of the
-wrenches) against Q1 read from the whole hull, for the same tactile regions.
+wrenches) against Q1 read from the whole hull, for tactile regions of 50-200 tactels.
 
 Coverage: 10^5 task wrenches (a smooth random walk, as a haptic recording at
 100 Hz would give) for many grasps, at k0; baseline: every task wrench against
@@ -141,7 +145,7 @@ def bench_measures(rng, quick):
 
 
 def bench_region_150(rng, quick):
-    """The issue's target: Q1 + Q2 + force closure of a 150-tactel region in under 50 ms."""
+    """Q1 + Q2 + force closure (target: under 50 ms) and Q1-Q6 of 150-tactel regions."""
     count = 3 if quick else 8
     print(f"150-tactel regions (7 faces), {count} regions, best of 3 runs each:")
     measures, wrench_space, hulls, qhulls = [], [], [], []

@@ -93,7 +93,7 @@ def distinct_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     The same as ``numpy.unique(points, axis=0, return_index=True,
     return_inverse=True)[1:]`` (rows compare as numbers, so ``-0.0 == 0.0``)
-    from one ``numpy.lexsort``, several times faster on the small arrays of
+    from one ``numpy.lexsort``, about five times faster on the small arrays of
     contact sets than ``unique``'s sort of structured rows.
 
     Parameters
@@ -175,7 +175,7 @@ def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
 
     The same as ``WrenchHull(points, rtol=rtol).vertices`` (rules 1-4) without
     the facets: the distinct points are projected once onto their affine span
-    and hulled there. Several times faster on the small sets of
+    and hulled there. About twice as fast on the small sets of
     :func:`~workbench.grasp.reduction.hull_contacts` (tactels on a face).
 
     Parameters
