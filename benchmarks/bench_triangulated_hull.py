@@ -42,7 +42,7 @@ def distinct_planes(normals, offsets):
 def region_sets(rng, count):
     """(label, distinct wrenches) of tactile regions of 50-200 tactels, with and without reduction.
 
-    The first region has 150 tactels, the issue's case.
+    The first region has 150 tactels, the case timed against 50 ms in bench_grasp_quality.py.
     """
     sets = []
     for i in range(count):

@@ -170,6 +170,11 @@ def affine_span(points: np.ndarray, rtol: float) -> AffineSpan:
     return AffineSpan(first, center, centred, s, vt, rank)
 
 
+def _segment_ends(first: np.ndarray, coordinate: np.ndarray) -> np.ndarray:
+    """Sorted indices (into the input, via ``first``) of the two ends of a set on a line."""
+    return np.unique(first[[np.argmin(coordinate), np.argmax(coordinate)]])
+
+
 def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
     """Indices of the vertices of the convex hull of a point set of any affine rank.
 
@@ -197,7 +202,7 @@ def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
         return span.first[:1]
     inside = span.centred @ span.basis[:span.rank].T
     if span.rank == 1:
-        return np.unique(span.first[[np.argmin(inside[:, 0]), np.argmax(inside[:, 0])]])
+        return _segment_ends(span.first, inside[:, 0])
     built = quickhull(inside)
     if built is None:
         return WrenchHull(x, rtol=rtol).vertices
@@ -279,10 +284,10 @@ class WrenchHull:
     def _full(self, centred: np.ndarray, first: np.ndarray):
         """Hull of a full-rank set (rule 4); None if every method fails."""
         if self.dim == 1:
-            lo, hi = np.argmin(centred[:, 0]), np.argmax(centred[:, 0])
-            self.vertices = np.unique(first[[lo, hi]])
-            self.volume = float(centred[hi, 0] - centred[lo, 0])
-            return np.array([[1.0], [-1.0]]), np.array([centred[hi, 0], -centred[lo, 0]])
+            lo, hi = np.min(centred[:, 0]), np.max(centred[:, 0])
+            self.vertices = _segment_ends(first, centred[:, 0])
+            self.volume = float(hi - lo)
+            return np.array([[1.0], [-1.0]]), np.array([hi, -lo])
         built = quickhull(centred)
         if built is None:
             built = self._qhull(centred)
