@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -101,6 +101,7 @@ def test_coverage_grows_with_the_scale(k, factor):
 
 @settings(deadline=None, max_examples=10)
 @given(st.integers(0, 10_000))
+@example(seed=4372)                     # 6 of 120 samples move: exactly the bound
 def test_coverage_is_invariant_to_rotating_grasp_and_task_together(seed):
     rng = np.random.default_rng(seed)
     rot = Rotation.random(random_state=seed)
@@ -109,8 +110,9 @@ def test_coverage_is_invariant_to_rotating_grasp_and_task_together(seed):
     a = CoverageScore(TaskWrenchSet(required), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(CUBE_POINTS, CUBE_NORMALS)
     b = CoverageScore(TaskWrenchSet(turned), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(rot.apply(CUBE_POINTS),
                                                                                  rot.apply(CUBE_NORMALS))
-    # the 8-edge cones turn with the contacts only up to their own roll, so allow the boundary samples to move
-    assert abs(a - b) <= 0.05
+    # the 8-edge cones turn with the contacts only up to their own roll, so allow the boundary samples to move:
+    # at most 5 % of them, counted in samples (0.775 - 0.725 is 0.05000000000000004 in floating point)
+    assert round(abs(a - b) * len(required)) <= 0.05 * len(required)
 
 
 # -- selection rules -----------------------------------------------------------------------------------------------
