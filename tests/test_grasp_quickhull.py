@@ -148,6 +148,20 @@ def test_a_hull_that_outgrows_its_facet_budget_is_refused(monkeypatch):
     assert quickhull(x) is None
 
 
+def test_sub_ridge_keys_that_collide_are_refused_not_mismatched():
+    """All vertex keys equal: every sub-ridge of a step gets one key, met more than twice."""
+    import workbench.grasp.quickhull as q
+
+    x = np.random.default_rng(6).normal(size=(40, 6))
+    tol = q.PLANE_RTOL * float(np.max(np.linalg.norm(x, axis=1)))
+    start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
+    assert ok
+    for keys, expected in [(q.vertex_keys(len(x)), q._OK), (np.zeros(len(x), np.uint64), q._BROKEN)]:
+        status, *_ = q._build(x, start, normals, offsets, interior, tol, keys, q.MAX_FACETS,
+                              (0,) * 6)
+        assert status == expected
+
+
 def build_cube(d):
     """The internal arrays of a cube's hull, before :func:`_finish` checks them."""
     import workbench.grasp.quickhull as q
@@ -155,9 +169,8 @@ def build_cube(d):
     x = cube(d)
     tol = q.PLANE_RTOL * np.sqrt(d)
     start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
-    bits = int(len(x) - 1).bit_length()
-    status, topo, geo, alive, count = q._build(x, start, normals, offsets, interior, tol, bits,
-                                               q.MAX_FACETS, (0,) * d)
+    status, topo, geo, alive, count = q._build(x, start, normals, offsets, interior, tol,
+                                               q.vertex_keys(len(x)), q.MAX_FACETS, (0,) * d)
     assert ok and status == q._OK
     return x, topo, geo, alive, count, interior, q.CHECK_FACTOR * tol
 

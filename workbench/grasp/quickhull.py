@@ -35,15 +35,19 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
    relative on tactile-region wrench sets). The neighbour across ``r`` is
    ``G``. Two new simplices over two horizon ridges of one visible facet are
    neighbours across the ridge through the apex and the ridges' common
-   ``d - 3`` face; the other neighbours are matched by hashing their
-   ``d - 2`` shared vertices.
+   ``d - 3`` face; the other neighbours are matched in a hash table by the
+   key of their ``d - 2`` shared vertices other than the apex: the sum of
+   random 64-bit vertex keys (:func:`vertex_keys`), which needs neither
+   sorting nor a bound on the number of points. Two different vertex sets
+   with one key would be met four times, which the build refuses (below), so
+   a wrong match cannot pass.
 4. The outside points of the deleted facets go to the first new facet they lie
    above; the others are inside the new hull and are dropped.
 5. The volume is the signed sum of the cones from an interior point over the
    simplices (:func:`_finish`).
 
 Checks that make :func:`quickhull` refuse the set (return None). While it
-builds: a sub-ridge shared by more than two new simplices or by one, and new
+builds: a sub-ridge key met more than twice in one step or only once, and new
 simplices that are not connected (a hidden island in the visible region).
 On the finished hull, each with the allowance ``CHECK_FACTOR * tol``: a
 neighbour that is not live or does not list the simplex back; a hyperplane
@@ -69,6 +73,7 @@ References
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,8 +93,8 @@ _OK, _FULL, _BROKEN = 0, 1, 2
 MAX_FACETS = 1 << 23
 """Facet slots (live and recycled) beyond which :func:`quickhull` gives up (about 1 GB in 6-D)."""
 
-_HASH = 0x5851F42D4C957F2D
-"""Odd multiplier of the sub-ridge hash (Knuth's MMIX LCG constant)."""
+KEY_SEED = 0x5EED
+"""Seed of the random vertex keys whose sums identify sub-ridges (:func:`vertex_keys`)."""
 
 
 @dataclass(frozen=True)
@@ -136,21 +141,20 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
     -------
     Triangulation or None
         None when the initial simplex is too flat, the hull needs more than
-        ``MAX_FACETS`` facet slots, vertex indices do not fit the sub-ridge
-        keys, or a check fails; the caller then needs another method.
+        ``MAX_FACETS`` facet slots, or a check fails; the caller then needs
+        another method.
     """
     x = np.ascontiguousarray(points, dtype=float)
     n, dim = x.shape
-    bits = max(1, int(n - 1).bit_length())
-    if dim < 2 or n <= dim or (dim - 2) * bits > 62:
+    if dim < 2 or n <= dim:
         return None
     limit = PLANE_RTOL * float(np.max(np.linalg.norm(x, axis=1))) if tol is None else float(tol)
     axes = (0,) * dim
     start, normals, offsets, interior, ok = _initial_simplex(x, limit)
     if not ok:
         return None
-    status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit, bits,
-                                             MAX_FACETS, axes)
+    status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
+                                             vertex_keys(n), MAX_FACETS, axes)
     if status != _OK:
         return None
     simplices, neighbors, normals, offsets, is_vertex, volume, ok = _finish(
@@ -159,6 +163,24 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
         return None
     return Triangulation(simplices, neighbors, normals, offsets, np.flatnonzero(is_vertex),
                          float(volume))
+
+
+def vertex_keys(n: int) -> np.ndarray:
+    """Random 64-bit keys of ``n`` points, fixed by ``KEY_SEED``.
+
+    The key of a vertex set is the sum of its vertices' keys modulo ``2**64``
+    (Zobrist hashing): it does not depend on the order of the vertices, and
+    the key of a set with one vertex left out is one subtraction away.
+    """
+    return _key_table(max(10, int(n - 1).bit_length()))[:n]
+
+
+@functools.lru_cache(maxsize=None)
+def _key_table(bits: int) -> np.ndarray:
+    """``2**bits`` vertex keys (one table per size class, so a call costs no generator)."""
+    keys = np.random.default_rng(KEY_SEED).integers(0, 2**64, size=1 << bits, dtype=np.uint64)
+    keys.setflags(write=False)
+    return keys
 
 
 @njit(cache=True, nogil=True)
@@ -250,7 +272,7 @@ def _pop(keys, items, size):
 
 
 @njit(cache=True, nogil=True)
-def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
+def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
     """Steps 1-4 of the module docstring; the facet arrays grow as needed up to ``max_facets``.
 
     A facet slot is one row of ``geo`` (unit normal, offset, and the step that
@@ -268,8 +290,9 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
     the whole capacity cost about a sixth of the time on the 224-wrench
     region set).
 
-    A failed combinatorial check (module docstring) returns ``_BROKEN``; the
-    geometric ones are :func:`_finish`'s.
+    ``keys`` are the points' :func:`vertex_keys` (``uint64``). A failed
+    combinatorial check (module docstring) returns ``_BROKEN``; the geometric
+    ones are :func:`_finish`'s.
 
     ``axes`` is any tuple of ``d`` items: numba compiles one specialisation of
     this function (and of :func:`_finish`) per tuple length, so that every
@@ -293,7 +316,6 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
     heap_items = np.empty(capacity, np.int64)
     following = np.full(n, -1, np.int64)         # next point in the same outside set
     table = np.zeros((1 << 12, 4), np.int64)     # step, key, facet, position
-    ridge = np.empty(d, np.int64)
     own = np.empty(d, np.int64)                  # the new simplex over each ridge of a facet
     work = np.empty((d, d))
     n_free, n_heap, count = 0, 0, d + 1
@@ -372,6 +394,9 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
         for a in range(n_visible):
             f = visible[a]
             above = _height(geo, f, point, d)
+            total = np.uint64(0)                 # key of f's vertex set
+            for c in range(d):
+                total += keys[topo[f, c]]
             for j in range(d):
                 g = topo[f, d + j]
                 if geo[g, d + 1] == step:
@@ -406,18 +431,6 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
                     if topo[g, d + c] == f:
                         topo[g, d + c] = h
                         break
-                # the ridge's vertices, sorted once; each sub-ridge leaves one out
-                m = 0
-                for c in range(d):
-                    if c != j:
-                        ridge[m] = topo[h, c]
-                        m += 1
-                for r in range(1, m):
-                    value_r, s = ridge[r], r - 1
-                    while s >= 0 and ridge[s] > value_r:
-                        ridge[s + 1] = ridge[s]
-                        s -= 1
-                    ridge[s + 1] = value_r
                 own[j] = h
                 for i in range(d):
                     if i == j:
@@ -427,11 +440,8 @@ def _build(x, start, normals0, offsets0, interior, tol, bits, max_facets, axes):
                         if i < j:
                             topo[h, d + i], topo[own[i], d + j] = own[i], h
                         continue
-                    left_out, key = topo[h, i], 0
-                    for r in range(m):
-                        if ridge[r] != left_out:
-                            key = (key << bits) | ridge[r]
-                    slot = ((key * _HASH) >> 17) & (size - 1)
+                    key = np.int64(total - keys[topo[f, j]] - keys[topo[f, i]])
+                    slot = key & (size - 1)
                     while True:
                         if table[slot, 0] != step:
                             table[slot, 0], table[slot, 1] = step, key
