@@ -255,7 +255,7 @@ class WrenchHull:
         self.rtol = float(rtol)
         self.qhull_options: str | None = None
         self.volume = 0.0
-        self._triangulation: tuple[np.ndarray, np.ndarray] | None = None
+        self._triangulation: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         if len(x) == 0:
             self.affine_rank = -1
             self.vertices = np.empty(0, dtype=int)
@@ -295,7 +295,7 @@ class WrenchHull:
             return None
         self.vertices = np.sort(first[built.vertices])
         self.volume = built.volume
-        self._triangulation = (first[built.simplices], built.neighbors)
+        self._triangulation = (first, built.simplices, built.neighbors)
         return built.normals, built.offsets
 
     def _qhull(self, centred: np.ndarray) -> Triangulation | None:
@@ -374,9 +374,9 @@ class WrenchHull:
 
         if self._triangulation is None or not self.force_closure:
             return None
-        simplices, neighbors = self._triangulation
+        first, simplices, neighbors = self._triangulation
         normals, offsets = self._raw
-        vertices = np.transpose(self.points[simplices], (0, 2, 1))
+        vertices = np.transpose(self.points[first[simplices]], (0, 2, 1))
         return CentralFan(vertices, neighbors, normals, offsets, self.min_offset, self.tol)
 
     @property
