@@ -7,8 +7,8 @@ in a 2-plane, so each contact gives a flat ``m``-gon in wrench space); Qhull
 spends most of its time merging the facets such points create, whereas a
 *placing* triangulation needs no merging at all. On the wrenches of a
 150-tactel contact region (224 after the shared-normal reduction, 28,000
-boundary simplices) this is about 10 times faster than Qhull, and 7-13 times
-on the region sets of ``benchmarks/bench_triangulated_hull.py``.
+boundary simplices) this is 11-13 times faster than Qhull, and 8-13 times on
+the region sets of ``benchmarks/bench_triangulated_hull.py``.
 
 The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
 
