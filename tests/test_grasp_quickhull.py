@@ -156,7 +156,9 @@ def test_sub_ridge_keys_that_collide_are_refused_not_mismatched():
     tol = q.PLANE_RTOL * float(np.max(np.linalg.norm(x, axis=1)))
     start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
     assert ok
-    for keys, expected in [(q.vertex_keys(len(x)), q._OK), (np.zeros(len(x), np.uint64), q._BROKEN)]:
+    equal = np.zeros(len(x), np.uint64)
+    equal.setflags(write=False)             # typed like vertex_keys: no second compilation
+    for keys, expected in [(q.vertex_keys(len(x)), q._OK), (equal, q._BROKEN)]:
         status, *_ = q._build(x, start, normals, offsets, interior, tol, keys, q.MAX_FACETS,
                               (0,) * 6)
         assert status == expected
