@@ -440,6 +440,7 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
                         if i < j:
                             topo[h, d + i], topo[own[i], d + j] = own[i], h
                         continue
+                    # f's vertices but j and i: what h shares with its neighbour across i
                     key = np.int64(total - keys[topo[f, j]] - keys[topo[f, i]])
                     slot = key & (size - 1)
                     while True:
