@@ -157,3 +157,137 @@ def test_sources_inside_the_dataset_are_recorded_relative_to_it(tmp_path):
     reopened = Dataset.open(tmp_path / "ds")
     assert list(reopened.catalog.source_path) == ["raw/a.csv", str(tmp_path / "elsewhere.csv")]
     assert reopened.read(reopened.ids()[0]).meta.source_path == "raw/a.csv"
+
+
+def tampered_catalog(folder: Path, **columns) -> Path:
+    """Rewrite the catalog of ``folder`` with some columns replaced (a list per column) or dropped (``None``)."""
+    file = folder / "catalog.parquet"
+    catalog = pd.read_parquet(file)
+    for name, values in columns.items():
+        if values is None:
+            catalog = catalog.drop(columns=name)
+        else:
+            catalog[name] = values
+    catalog.to_parquet(file, index=False)
+    return file
+
+
+@pytest.mark.parametrize("rid", ["../../secret", "glove-s01/../../x", "/etc/passwd", "", "Glove-S01", "a" * 201])
+def test_ids_read_from_a_catalog_are_checked_like_new_ones(tmp_path, rid):
+    folder = tmp_path / "ds"
+    Dataset.create(folder).add([make_glove_recording()])
+    (tmp_path / "secret.parquet").write_bytes((folder / "recordings" / "glove-s01-mug-medium_wrap-t01.parquet").read_bytes())
+    file = tampered_catalog(folder, recording_id=[rid])
+    with pytest.raises(DatasetError) as caught:
+        Dataset.open(folder).read(rid)
+    assert caught.value.path == file and caught.value.field == "recording_id" and repr(rid) in str(caught.value)
+
+
+def test_a_catalog_listing_an_id_twice_is_refused(tmp_path):
+    folder = tmp_path / "ds"
+    Dataset.create(folder).add([make_glove_recording(trial=t) for t in (1, 2)])
+    file = tampered_catalog(folder, recording_id=["glove-a", "glove-a"])
+    with pytest.raises(DatasetError, match="listed twice") as caught:
+        Dataset.open(folder)
+    assert caught.value.path == file
+
+
+def test_damaged_dataset_files_give_one_typed_error_naming_the_file(tmp_path):
+    folder = tmp_path / "ds"
+    Dataset.create(folder).add([make_glove_recording()])
+    good_catalog = (folder / "catalog.parquet").read_bytes()
+    (folder / "catalog.parquet").write_bytes(good_catalog[: len(good_catalog) // 2])
+    with pytest.raises(DatasetError, match="cannot read the catalog") as caught:
+        Dataset.open(folder)
+    assert caught.value.path == folder / "catalog.parquet"
+    (folder / "catalog.parquet").write_bytes(good_catalog)
+    for missing in ("recording_id", "trial", "sha256"):
+        tampered_catalog(folder, **{missing: None})
+        with pytest.raises(DatasetError, match="lacks column") as caught:
+            Dataset.open(folder)
+        assert caught.value.path == folder / "catalog.parquet" and caught.value.field == missing
+        (folder / "catalog.parquet").write_bytes(good_catalog)
+    tampered_catalog(folder, n_samples=["many"])
+    with pytest.raises(DatasetError, match="catalog column has type .*string, not int64") as caught:
+        Dataset.open(folder)
+    assert caught.value.field == "n_samples"
+    (folder / "catalog.parquet").write_bytes(good_catalog)
+    for text, kind in (("[1, 2]", "an array"), ('"name"', "a string"), ("null", "null"), ("3", "a number")):
+        (folder / "dataset.json").write_text(text)
+        with pytest.raises(DatasetError, match=f"must hold a JSON object, not {kind}") as caught:
+            Dataset.open(folder)
+        assert caught.value.path == folder / "dataset.json"
+    (folder / "dataset.json").write_bytes(b"\xff\xfe{")
+    with pytest.raises(DatasetError, match="cannot read") as caught:
+        Dataset.open(folder)
+    assert caught.value.path == folder / "dataset.json"
+
+
+def test_a_failed_first_ingest_leaves_a_folder_that_was_not_a_dataset_as_it_was(tmp_path):
+    folder = tmp_path / "notes"
+    folder.mkdir()
+    (folder / "notes.txt").write_text("keep me")
+    before = snapshot(folder)
+
+    def recordings():
+        yield make_glove_recording(trial=1)
+        raise DatasetError("reader failed on the second file")
+
+    with pytest.raises(DatasetError, match="second file"):
+        Dataset.open_or_new(folder).add(recordings())
+    assert snapshot(folder) == before and sorted(p.name for p in folder.iterdir()) == ["notes.txt"]
+    with pytest.raises(DatasetError, match="reader failed"):
+        Dataset.open_or_new(tmp_path / "new" / "deeper").add(recordings())
+    assert not (tmp_path / "new").exists()
+    ds = Dataset.open_or_new(folder)
+    ds.add([make_glove_recording(trial=1)])
+    assert Dataset.open(folder).ids() == ["glove-s01-mug-medium_wrap-t01"] and (folder / "notes.txt").is_file()
+
+
+@pytest.mark.parametrize("leftover", ["catalog.parquet", "recordings/x.parquet"])
+def test_a_folder_with_store_files_but_no_dataset_json_is_not_taken_over(tmp_path, leftover):
+    folder = tmp_path / "other"
+    (folder / leftover).parent.mkdir(parents=True, exist_ok=True)
+    (folder / leftover).write_text("someone else's")
+    before = snapshot(folder)
+    with pytest.raises(DatasetError, match="it is not a dataset"):
+        Dataset.open_or_new(folder).add([make_glove_recording()])
+    assert snapshot(folder) == before
+
+
+def test_non_ascii_labels_give_distinct_readable_ids():
+    a = make_recording_id(make_glove_recording().meta.replace(subject="日本"))
+    b = make_recording_id(make_glove_recording().meta.replace(subject="中国"))
+    assert a != b and a.startswith("glove-") and a.endswith("-mug-medium_wrap-t01")
+    assert make_recording_id(make_glove_recording().meta.replace(subject="José", object="Crème brûlée")) == (
+        "glove-jose-creme_brulee-medium_wrap-t01"
+    )
+    mixed = make_recording_id(make_glove_recording().meta.replace(subject="s01_日本"))
+    assert mixed.split("-")[1].startswith("s01_") and len(mixed.split("-")[1]) == len("s01_") + 8
+
+
+def test_non_ascii_labels_can_be_stored_side_by_side(tmp_path):
+    ds = Dataset.create(tmp_path / "ds")
+    ds.add([make_glove_recording(sha256="a" * 64).with_meta(subject="日本"), make_glove_recording(sha256="b" * 64).with_meta(subject="中国")])
+    reopened = Dataset.open(tmp_path / "ds")
+    assert sorted(reopened.catalog.subject) == sorted(["日本", "中国"])
+    assert all(reopened.read(rid).meta.subject in ("日本", "中国") for rid in reopened.ids())
+
+
+def test_long_labels_are_cut_and_stay_unique(tmp_path):
+    long_a, long_b = "x" * 299 + "a", "x" * 299 + "b"
+    ds = Dataset.create(tmp_path / "ds")
+    ds.add([make_glove_recording(sha256="a" * 64).with_meta(object=long_a), make_glove_recording(sha256="b" * 64).with_meta(object=long_b)])
+    ids = Dataset.open(tmp_path / "ds").ids()
+    assert len(set(ids)) == 2 and all(len(rid) <= 200 and rid.startswith("glove-s01-xxxx") for rid in ids)
+    assert sorted(Dataset.open(tmp_path / "ds").catalog.object) == [long_a, long_b]
+    bare = make_glove_recording().meta.replace(subject=None, object=None, grasp_type=None, trial=None, source_path="/x/" + "y" * 250 + ".csv")
+    assert len(make_recording_id(bare)) <= 200
+
+
+def test_a_trial_the_catalog_cannot_hold_is_a_typed_error(tmp_path):
+    rec = make_glove_recording().with_meta(trial=99999999999999999999)
+    with pytest.raises(DatasetError) as caught:
+        Dataset.create(tmp_path / "ds").add([rec])
+    assert caught.value.field == "trial" and "99999999999999999999" in str(caught.value)
+    assert len(Dataset.open(tmp_path / "ds")) == 0

@@ -86,6 +86,10 @@ class DatasetError(WorkbenchError):
     """A dataset folder is missing, malformed, or an operation on it conflicts."""
 
 
+class DatasetBusyError(DatasetError):
+    """Another process kept writing to a dataset for longer than this writer would wait."""
+
+
 class StudyError(WorkbenchError):
     """A study cannot run: unknown name, missing inputs, or invalid parameters."""
 

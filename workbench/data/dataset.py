@@ -3,9 +3,10 @@
 Layout on disk::
 
     <dataset>/
-      dataset.json                   name, schema version, description, provenance
-      catalog.parquet                one row per recording (see CATALOG_COLUMNS)
+      dataset.json                        a JSON object: name, schema version, description, provenance
+      catalog.parquet                     one row per recording (see :mod:`workbench.data.catalog`)
       recordings/<recording_id>.parquet   the samples, with a time_s column
+      .lock                               the writer lock (see :mod:`workbench.data.writer_lock`)
 
 Each recording file also carries the full metadata as JSON in its Parquet schema
 metadata (key ``workbench.meta``), so a file copied out of a dataset is still
@@ -13,13 +14,30 @@ self-describing. A source file that lies inside the dataset folder (``raw/``)
 is recorded by its path relative to the folder, so a dataset can be moved or
 copied whole.
 
-Writes are transactions. New recording files are first written to a staging
-folder inside the dataset (same file system), then moved into ``recordings/``,
-and the catalog is replaced last with :func:`os.replace`, which is atomic. The
-catalog is the commit point: an error at any step before it removes what the
-transaction wrote, so the folder is exactly as it was; after a hard crash, files
-that the catalog does not name are stale and the next write removes them.
-A dataset has one writer at a time.
+Writes are transactions, and a dataset has one writer at a time. A writer first
+takes the folder's lock, waiting for the writer before it up to a bound, and
+then reads the catalog again, so what it adds lands on top of what that writer
+committed. New recording files are written to a staging folder unique to the
+transaction (``.staging-<random>``, on the same file system), then moved into
+``recordings/``, and the catalog is replaced last with :func:`os.replace`,
+which is atomic. The catalog is the commit point: an error at any step before
+it removes what the transaction wrote, so the folder is exactly as it was. That
+holds for a folder that was not a dataset yet, too: the first transaction
+writes ``dataset.json``, the empty catalog and ``recordings/`` only when it
+commits, and removes them again (and the lock file and any folder it made) if
+the commit fails.
+
+What a writer removes as stale. Every write happens under the lock, so while a
+writer holds it no other writer runs, and anything a writer left behind is from
+one that ended without finishing (a crash, ``kill -9``). At the start of each
+transaction the lock holder removes exactly these: staging folders
+``.staging-*``; regular files ``recordings/*.parquet`` that the catalog does not
+name (moved in by a commit that never reached the catalog); the temporary
+``.dataset.json.*`` and ``.catalog.parquet.*`` files of an interrupted atomic
+write. Nothing else is touched and no symlink is followed or removed: a dataset
+whose ``dataset.json``, ``catalog.parquet`` or ``recordings/`` is a symlink is
+refused with a :class:`~workbench.errors.DatasetError`, and a symlink among the
+candidates above is left alone.
 """
 
 from __future__ import annotations
@@ -28,7 +46,6 @@ import contextlib
 import hashlib
 import json
 import os
-import re
 import shutil
 import tempfile
 from dataclasses import dataclass, field
@@ -39,28 +56,21 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from workbench.data.catalog import CATALOG_COLUMNS, catalog_table, empty_catalog, read_catalog, write_catalog
 from workbench.data.recording import METADATA_FIELDS, Recording, RecordingMeta
+from workbench.data.recording_id import check_recording_id, make_recording_id
+from workbench.data.writer_lock import DEFAULT_WAIT_S, LOCK_NAME, writer_lock
 from workbench.errors import DatasetError
 
 #: Version of the on-disk layout written by this code.
 SCHEMA_VERSION: Final[int] = 1
 
-#: Catalog columns, in order.
-CATALOG_COLUMNS: Final[tuple[str, ...]] = (
-    "recording_id",
-    "modality",
-    "format",
-    "source_path",
-    "sha256",
-    "n_samples",
-    "sample_rate_hz",
-    "duration_s",
-    *METADATA_FIELDS,
-    "meta_json",
-)
-
 _META_KEY: Final[bytes] = b"workbench.meta"
-_SLUG = re.compile(r"[^a-z0-9]+")
+_INFO: Final[str] = "dataset.json"
+_CATALOG: Final[str] = "catalog.parquet"
+_RECORDINGS: Final[str] = "recordings"
+_STAGING_PREFIX: Final[str] = ".staging-"
+_JSON_KINDS: Final[dict[type, str]] = {list: "an array", str: "a string", int: "a number", float: "a number", bool: "a boolean"}
 
 
 def file_sha256(path: str | Path) -> str:
@@ -70,30 +80,6 @@ def file_sha256(path: str | Path) -> str:
         for block in iter(lambda: handle.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
-
-
-def slug(text: str) -> str:
-    """Lower-case, ``[a-z0-9_]`` only, runs of other characters folded to ``_``."""
-    return _SLUG.sub("_", str(text).lower()).strip("_")
-
-
-def make_recording_id(meta: RecordingMeta) -> str:
-    """A stable, readable id such as ``glove-s01-mug-medium_wrap-t03``.
-
-    Built from the modality, subject, object, grasp type or task and trial,
-    whichever are known. When none of them is known the source file's stem
-    stands in, so ids stay unique for unlabelled files.
-    """
-    parts = [meta.modality]
-    labels = [meta.subject, meta.object, meta.grasp_type or meta.task]
-    parts += [slug(x) for x in labels if x not in (None, "")]
-    if meta.trial is not None:
-        parts.append(f"t{int(meta.trial):02d}")
-    if len(parts) == 1:
-        if not meta.source_path:
-            raise DatasetError("a recording without labels needs a source path to be named")
-        parts.append(slug(Path(meta.source_path).stem))
-    return "-".join(parts)
 
 
 @dataclass
@@ -112,7 +98,7 @@ class AddResult:
 
 
 class Dataset:
-    """A dataset folder; use :meth:`create` or :meth:`open`, not the constructor.
+    """A dataset folder; use :meth:`create`, :meth:`open` or :meth:`open_or_new`, not the constructor.
 
     Examples
     --------
@@ -121,10 +107,11 @@ class Dataset:
     >>> ds.filter("modality == 'glove' and subject == 's01'")                   # doctest: +SKIP
     """
 
-    def __init__(self, path: Path, info: dict[str, Any]) -> None:
+    def __init__(self, path: Path, info: dict[str, Any], *, on_disk: bool, catalog: pd.DataFrame | None = None) -> None:
         self.path = path
         self.info = info
-        self._catalog: pd.DataFrame | None = None
+        self._on_disk = on_disk
+        self._catalog = catalog
 
     # -- opening -----------------------------------------------------------------
     @classmethod
@@ -136,12 +123,52 @@ class Dataset:
         description: str = "",
         provenance: dict[str, Any] | None = None,
         exist_ok: bool = False,
+        wait_s: float = DEFAULT_WAIT_S,
     ) -> "Dataset":
-        """Create an empty dataset folder (or open it if it exists and ``exist_ok``)."""
+        """Create an empty dataset folder (or open it if it exists and ``exist_ok``).
+
+        The folder may exist already, but must not hold a ``catalog.parquet``
+        or a non-empty ``recordings/`` of something that is not a dataset.
+        ``wait_s`` bounds the wait for another writer (see :meth:`transaction`).
+        """
+        dataset = cls.open_or_new(path, name=name, description=description, provenance=provenance)
+        with dataset.transaction(wait_s=wait_s) as tx:
+            if tx.existed and not exist_ok:
+                raise DatasetError("a dataset already exists here", path=dataset.path)
+        return dataset
+
+    @classmethod
+    def open(cls, path: str | Path) -> "Dataset":
+        """Open an existing dataset folder, checking ``dataset.json`` and the catalog.
+
+        Raises
+        ------
+        DatasetError
+            Naming the file at fault: no or malformed ``dataset.json``, another
+            schema version, a damaged catalog (see
+            :func:`~workbench.data.catalog.read_catalog`), a symlinked
+            ``dataset.json``, ``catalog.parquet`` or ``recordings/``.
+        """
         path = Path(path)
-        if (path / "dataset.json").exists():
-            if not exist_ok:
-                raise DatasetError("a dataset already exists here", path=path)
+        info = _read_info(path)
+        return cls(path, info, on_disk=True, catalog=read_catalog(path / _CATALOG))
+
+    @classmethod
+    def open_or_new(
+        cls,
+        path: str | Path,
+        *,
+        name: str | None = None,
+        description: str = "",
+        provenance: dict[str, Any] | None = None,
+    ) -> "Dataset":
+        """The dataset in ``path`` if there is one, else a new one that nothing is written for yet.
+
+        A new dataset is written by its first :meth:`transaction` when it
+        commits; if that fails, the folder is left as it was.
+        """
+        path = Path(path)
+        if os.path.lexists(path / _INFO):
             return cls.open(path)
         info = {
             "name": name or path.name,
@@ -149,34 +176,7 @@ class Dataset:
             "description": description,
             "provenance": provenance or {},
         }
-        path.mkdir(parents=True, exist_ok=True)
-        (path / "recordings").mkdir(exist_ok=True)
-        _write_atomic(path / "catalog.parquet", lambda f: _write_catalog(_empty_catalog(), f))
-        _write_atomic(
-            path / "dataset.json",
-            lambda f: Path(f).write_text(json.dumps(info, indent=2, sort_keys=True) + "\n"),
-        )
-        return cls(path, info)
-
-    @classmethod
-    def open(cls, path: str | Path) -> "Dataset":
-        """Open an existing dataset folder."""
-        path = Path(path)
-        info_file = path / "dataset.json"
-        if not info_file.is_file():
-            raise DatasetError("not a dataset folder (no dataset.json)", path=path)
-        try:
-            info = json.loads(info_file.read_text())
-        except json.JSONDecodeError as exc:
-            raise DatasetError(f"invalid JSON: {exc.msg}", path=info_file, line=exc.lineno) from None
-        version = info.get("schema_version")
-        if version != SCHEMA_VERSION:
-            raise DatasetError(
-                f"schema version {version!r} is not {SCHEMA_VERSION}", path=info_file, field="schema_version"
-            )
-        if not (path / "catalog.parquet").is_file():
-            raise DatasetError("dataset has no catalog.parquet", path=path)
-        return cls(path, info)
+        return cls(path, info, on_disk=False)
 
     # -- reading -----------------------------------------------------------------
     @property
@@ -188,8 +188,7 @@ class Dataset:
     def catalog(self) -> pd.DataFrame:
         """One row per recording, columns :data:`CATALOG_COLUMNS`."""
         if self._catalog is None:
-            catalog = pd.read_parquet(self.path / "catalog.parquet")
-            self._catalog = catalog.astype({"trial": "Int64"})  # nullable: unlabelled files have no trial
+            self._catalog = read_catalog(self.path / _CATALOG) if self._on_disk else empty_catalog()
         return self._catalog
 
     def __len__(self) -> int:
@@ -217,10 +216,13 @@ class Dataset:
         return rows
 
     def read(self, recording_id: str) -> Recording:
-        """Read one recording by id."""
+        """Read one recording by id (one the catalog names; a symlinked file is refused)."""
         if recording_id not in self:
             raise DatasetError(f"no recording {recording_id!r}", path=self.path)
-        return read_recording_file(self._recording_file(recording_id))
+        file = self._recording_file(recording_id)
+        if file.is_symlink():
+            raise DatasetError("recording file is a symlink; a dataset's files must lie in its folder", path=file)
+        return read_recording_file(file)
 
     def read_many(self, ids: Iterable[str] | None = None, query: str | None = None) -> Iterator[Recording]:
         """Read recordings by id, by catalog query, or all of them, lazily in catalog order."""
@@ -230,60 +232,143 @@ class Dataset:
             yield self.read(recording_id)
 
     # -- writing -----------------------------------------------------------------
-    def add(self, recordings: Iterable[Recording]) -> AddResult:
+    def add(self, recordings: Iterable[Recording], *, wait_s: float = DEFAULT_WAIT_S) -> AddResult:
         """Add recordings in one transaction (all or nothing).
 
         Re-adding a recording from the same source file (same SHA-256) under the
         same id is skipped and reported in :attr:`AddResult.skipped`. The
-        iterable is consumed lazily, so a reader failing on its fifth file leaves
-        the dataset unchanged.
+        iterable is consumed lazily, inside the transaction, so a reader failing
+        on its fifth file leaves the dataset unchanged.
+
+        Parameters
+        ----------
+        recordings
+            The recordings to add.
+        wait_s
+            Seconds to wait for another writer to finish (see :meth:`transaction`).
 
         Raises
         ------
         DatasetError
             If an id is taken by a different source file, or the same source file
             was already added under another id (different metadata).
+        DatasetBusyError
+            If another writer holds the dataset for longer than ``wait_s``.
         """
-        with self.transaction() as tx:
+        with self.transaction(wait_s=wait_s) as tx:
             for recording in recordings:
                 tx.add(recording)
         return tx.result
 
     @contextlib.contextmanager
-    def transaction(self) -> Iterator["_Transaction"]:
-        """Context manager that commits the added recordings on a clean exit."""
-        self._remove_stale()
-        staging = Path(tempfile.mkdtemp(prefix=".staging-", dir=self.path))
-        tx = _Transaction(self, staging)
+    def transaction(self, *, wait_s: float = DEFAULT_WAIT_S) -> Iterator["_Transaction"]:
+        """Context manager that holds the writer lock and commits the added recordings on a clean exit.
+
+        Waits up to ``wait_s`` seconds for another writer, then reads the
+        dataset again, removes what an ended writer left behind (see the module
+        docstring) and stages the recordings added through the yielded
+        transaction. On an error, nothing it wrote remains.
+
+        Raises
+        ------
+        DatasetBusyError
+            If another writer holds the dataset for longer than ``wait_s``.
+        """
+        made = _make_folders(self.path)
         try:
-            yield tx
-            tx.commit()
-        finally:
-            shutil.rmtree(staging, ignore_errors=True)
-            self._catalog = None
+            lock_was_there = os.path.lexists(self.path / LOCK_NAME)
+            with writer_lock(self.path, wait_s):
+                created: list[Path] = []
+                try:
+                    existed = self._reload()
+                    if existed:
+                        self._remove_stale()
+                    staging = Path(tempfile.mkdtemp(prefix=_STAGING_PREFIX, dir=self.path))
+                    try:
+                        tx = _Transaction(self, staging, existed=existed, created=created)
+                        yield tx
+                        tx.commit()
+                    finally:
+                        shutil.rmtree(staging, ignore_errors=True)
+                        self._catalog = None
+                except BaseException:
+                    # Still under the lock: a lock file removed after its release could be another writer's.
+                    self._on_disk = self._on_disk and not created
+                    _remove_made(created[::-1] + ([] if lock_was_there else [self.path / LOCK_NAME]))
+                    raise
+        except BaseException:
+            _remove_made(made)
+            raise
+
+    def _reload(self) -> bool:
+        """Read the dataset again (under the lock); whether it exists on disk."""
+        if os.path.lexists(self.path / _INFO):
+            fresh = Dataset.open(self.path)
+            self.info, self._catalog, self._on_disk = fresh.info, fresh._catalog, True
+            return True
+        if self._on_disk:
+            raise DatasetError("not a dataset folder any more (no dataset.json)", path=self.path)
+        recordings = self.path / _RECORDINGS
+        for target in (self.path / _CATALOG, recordings):
+            empty_folder = target == recordings and _is_empty_folder(target)
+            if os.path.lexists(target) and not empty_folder:
+                raise DatasetError(
+                    f"the folder has no {_INFO} but has {target.name}: it is not a dataset, "
+                    "and a new one would mix with it; choose another folder",
+                    path=target,
+                )
+        self._catalog = empty_catalog()
+        return False
+
+    def _write_skeleton(self, created: list[Path]) -> None:
+        """Write ``recordings/``, an empty catalog and ``dataset.json`` (last), noting each in ``created``."""
+        recordings = self.path / _RECORDINGS
+        if not recordings.is_dir():
+            created.append(recordings)
+            recordings.mkdir()
+        for name, write in (
+            (_CATALOG, lambda f: write_catalog(empty_catalog(), f)),
+            (_INFO, lambda f: Path(f).write_text(json.dumps(self.info, indent=2, sort_keys=True) + "\n")),
+        ):
+            created.append(self.path / name)
+            _write_atomic(self.path / name, write)
+        self._on_disk = True
 
     def _recording_file(self, recording_id: str) -> Path:
-        return self.path / "recordings" / f"{recording_id}.parquet"
+        return self.path / _RECORDINGS / f"{check_recording_id(recording_id, path=self.path / _CATALOG)}.parquet"
 
     def _remove_stale(self) -> None:
-        """Delete what a crashed transaction may have left: staging folders, unnamed files."""
-        for leftover in self.path.glob(".staging-*"):
-            shutil.rmtree(leftover, ignore_errors=True)
+        """Delete what an ended writer left behind (under the lock; see the module docstring)."""
+        atomic_leftovers = tuple(f".{name}." for name in (_INFO, _CATALOG))
+        with os.scandir(self.path) as entries:
+            for entry in entries:
+                if entry.name.startswith(_STAGING_PREFIX) and entry.is_dir(follow_symlinks=False):
+                    shutil.rmtree(entry.path, ignore_errors=True)
+                elif entry.name.startswith(atomic_leftovers) and entry.is_file(follow_symlinks=False):
+                    os.unlink(entry.path)
         named = set(self.catalog["recording_id"])
-        for file in (self.path / "recordings").glob("*.parquet"):
-            if file.stem not in named:
-                file.unlink()
+        with os.scandir(self.path / _RECORDINGS) as entries:
+            for entry in entries:
+                stem, suffix = os.path.splitext(entry.name)
+                if suffix == ".parquet" and stem not in named and entry.is_file(follow_symlinks=False):
+                    os.unlink(entry.path)
 
     def __repr__(self) -> str:
         return f"<Dataset {self.name!r} at {self.path}: {len(self)} recordings>"
 
 
 class _Transaction:
-    """Recordings staged for one :meth:`Dataset.transaction`."""
+    """Recordings staged for one :meth:`Dataset.transaction`.
 
-    def __init__(self, dataset: Dataset, staging: Path) -> None:
+    ``existed`` says whether the dataset was on disk when the transaction took
+    the lock; ``created`` collects what the commit writes for a new one.
+    """
+
+    def __init__(self, dataset: Dataset, staging: Path, *, existed: bool, created: list[Path]) -> None:
         self.dataset = dataset
         self.staging = staging
+        self.existed = existed
+        self.created = created
         self.rows: list[dict[str, Any]] = []
         self.result = AddResult()
         catalog = dataset.catalog
@@ -329,20 +414,23 @@ class _Transaction:
         return recording.with_meta(source_path=path.relative_to(root).as_posix())
 
     def commit(self) -> None:
+        """Move the staged files into ``recordings/`` and replace the catalog (for a new dataset, write it first)."""
+        dataset = self.dataset
+        if not self.existed:
+            dataset._write_skeleton(self.created)
         if not self.rows:
             return
-        dataset = self.dataset
-        new_rows = _catalog_table(pd.DataFrame(self.rows, columns=list(CATALOG_COLUMNS)))
-        catalog = pa.concat_tables([_catalog_table(dataset.catalog), new_rows]).to_pandas()
-        staged_catalog = self.staging / "catalog.parquet"
-        _write_catalog(catalog, staged_catalog)
+        new_rows = catalog_table(pd.DataFrame(self.rows, columns=list(CATALOG_COLUMNS)))
+        catalog = pa.concat_tables([catalog_table(dataset.catalog), new_rows]).to_pandas()
+        staged_catalog = self.staging / _CATALOG
+        write_catalog(catalog, staged_catalog)
         moved: list[Path] = []
         try:
             for row in self.rows:
                 target = dataset._recording_file(row["recording_id"])
                 os.replace(self.staging / target.name, target)
                 moved.append(target)
-            os.replace(staged_catalog, dataset.path / "catalog.parquet")
+            os.replace(staged_catalog, dataset.path / _CATALOG)
         except BaseException:
             for target in moved:
                 target.unlink(missing_ok=True)
@@ -364,38 +452,6 @@ def _catalog_row(rid: str, recording: Recording) -> dict[str, Any]:
     }
     row.update({name: getattr(meta, name) for name in METADATA_FIELDS})
     return row
-
-
-_CATALOG_TYPES: Final[dict[str, pa.DataType]] = {
-    "recording_id": pa.string(),
-    "modality": pa.string(),
-    "format": pa.string(),
-    "source_path": pa.string(),
-    "sha256": pa.string(),
-    "n_samples": pa.int64(),
-    "sample_rate_hz": pa.float64(),
-    "duration_s": pa.float64(),
-    "subject": pa.string(),
-    "object": pa.string(),
-    "grasp_type": pa.string(),
-    "trial": pa.int64(),
-    "task": pa.string(),
-    "device": pa.string(),
-    "meta_json": pa.string(),
-}
-_CATALOG_SCHEMA: Final[pa.Schema] = pa.schema([(c, _CATALOG_TYPES[c]) for c in CATALOG_COLUMNS])
-
-
-def _empty_catalog() -> pd.DataFrame:
-    return _CATALOG_SCHEMA.empty_table().to_pandas()
-
-
-def _catalog_table(catalog: pd.DataFrame) -> pa.Table:
-    return pa.Table.from_pandas(catalog[list(CATALOG_COLUMNS)], schema=_CATALOG_SCHEMA, preserve_index=False)
-
-
-def _write_catalog(catalog: pd.DataFrame, file: str | Path) -> None:
-    pq.write_table(_catalog_table(catalog), file)
 
 
 def _write_recording(recording: Recording, file: Path) -> None:
@@ -428,3 +484,59 @@ def _write_atomic(target: Path, write) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _read_info(path: Path) -> dict[str, Any]:
+    """The checked content of ``dataset.json`` in a dataset folder."""
+    for name in (_INFO, _CATALOG, _RECORDINGS):
+        if (path / name).is_symlink():
+            raise DatasetError("is a symlink; a dataset's own files must lie in its folder", path=path / name)
+    info_file = path / _INFO
+    if not info_file.is_file():
+        raise DatasetError(f"not a dataset folder (no {_INFO})", path=path)
+    try:
+        info = json.loads(info_file.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise DatasetError(f"invalid JSON: {exc.msg}", path=info_file, line=exc.lineno) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DatasetError(f"cannot read: {exc}", path=info_file) from None
+    if not isinstance(info, dict):
+        raise DatasetError(f"must hold a JSON object, not {_JSON_KINDS.get(type(info), 'null')}", path=info_file)
+    version = info.get("schema_version")
+    if version != SCHEMA_VERSION:
+        raise DatasetError(
+            f"schema version {version!r} is not {SCHEMA_VERSION}", path=info_file, field="schema_version"
+        )
+    if not (path / _CATALOG).is_file():
+        raise DatasetError(f"dataset has no {_CATALOG}", path=path)
+    if not (path / _RECORDINGS).is_dir():
+        raise DatasetError(f"dataset has no {_RECORDINGS}/ folder", path=path)
+    return info
+
+
+def _make_folders(path: Path) -> list[Path]:
+    """Make ``path`` and its missing parents; return the folders made, deepest first."""
+    missing = []
+    folder = path
+    while not os.path.lexists(folder):
+        missing.append(folder)
+        folder = folder.parent
+    if not path.is_dir():
+        if not missing:
+            raise DatasetError("not a folder", path=path)
+        path.mkdir(parents=True, exist_ok=True)
+    return missing
+
+
+def _is_empty_folder(path: Path) -> bool:
+    return path.is_dir() and not path.is_symlink() and not any(path.iterdir())
+
+
+def _remove_made(paths: list[Path]) -> None:
+    """Remove files and empty folders a failed transaction made, in the order given; never a folder's content."""
+    for path in paths:
+        with contextlib.suppress(OSError):
+            if path.is_dir() and not path.is_symlink():
+                path.rmdir()
+            else:
+                path.unlink(missing_ok=True)
