@@ -62,3 +62,90 @@ def test_reader_options_need_a_format(tmp_path, capsys):
     assert code == 2 and "need --format" in err
     code, _, err = invoke(capsys, "ingest", "glove", str(SAMPLES / "glove" / "cyberglove18.tsv"), "--dataset", str(tmp_path / "ds"), "--format", "5dt-csv", "-o", "nonsense=1")
     assert code == 2 and "no option 'nonsense'" in err
+
+
+def test_datasets_show_a_dataset_ingested_without_trials(tmp_path, capsys):
+    files = sorted(str(p) for p in (SAMPLES / "glove").glob("*5dt*.csv"))
+    code, _, err = invoke(capsys, "ingest", "glove", *files, "--dataset", str(tmp_path / "ds"), "--quiet")
+    assert code == 0, err
+    code, out, err = invoke(capsys, "datasets", "show", str(tmp_path / "ds"))
+    assert code == 0, err
+    assert f"{len(files)} of {len(files)} recordings" in out
+    assert all(f"glove-{Path(f).stem}" in out for f in files)
+
+
+def test_a_failed_ingest_into_a_folder_that_is_not_a_dataset_leaves_it_as_it_was(tmp_path, capsys):
+    folder = tmp_path / "my-study"
+    (folder / "raw").mkdir(parents=True)
+    good = folder / "raw" / "s01_medium_wrap.csv"
+    shutil.copy(SAMPLES / "glove" / "s01_medium_wrap_5dt_scaled.csv", good)
+    bad = Path(__file__).parent / "data" / "bad" / "glove" / "glove_non_numeric_cell.csv"
+    before = snapshot(folder)
+    code, _, err = invoke(capsys, "ingest", "glove", str(good), str(bad), "--dataset", str(folder))
+    assert code == 1 and "glove_non_numeric_cell.csv" in err
+    assert snapshot(folder) == before
+    assert sorted(p.name for p in folder.iterdir()) == ["raw"]
+
+
+def test_ingest_refuses_an_ambiguous_name_and_settles_one_by_the_taxonomy(tmp_path, capsys):
+    pattern = "{subject}_{object}_{grasp_type}_t{trial}"
+    ambiguous = tmp_path / "s01_bottle_cap_tripod_t1.csv"
+    shutil.copy(SAMPLES / "glove" / "s01_medium_wrap_5dt_scaled.csv", ambiguous)
+    code, _, err = invoke(capsys, "ingest", "glove", str(ambiguous), "--dataset", str(tmp_path / "a"), "--name-pattern", pattern)
+    assert code == 1 and err.count("\n") == 1 and "more than one way" in err and "s01_bottle_cap_tripod_t1" in err
+    assert not (tmp_path / "a").exists()
+    settled = tmp_path / "s01_bottle-cap_medium_wrap_t1.csv"  # medium_wrap is a grasp type, wrap is not
+    ambiguous.rename(settled)
+    code, _, err = invoke(capsys, "ingest", "glove", str(settled), "--dataset", str(tmp_path / "a"), "--name-pattern", pattern)
+    assert code == 0, err
+    row = Dataset.open(tmp_path / "a").catalog.iloc[0]
+    assert (row.subject, row.object, row.grasp_type) == ("s01", "bottle-cap", "medium_wrap")
+
+
+def test_a_manifest_keyed_by_relative_paths_labels_files_and_reports_the_rest(tmp_path, capsys, monkeypatch):
+    (tmp_path / "raw").mkdir()
+    files = [tmp_path / "raw" / name for name in ("a.csv", "b.csv")]
+    for file, sample in zip(files, sorted((SAMPLES / "glove").glob("*5dt*.csv"))):
+        shutil.copy(sample, file)
+    manifest = tmp_path / "manifest.csv"
+    manifest.write_text("file,subject,trial\nraw/a.csv,s01,1\nraw/b.csv,s02,2\nraw/c.csv,s03,3\n")
+    monkeypatch.chdir(tmp_path / "raw")
+    code, out, err = invoke(capsys, "ingest", "glove", "a.csv", "b.csv", "--dataset", str(tmp_path / "ds"), "--manifest", str(manifest))
+    assert code == 0, err
+    assert "added 2 recording(s)" in out
+    assert err.strip() == f"workbench: warning: {manifest}: 1 row(s) matched no file given: 'raw/c.csv' (line 4)"
+    catalog = Dataset.open(tmp_path / "ds").catalog
+    assert sorted(zip(catalog.subject, catalog.trial)) == [("s01", 1), ("s02", 2)]
+    manifest.write_text("file,subject,trial\nraw/a.csv,s01,1\n")
+    code, _, err = invoke(capsys, "ingest", "glove", "a.csv", "b.csv", "--dataset", str(tmp_path / "ds2"), "--manifest", str(manifest))
+    assert code == 1 and err.count("\n") == 1 and "no row names 1 of the files given: b.csv" in err
+    assert not (tmp_path / "ds2").exists()
+
+
+def test_labels_that_cannot_be_ids_as_they_are(tmp_path, capsys):
+    files = sorted(str(p) for p in (SAMPLES / "glove").glob("*5dt*.csv"))[:2]
+    for index, (subject, file) in enumerate(zip(("日本", "中国"), files)):
+        code, _, err = invoke(capsys, "ingest", "glove", file, "--dataset", str(tmp_path / "ds"), "--meta", f"subject={subject}", "--meta", f"object={'x' * 300}")
+        assert code == 0, err
+        assert len(Dataset.open(tmp_path / "ds")) == index + 1
+    code, _, err = invoke(capsys, "ingest", "glove", files[0], "--dataset", str(tmp_path / "big"), "--meta", "trial=99999999999999999999")
+    assert code == 2 and err.count("\n") == 1 and "field 'trial'" in err
+    assert not (tmp_path / "big").exists()
+
+
+def test_ingest_waits_a_bounded_time_for_another_writer(tmp_path, capsys):
+    from workbench.data import DEFAULT_WAIT_S
+    from workbench.data.writer_lock import writer_lock
+
+    files = sorted(str(p) for p in (SAMPLES / "glove").glob("*5dt*.csv"))
+    invoke(capsys, "ingest", "glove", files[0], "--dataset", str(tmp_path / "ds"))
+    before = snapshot(tmp_path / "ds")
+    with writer_lock(tmp_path / "ds", 0):
+        code, out, err = invoke(capsys, "ingest", "glove", files[1], "--dataset", str(tmp_path / "ds"), "--wait", "0.2")
+    assert code == 1 and out == "" and err.count("\n") == 1
+    assert "another process is writing to this dataset; gave up after waiting 0.2 s" in err
+    assert snapshot(tmp_path / "ds") == before
+    code, _, err = invoke(capsys, "ingest", "glove", files[1], "--dataset", str(tmp_path / "ds"), "--wait", "-1")
+    assert code == 2
+    code, out, _ = invoke(capsys, "ingest", "--help")
+    assert f"[default: {DEFAULT_WAIT_S:g}]" in out

@@ -128,6 +128,8 @@ def datasets_list(folder: Path | None) -> None:
 @command_options
 def datasets_show(folder: Path, query: str | None, columns: str) -> None:
     """Show the catalog of the dataset in FOLDER as a table."""
+    import pandas as pd
+
     from workbench.data import Dataset
 
     ds = Dataset.open(folder)
@@ -138,7 +140,7 @@ def datasets_show(folder: Path, query: str | None, columns: str) -> None:
         raise UsageError(f"no catalog column {missing[0]!r}; columns: {', '.join(rows.columns)}")
     table = Table(*wanted, title=f"{ds.name}: {len(rows)} of {len(ds)} recordings")
     for _, row in rows[wanted].iterrows():
-        table.add_row(*("" if v is None or v != v else str(v) for v in row))
+        table.add_row(*("" if pd.isna(v) else str(v) for v in row))
     _print_table(table)
 
 
@@ -173,6 +175,13 @@ def datasets_make(
 @click.option("--name-pattern", default=None, help="Labels from file names, e.g. '{subject}_{object}_{grasp_type}_t{trial}'.")
 @click.option("--option", "-o", "reader_options", multiple=True, help="Reader option key=value (see datasets/FORMATS.md).")
 @click.option("--jobs", "-j", type=int, default=1, show_default=True, help="Files read in parallel.")
+@click.option(
+    "--wait",
+    "wait_s",
+    type=click.FloatRange(min=0),
+    default=None,
+    help="Seconds to wait while another process writes to the same dataset, then fail [default: 300]",
+)
 @command_options
 def ingest(
     modality: str,
@@ -184,9 +193,15 @@ def ingest(
     name_pattern: str | None,
     reader_options: tuple[str, ...],
     jobs: int,
+    wait_s: float | None,
 ) -> None:
-    """Read MODALITY recordings from PATHS into a dataset, all or nothing."""
-    from workbench.data import Dataset
+    """Read MODALITY recordings from PATHS into a dataset, all or nothing.
+
+    A name pattern that splits a file name in more than one way is settled by
+    the grasp taxonomy's type names, else the file is refused. With a manifest,
+    every file needs a row; rows that match no file are reported.
+    """
+    from workbench.data import DEFAULT_WAIT_S, Dataset
     from workbench.io import get_format, ingest_files, parse_options
     from workbench.io.ingest import meta_resolver
 
@@ -195,16 +210,25 @@ def ingest(
         if format_id is None:
             raise UsageError("reader options (-o) need --format to say which reader they are for")
         options = parse_options(get_format(format_id, modality), _pairs(reader_options, "reader option"))
-    resolve = meta_resolver(meta_pairs=list(meta), manifest=manifest, name_pattern=name_pattern)
-    new_folder = not dataset_dir.exists()
-    dataset = Dataset.create(dataset_dir, exist_ok=True)
-    try:
-        result = ingest_files(list(paths), modality, dataset, format=format_id, meta_for=resolve, options=options, n_jobs=jobs)
-    except BaseException:
-        if new_folder:  # leave nothing behind that this command created
-            shutil.rmtree(dataset_dir, ignore_errors=True)
-        raise
+    vocabularies = _grasp_types() if name_pattern else None
+    labels = meta_resolver(
+        list(paths), meta_pairs=list(meta), manifest=manifest, name_pattern=name_pattern, vocabularies=vocabularies
+    )
+    dataset = Dataset.open_or_new(dataset_dir)  # written by the ingest's commit, left as it was if it fails
+    wait_s = DEFAULT_WAIT_S if wait_s is None else wait_s
+    result = ingest_files(
+        list(paths), modality, dataset, format=format_id, meta_for=labels, options=options, n_jobs=jobs, wait_s=wait_s
+    )
     click.echo(f"{dataset.path}: {result.summary()}")
+    for warning in labels.warnings:
+        click.echo(f"workbench: warning: {warning}", err=True)
+
+
+def _grasp_types() -> dict[str, tuple[str, ...]]:
+    """The grasp taxonomy's type ids, human and robot, for settling ambiguous file names."""
+    from workbench.recognition.taxonomy import HUMAN_GRASP_TYPES, ROBOT_GRASP_TYPES
+
+    return {"grasp_type": HUMAN_GRASP_TYPES + ROBOT_GRASP_TYPES}
 
 
 # -- studies ----------------------------------------------------------------------

@@ -3,7 +3,13 @@
 Files are read through the parallel map (one work item per file) and added to
 the dataset as they arrive, inside one :meth:`~workbench.data.Dataset.transaction`:
 a file that fails to read aborts the whole ingest and leaves the dataset as it
-was, with the error naming that file.
+was, with the error naming that file. The transaction holds the dataset's
+writer lock while the files are read; a second ingest into the same dataset
+waits for it (``wait_s``) and then adds its files on top.
+
+Labels are worked out for every file before anything is read
+(:func:`meta_resolver`), so a file name that does not fit the pattern or a
+file the manifest does not name stops the ingest before it takes the lock.
 """
 
 from __future__ import annotations
@@ -11,10 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Collection, Mapping, Sequence
 
-from workbench.data import AddResult, Dataset, Recording
-from workbench.io.metadata import merge_meta, parse_meta_pairs, parse_name_pattern, read_manifest
+from workbench.data import DEFAULT_WAIT_S, AddResult, Dataset, Recording
+from workbench.io.metadata import match_manifest, merge_meta, parse_meta_pairs, parse_name_pattern
 from workbench.io.registry import read_recording
 from workbench.parallel import parallel_imap
 
@@ -39,6 +45,7 @@ def ingest_files(
     options: Mapping[str, Any] | None = None,
     n_jobs: int | None = 1,
     scheduler: str | None = None,
+    wait_s: float = DEFAULT_WAIT_S,
 ) -> AddResult:
     """Read ``paths`` as ``modality`` recordings and add them to ``dataset``.
 
@@ -59,33 +66,56 @@ def ingest_files(
         Reader options passed to every file.
     n_jobs, scheduler
         Passed to :func:`workbench.parallel.parallel_imap`.
+    wait_s
+        Seconds to wait for another writer of the dataset to finish.
     """
     jobs = [_Job(Path(p), dict(meta_for(Path(p)) if meta_for else {})) for p in paths]
     reader = partial(_read, modality=modality, format=format, options=dict(options or {}))
     recordings = parallel_imap(reader, jobs, n_jobs=n_jobs, scheduler=scheduler, desc=f"ingesting {modality}")
-    return dataset.add(recordings)
+    return dataset.add(recordings, wait_s=wait_s)
+
+
+@dataclass(frozen=True)
+class FileLabels:
+    """Labels for each file of one ingest, and warnings about the label sources.
+
+    Call it with one of the files to get that file's labels.
+    """
+
+    labels: Mapping[Path, Mapping[str, Any]]
+    warnings: tuple[str, ...] = ()
+
+    def __call__(self, path: Path) -> Mapping[str, Any]:
+        return self.labels[Path(path)]
 
 
 def meta_resolver(
+    paths: Sequence[str | Path],
     *,
     meta_pairs: Sequence[str] = (),
     manifest: str | Path | None = None,
     name_pattern: str | None = None,
-) -> Callable[[Path], dict[str, Any]]:
-    """Labels for each file from a name pattern, a manifest and ``key=value`` pairs.
+    vocabularies: Mapping[str, Collection[str]] | None = None,
+) -> FileLabels:
+    """Labels for each of ``paths`` from a name pattern, a manifest and ``key=value`` pairs.
 
     Later sources win: explicit pairs over the manifest over the name pattern.
-    See :mod:`workbench.io.metadata` for each source's rules and errors.
+    With a manifest, every file must have a row (else :class:`IngestError`);
+    rows that match none of ``paths`` become a warning. ``vocabularies``
+    settle file names the pattern splits in more than one way. See
+    :mod:`workbench.io.metadata` for each source's rules and errors.
     """
+    files = [Path(p) for p in paths]
     explicit = parse_meta_pairs(list(meta_pairs))
-    by_file = read_manifest(manifest) if manifest is not None else None
-    from_name = parse_name_pattern(name_pattern) if name_pattern else None
-
-    def resolve(path: Path) -> dict[str, Any]:
-        return merge_meta(
-            from_name(path) if from_name is not None else None,
-            by_file.get(path.name) if by_file is not None else None,
+    from_name = parse_name_pattern(name_pattern, vocabularies) if name_pattern else None
+    matched = match_manifest(manifest, files) if manifest is not None else None
+    labels = {
+        file: merge_meta(
+            from_name(file) if from_name is not None else None,
+            matched.labels[file] if matched is not None else None,
             explicit,
         )
-
-    return resolve
+        for file in files
+    }
+    warning = matched.warning(manifest) if matched is not None else None
+    return FileLabels(labels, (warning,) if warning else ())
