@@ -199,3 +199,35 @@ def test_a_lock_held_elsewhere_blocks_creation_too(tmp_path):
         with pytest.raises(DatasetBusyError):
             Dataset.create(folder, wait_s=0.1)
     assert [p.name for p in folder.iterdir()] == [".lock"]
+
+
+_KILLED_WRITER = """
+import sys, time
+sys.path.insert(0, sys.argv[2])
+from conftest import make_glove_recording
+from workbench.data import Dataset
+with Dataset.open(sys.argv[1]).transaction() as tx:
+    tx.add(make_glove_recording(trial=2))
+    print("staged", flush=True)
+    time.sleep(600)
+"""
+
+
+def test_a_killed_writer_leaves_the_dataset_unlocked_and_its_staging_is_removed(tmp_path):
+    folder = tmp_path / "ds"
+    Dataset.create(folder).add([make_glove_recording(trial=1)])
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    writer = subprocess.Popen(
+        [sys.executable, "-c", _KILLED_WRITER, str(folder), str(Path(__file__).parent)], stdout=subprocess.PIPE, text=True, env=env
+    )
+    try:
+        assert writer.stdout.readline().strip() == "staged"
+        assert len(list(folder.glob(".staging-*"))) == 1
+        with pytest.raises(DatasetBusyError):
+            Dataset.open(folder).add([make_glove_recording(trial=3)], wait_s=0.1)
+    finally:
+        writer.kill()
+        writer.wait(timeout=60)
+    Dataset.open(folder).add([make_glove_recording(trial=3)], wait_s=10)
+    assert Dataset.open(folder).ids() == ["glove-s01-mug-medium_wrap-t01", "glove-s01-mug-medium_wrap-t03"]
+    assert not list(folder.glob(".staging-*"))

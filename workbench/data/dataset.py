@@ -132,8 +132,10 @@ class Dataset:
         ``wait_s`` bounds the wait for another writer (see :meth:`transaction`).
         """
         dataset = cls.open_or_new(path, name=name, description=description, provenance=provenance)
+        if dataset._on_disk and not exist_ok:
+            raise DatasetError("a dataset already exists here", path=dataset.path)
         with dataset.transaction(wait_s=wait_s) as tx:
-            if tx.existed and not exist_ok:
+            if tx.existed and not exist_ok:  # made by another writer while this one waited
                 raise DatasetError("a dataset already exists here", path=dataset.path)
         return dataset
 
