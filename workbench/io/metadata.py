@@ -208,8 +208,10 @@ def _splits(
             return ((),) if start == len(stem) else ()
         key, literal, found = keys[index], literals[index + 1], []
         for end in range(start + 1, len(stem) - len(literal) + 1):
+            if not stem.startswith(literal, end):
+                continue
             value = stem[start:end]
-            if not stem.startswith(literal, end) or not _fits(key, value, known):
+            if not _fits(key, value, known):
                 continue
             for tail in rest(index + 1, end + len(literal)):
                 found.append((value, *tail))
