@@ -94,3 +94,19 @@ class UsageError(WorkbenchError):
     """The command line asks for something that cannot be done as written."""
 
     exit_code = 2
+
+
+class StudyUsageError(StudyError, UsageError):
+    """A study is asked for by a name, or with a parameter value, it does not have (bad usage, status 2)."""
+
+
+class SchedulerError(UsageError):
+    """The Dask scheduler named on the command line or in ``WORKBENCH_SCHEDULER`` cannot be reached."""
+
+
+def error_line(error: BaseException) -> str:
+    """An error in one line: a workbench error's own message, else its type and its message's first line."""
+    text = str(error).strip().splitlines()
+    if isinstance(error, WorkbenchError) and text:
+        return text[0]
+    return f"{type(error).__name__}: {text[0]}" if text else type(error).__name__

@@ -11,12 +11,14 @@ each item carries its own seed.
 
 from __future__ import annotations
 
+import asyncio
 import os
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Iterable, Iterator, Sequence, TypeVar
 
 from joblib import Parallel, delayed
 
-from workbench.errors import UsageError
+from workbench.errors import SchedulerError
 from workbench.progress import progress_bar
 
 T = TypeVar("T")
@@ -88,7 +90,7 @@ def parallel_imap(
     so a consumer that writes each result away keeps memory bounded.
     """
     items = list(items)
-    scheduler = scheduler or os.environ.get(SCHEDULER_ENV) or None
+    scheduler = scheduler_address(scheduler)
     with progress_bar(len(items), desc) as bar:
         if scheduler:
             results: Iterable[R] = _dask_imap(func, items, scheduler)
@@ -105,13 +107,69 @@ def parallel_imap(
 
 
 def _dask_imap(func: Callable[[Any], Any], items: Sequence[Any], scheduler: str) -> Iterator[Any]:
-    try:
-        from distributed import Client
-    except ImportError as exc:  # the optional extra is missing
-        raise UsageError(
-            "a Dask scheduler was named but dask.distributed is not installed: pip install 'grasp-workbench[dask]'"
-        ) from exc
-    with Client(scheduler, set_as_default=False) as client:
+    check_scheduler(scheduler)
+    from distributed import Client
+
+    with Client(scheduler, set_as_default=False, timeout=CONNECT_TIMEOUT_S) as client:
         futures = client.map(func, items, pure=False)
         for future in futures:
             yield future.result()
+
+
+#: Seconds a scheduler has to answer before it is reported unreachable.
+CONNECT_TIMEOUT_S = 2.0
+
+
+def scheduler_address(scheduler: str | None = None) -> str | None:
+    """The scheduler :func:`parallel_map` uses: ``scheduler``, else ``$WORKBENCH_SCHEDULER``, else ``None``."""
+    return scheduler or os.environ.get(SCHEDULER_ENV) or None
+
+
+def check_scheduler(scheduler: str | None = None, *, timeout: float = CONNECT_TIMEOUT_S) -> str | None:
+    """Make sure the Dask scheduler :func:`parallel_map` would use answers, within ``timeout`` seconds.
+
+    Parameters
+    ----------
+    scheduler
+        Address such as ``tcp://host:8786``; defaults to ``$WORKBENCH_SCHEDULER``.
+    timeout
+        Seconds allowed for connecting and for the scheduler's reply.
+
+    Returns
+    -------
+    str or None
+        The checked address, or ``None`` when no scheduler is named (work runs locally).
+
+    Raises
+    ------
+    SchedulerError
+        The address is malformed, nothing answers there in time, or what answers is not a Dask scheduler.
+    """
+    address = scheduler_address(scheduler)
+    if address is None:
+        return None
+    try:
+        from distributed.comm import connect
+    except ImportError as exc:  # the optional extra is missing
+        raise SchedulerError(
+            "a Dask scheduler was named but dask.distributed is not installed: pip install 'grasp-workbench[dask]'"
+        ) from exc
+
+    async def identity() -> Any:
+        comm = await connect(address, timeout=timeout)
+        try:
+            await comm.write({"op": "identity"})
+            return await comm.read()
+        finally:
+            await comm.close()
+
+    try:  # in a thread of its own, so that a caller's running event loop (a notebook) is no obstacle
+        with ThreadPoolExecutor(max_workers=1) as thread:
+            reply = thread.submit(asyncio.run, asyncio.wait_for(identity(), timeout)).result()
+    except (OSError, asyncio.TimeoutError) as exc:
+        raise SchedulerError(f"no Dask scheduler answers at {address} within {timeout:g} s") from exc
+    except Exception as exc:  # a malformed address, or a peer that does not speak the protocol
+        raise SchedulerError(f"cannot use {address!r} as a Dask scheduler: {exc}") from exc
+    if not (isinstance(reply, dict) and reply.get("type") == "Scheduler"):
+        raise SchedulerError(f"what answers at {address} is not a Dask scheduler")
+    return address
