@@ -19,6 +19,7 @@ import pandas as pd
 from workbench.io.glove import GLOVE_14_SENSORS
 from workbench.recognition import (
     HUMAN_GRASP_TYPES,
+    METRICS,
     PROTOCOLS,
     FinalPoseLDAClassifier,
     TrajectoryClassifier,
@@ -28,17 +29,18 @@ from workbench.recognition import (
     rate_table,
     to_robot_types,
 )
+from workbench.report import Parameter
 from workbench.viz import recognition_figures as figures
 from workbench.viz.rerun import label_colors, log_line_strips, log_markdown, log_time_series
 
 PARAMETERS = {
     # paper 003, Sec. 5.1: k = 5 neighbours, trajectories reduced to three dimensions
-    "n_components": 3,
-    "n_neighbors": 5,
-    "graph_neighbors": 10,
-    "metric": "hausdorff",
-    "n_bootstrap": 2000,
-    "n_examples": 3,
+    "n_components": Parameter(3, ge=1),
+    "n_neighbors": Parameter(5, ge=1),
+    "graph_neighbors": Parameter(10, ge=1),
+    "metric": Parameter("hausdorff", choices=METRICS),
+    "n_bootstrap": Parameter(2000, ge=1),
+    "n_examples": Parameter(3, ge=1, le=len(HUMAN_GRASP_TYPES)),
 }
 
 METHODS = {"trajectory": "LPP + Hausdorff kNN", "lda": "LDA on final poses"}

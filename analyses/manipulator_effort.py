@@ -30,6 +30,7 @@ from workbench.grasp import TaskWrenchSet, k0
 from workbench.grasp.disturbance import disturbance_sample
 from workbench.grasp.task_selection import (CoverageScore, demonstration, rank_agreement, required_wrenches,
                                             two_stage_selection, weighted_selection)
+from workbench.report import Parameter
 from workbench.sim import QualitySettings, SearchGrid, SimObject, thumb_constrained_search
 from workbench.sim.arm_effort import Arm, Payload, manipulator_effort
 from workbench.sim.task_execution import (arm_link_positions, place_motion, resample_motion, start_configuration,
@@ -41,10 +42,10 @@ from workbench.viz.task_rerun import log_arm_motion, log_tool_motion
 PARAMETERS = {
     # paper 000, Sec. 3 (the coverage measure of paper 001 Eq. 2 is that of paper 000): mu = 1, 8-edge cones,
     # eta_max = 20 N (Eq. 9), a random subsample of the disturbance distribution
-    "mu": 1.0,
-    "n_edges": 8,
-    "eta_max": 20.0,
-    "max_samples": 2000,
+    "mu": Parameter(1.0, gt=0),
+    "n_edges": Parameter(8, ge=3),
+    "eta_max": Parameter(20.0, gt=0),
+    "max_samples": Parameter(2000, ge=1),
     # paper 001, Sec. III: the light bulb, the hammer (mallet) and the cup. gravity: the cup touches nothing
     # while carried, so its disturbance is its weight (paper 000, Sec. 2.2); window_s: the part of the first
     # demonstration the arm executes (the bulb's first turning stroke: the robot turns without regripping)
@@ -56,26 +57,26 @@ PARAMETERS = {
         "cup": {"tool": "cup", "grasp_type": "power", "thumb": "around", "gravity": True, "window_s": (0.0, 6.9)},
     },
     # the demonstration (100 Hz) is resampled to this rate for inverse kinematics (fast swings)
-    "ik_rate_hz": 300.0,
-    "step_deg": 15.0,
-    "n_along": 3,
-    "n_around": 4,
+    "ik_rate_hz": Parameter(300.0, gt=0),
+    "step_deg": Parameter(15.0, gt=0, le=360),
+    "n_along": Parameter(3, ge=1),
+    "n_around": Parameter(4, ge=1),
     # force-closure candidates (distinct, best by Q_w) whose effort is computed; the first stage of Sec. II-D keeps n_stage1
-    "n_candidates": 12,
-    "n_stage1": 5,
+    "n_candidates": Parameter(12, ge=1),
+    "n_stage1": Parameter(5, ge=1),
     # weighted sum of Sec. III, share of the (normalised) coverage
-    "weight": 0.5,
+    "weight": Parameter(0.5, ge=0, le=1),
     # the motion's mean centre of mass is put here in the arm's base frame (in front of the arm, at
     # mid reach of the xArm6), m
     "workspace_point_m": (0.35, 0.0, 0.30),
     # inverse kinematics must reach each wrist pose within these (pybullet's damped least-squares solver
     # stalls a few mm short at some reachable poses; rejecting those would reject reachable grasps)
-    "ik_position_tolerance_m": 5e-3,
-    "ik_orientation_tolerance_deg": 2.0,
+    "ik_position_tolerance_m": Parameter(5e-3, gt=0),
+    "ik_orientation_tolerance_deg": Parameter(2.0, gt=0),
     # start configurations tried for the first pose (xArm6 joints, rad)
     "start_seeds": ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, -0.5, -1.0, 0.0, 1.0, 0.0), (0.0, 0.3, -1.5, 0.0, 1.2, 0.0),
                     (0.0, -0.3, -0.8, 0.0, -1.0, 0.0)),
-    "rerun_stride": 2,
+    "rerun_stride": Parameter(2, ge=1),
 }
 
 

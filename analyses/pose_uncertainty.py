@@ -38,6 +38,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.geometry import PlanarPoseDistribution, make_object
+from workbench.report import Parameter
 from workbench.sim import (BARRETT_BH8, UNCONSTRAINED, DynamicsSettings, QualitySettings, SimObject, Thresholds,
                            pose_uncertainty, simulate_grasp, unconstrained_search)
 from workbench.sim.replay import planned_grasp, replay_grasps
@@ -55,30 +56,30 @@ PARAMETERS = {
         "superquadric": {"semi_axes": [0.03, 0.03, 0.06], "beta1": 0.5, "beta2": 1.0},
     },
     # paper 002, Fig. 7: approach directions around the object and rolls of the hand about each
-    "n_directions": 26,
-    "n_rolls": 8,
+    "n_directions": Parameter(26, ge=1),
+    "n_rolls": Parameter(8, ge=1),
     # grasps kept per object: the best of each of this many approach directions
-    "grasps_per_object": 2,
+    "grasps_per_object": Parameter(2, ge=1),
     # the hand (open on the approach, closed, and preshaped for execution) must stay this far above the table
     # the object rests on, m (paper 002 Sec. 3.2: the object on a supporting plane); the planner plans with it
-    "min_table_clearance_m": 0.002,
+    "min_table_clearance_m": Parameter(0.002, ge=0),
     # the hand is closed where it touched and backed off along the approach by these distances, m (start
     # poses, paper 002 Sec. 4): fingers closing from further out wrap a low object (the cone) above the table
     "standoffs_m": [0.0, 0.01, 0.02, 0.03, 0.04],
     # paper 003, Sec. 5.2 (the same hand and friction as the planning study): mu = 0.9, eight-sided pyramids
-    "mu": 0.9,
-    "n_edges": 8,
+    "mu": Parameter(0.9, gt=0),
+    "n_edges": Parameter(8, ge=3),
     # the pose errors: paper 002 gives no values; paper 003 Sec. 5.3 reports real position errors of "around
     # 1 cm on average", taken here as the mean distance of an isotropic Gaussian (sigma = mean / sqrt(pi / 2));
     # a rotation error of 5 degrees standard deviation
-    "mean_position_error_m": 0.01,
-    "sigma_phi_deg": 5.0,
+    "mean_position_error_m": Parameter(0.01, ge=0),
+    "sigma_phi_deg": Parameter(5.0, ge=0),
     # samples per grasp (paper 002: "a discrete approximation of the object's pose uncertainty distribution")
-    "n_samples": 25,
+    "n_samples": Parameter(25, ge=1),
     # fingers start this much more open than planned when the hand approaches, degrees
-    "open_margin_deg": 20.0,
+    "open_margin_deg": Parameter(20.0, ge=0),
     # simulations per grasp written to the rerun recording (the first samples)
-    "n_recorded": 2,
+    "n_recorded": Parameter(2, ge=0),
 }
 
 

@@ -23,6 +23,7 @@ import pandas as pd
 from workbench.data import Dataset
 from workbench.data.layout import load_builtin_layout
 from workbench.geometry.iobject import CENTER_OF_MASS_M, iobject_mesh, shell_point
+from workbench.report import Parameter
 from workbench.stats import group_mean_correlation
 from workbench.tactile import (
     IOBJECT_GRASP_TYPES,
@@ -38,23 +39,23 @@ from workbench.viz.tactile_rerun import log_movement
 
 PARAMETERS = {
     # paper 004, Sec. V: "a friction coefficient of 0.4, determined empirically"
-    "mu": 0.4,
-    "n_edges": 8,
+    "mu": Parameter(0.4, gt=0),
+    "n_edges": Parameter(8, ge=3),
     # torques in N·m of unit-normal-component edges about the centre of mass (lambda = 1 / m):
     # the paper's magnitudes (Q1 about 0.01-0.03 for a can of 32 mm apothem) are those of this convention
-    "torque_scale": 1.0,
+    "torque_scale": Parameter(1.0, gt=0),
     # the hold: the longest run of frames whose total pressure is at least this share of its maximum
-    "held_fraction": 0.8,
-    "frames_per_hold": 8,
+    "held_fraction": Parameter(0.8, gt=0, le=1),
+    "frames_per_hold": Parameter(8, ge=1),
     # k-means observations (x, y, P): sheet coordinates normalised jointly and P weighted 0.1, which recovers
     # every clean finger pad within one tactel; the paper's literal reading ("separate", 1.0) splits rim rows
     # and pressure levels (workbench/tactile/contacts.py)
-    "spatial": "joint",
-    "pressure_weight": 0.1,
-    "n_bootstrap": 2000,
+    "spatial": Parameter("joint", choices=("joint", "separate")),
+    "pressure_weight": Parameter(0.1, ge=0),
+    "n_bootstrap": Parameter(2000, ge=1),
     # the movement of Fig. 7: the first side 5-finger recording, every frame (stride 1)
-    "evolution_grasp_type": "side_5",
-    "evolution_stride": 1,
+    "evolution_grasp_type": Parameter("side_5", choices=tuple(grasp.id for grasp in IOBJECT_GRASP_TYPES)),
+    "evolution_stride": Parameter(1, ge=1),
 }
 
 MEASURES = ("q1_region", "q1_punctual", "q2_region", "q2_punctual", "q3", "q4", "q5", "q6")

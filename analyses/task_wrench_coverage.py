@@ -28,6 +28,7 @@ from workbench.geometry.placements import region_placements
 from workbench.grasp import TaskWrenchSet, coverage_curve, k0
 from workbench.grasp.disturbance import disturbance_sample
 from workbench.grasp.task_selection import CoverageScore, demonstration, first_reversal, rank_agreement, required_wrenches
+from workbench.report import Parameter
 from workbench.sim import QualitySettings, SearchGrid, SimObject, thumb_constrained_search
 from workbench.sim.replay import replay_grasps
 from workbench.viz import task_figures as figures
@@ -36,17 +37,17 @@ from workbench.viz.task_rerun import log_contacts, log_tool_motion
 
 PARAMETERS = {
     # paper 000, Sec. 3: "we set the friction coefficient mu to be 1 ... an eight-sided pyramid"
-    "mu": 1.0,
-    "n_edges": 8,
+    "mu": Parameter(1.0, gt=0),
+    "n_edges": Parameter(8, ge=3),
     # paper 000, Sec. 2.3, Eq. 9: eta_max = 20 N, the Barrett hand's largest finger force
-    "eta_max": 20.0,
+    "eta_max": Parameter(20.0, gt=0),
     # paper 000, Sec. 3: "a smaller set of data points was randomly sampled" from the distribution
-    "max_samples": 3000,
+    "max_samples": Parameter(3000, ge=1),
     # paper 000, Sec. 2.2: the motion is taken as pseudo-static, gravity alone is compensated
     "include_inertia": False,
     # thumb-constrained search grid (paper 003 uses 5 degrees; 15 keeps the study to a few minutes)
-    "step_deg": 15.0,
-    "n_around": 4,
+    "step_deg": Parameter(15.0, gt=0, le=360),
+    "n_around": Parameter(4, ge=1),
     # one search per tool and grasp type; each scores every task of its tool. band_m: the heights along the
     # tool's axis where the thumb may be placed, None for the tool's labelled thumb_region; working_end: the
     # feature whose distance to the thumb the findings use.
@@ -67,12 +68,12 @@ PARAMETERS = {
                              "band_m": (0.02, 0.29), "n_along": 5, "working_end": "head_face_center"},
     },
     # grasps whose Q(k) curves are compared for crossings (the best by Q(G, k0))
-    "n_curves": 12,
+    "n_curves": Parameter(12, ge=1),
     # Q(k) is evaluated on this many scales from 0 to curve_span * k0
-    "n_scales": 40,
-    "curve_span": 4.0,
+    "n_scales": Parameter(40, ge=2),
+    "curve_span": Parameter(4.0, gt=0),
     # recording shown per task in the rerun file (every n-th sample)
-    "rerun_stride": 2,
+    "rerun_stride": Parameter(2, ge=1),
 }
 
 

@@ -32,7 +32,8 @@ import pandas as pd
 
 from workbench.data import Dataset
 from workbench.geometry import make_object
-from workbench.recognition.taxonomy import HUMAN_TO_ROBOT
+from workbench.recognition.taxonomy import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
+from workbench.report import Parameter
 from workbench.sim import (BARRETT_BH8, QualitySettings, SearchGrid, SimObject, size_robustness,
                            thumb_constrained_search, thumb_position_robustness, unconstrained_search)
 from workbench.sim.demonstration import demonstrated_placement
@@ -61,19 +62,19 @@ PARAMETERS = {
     # the take of each (object, grasp type) whose placement constrains the search (one, for the time budget)
     "demonstration": {"subject": "s01", "trial": 1},
     # paper 003, Sec. 5.2: mu = 0.9, eight-sided pyramids, 5-degree steps, stable at epsilon >= 0.1
-    "mu": 0.9,
-    "n_edges": 8,
-    "stable_epsilon": 0.1,
-    "step_deg": 5.0,
+    "mu": Parameter(0.9, gt=0),
+    "n_edges": Parameter(8, ge=3),
+    "stable_epsilon": Parameter(0.1, ge=0),
+    "step_deg": Parameter(5.0, gt=0, le=360),
     # thumb pitch from pointing into the surface to lying along it (workbench.sim.kinematics.placement_frame)
     "pitch_deg": [0.0, 90.0],
     # paper 003, Sec. 4: the spread of sphere types is searched for the best first-stage pairs
-    "n_spread_seeds": 3,
+    "n_spread_seeds": Parameter(3, ge=1),
     # paper 002, Fig. 7: approach directions around the object; rolls of the hand about each
-    "baseline_directions": 26,
-    "baseline_rolls": 8,
+    "baseline_directions": Parameter(26, ge=1),
+    "baseline_rolls": Parameter(8, ge=1),
     # paper 003, Sec. 5.4: precision grasps on five objects, size errors 0-10 %, thumb errors 0-10 mm
-    "robustness_grasp_type": "precision",
+    "robustness_grasp_type": Parameter("precision", choices=ROBOT_GRASP_TYPES),
     "robustness_demonstrations": {"sphere": "precision_sphere", "box": "three_finger_thumb",
                                   "cylinder": "four_finger_thumb", "torus": "lateral_pinch", "cone": "tripod"},
     "size_errors": np.round(np.linspace(0.0, 0.10, 11), 4).tolist(),
@@ -81,7 +82,7 @@ PARAMETERS = {
     # paper 003, Fig. 21 is a precision grasp of an ashtray (not among the objects): a precision grasp of the box
     "surface": ["box", "precision"],
     # best candidates of each search drawn in the rerun recording
-    "n_logged_best": 3,
+    "n_logged_best": Parameter(3, ge=0),
 }
 
 

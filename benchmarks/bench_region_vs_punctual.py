@@ -26,6 +26,7 @@ import pandas as pd
 from workbench.data import Dataset, load_builtin_layout
 from workbench.geometry.iobject import shell_point
 from workbench.parallel import parallel_map
+from workbench.report.parameters import parameter_defaults
 from workbench.tactile import extract_contacts, iobject_grasp_type
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -68,7 +69,7 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=2)
     args = parser.parse_args()
     study = _study()
-    params = dict(study.PARAMETERS)
+    params = parameter_defaults(study.PARAMETERS)
     dataset = Dataset.open(ROOT / "datasets" / "iobject-default")
     catalog = dataset.catalog
     items = [(str(dataset.path), rid, g) for rid, g in zip(catalog.recording_id, catalog.grasp_type)]

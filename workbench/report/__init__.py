@@ -5,6 +5,7 @@
 """
 
 from workbench.report.html import build_report, markdown_to_html, table_html
+from workbench.report.parameters import Parameter, resolve_parameters
 from workbench.report.study import (
     StudyContext,
     available_studies,
@@ -14,12 +15,14 @@ from workbench.report.study import (
 )
 
 __all__ = [
+    "Parameter",
     "StudyContext",
     "available_studies",
     "build_report",
     "load_study",
     "markdown_to_html",
     "project_root",
+    "resolve_parameters",
     "run_study",
     "table_html",
 ]
