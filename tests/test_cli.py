@@ -72,4 +72,4 @@ def test_unknown_study(tmp_path, command, monkeypatch, capsys):
     (tmp_path / "analyses").mkdir()
     monkeypatch.setenv("WORKBENCH_ROOT", str(tmp_path))
     code, _, err = invoke(capsys, command, "missing_study")
-    assert code == 1 and err.count("\n") == 1
+    assert code == 2 and err.count("\n") == 1 and "known studies: none" in err

@@ -132,7 +132,7 @@ def test_parameters_merge_overrides_and_refuse_unknown_ones(tmp_path):
     assert ctx.manifest["parameters"] == params
     with pytest.raises(StudyError, match="no parameter 'nope'"):
         StudyContext(name="demo", root=tmp_path, overrides={"nope": 1}).parameters({"frames": 12})
-    with pytest.raises(StudyError, match="must be int"):
+    with pytest.raises(StudyError, match="must be an int"):
         StudyContext(name="demo", root=tmp_path, overrides={"frames": "many"}).parameters({"frames": 12})
 
 

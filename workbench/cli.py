@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -21,7 +22,7 @@ from rich.console import Console
 from rich.table import Table
 
 from workbench import __version__
-from workbench.errors import UsageError, WorkbenchError
+from workbench.errors import SchedulerError, UsageError, WorkbenchError, error_line
 from workbench.progress import set_quiet
 
 
@@ -60,19 +61,33 @@ def command_options(func: Callable[..., Any]) -> Callable[..., Any]:
         except Exception as exc:  # a defect: still one line unless --debug
             if debug:
                 raise
-            _fail(f"unexpected {type(exc).__name__}: {exc} (run again with --debug for the traceback)", 1)
+            _fail(f"unexpected {error_line(exc)} (run again with --debug for the traceback)", 1)
 
     return wrapper
 
 
+def _checked_scheduler(ctx: click.Context, param: click.Parameter, value: str | None) -> str | None:
+    """The ``--scheduler`` value, once the scheduler has answered (bad usage, status 2, if it does not)."""
+    from workbench.parallel import check_scheduler
+
+    try:
+        return check_scheduler(value or None)
+    except SchedulerError as exc:
+        raise click.BadParameter(exc.message, ctx=ctx, param=param) from None
+
+
 def _parallel_options(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Add ``--seed``, ``--jobs`` and ``--scheduler`` (checked before the command runs)."""
     func = click.option(
         "--scheduler",
         envvar="WORKBENCH_SCHEDULER",
         default=None,
+        callback=_checked_scheduler,
         help="Dask scheduler address (tcp://host:8786); default $WORKBENCH_SCHEDULER, else local processes.",
     )(func)
-    func = click.option("--jobs", "-j", type=int, default=None, help="Local worker processes (default: CPUs).")(func)
+    func = click.option(
+        "--jobs", "-j", type=click.IntRange(min=1), default=None, help="Local worker processes (default: CPUs)."
+    )(func)
     return click.option("--seed", type=int, default=0, show_default=True, help="Base random seed.")(func)
 
 
@@ -214,7 +229,7 @@ def ingest(
 @_parallel_options
 @command_options
 def run(study: str, settings: tuple[str, ...], seed: int, jobs: int | None, scheduler: str | None) -> None:
-    """Run analyses/STUDY.py; results go to reports/STUDY/."""
+    """Run the study STUDY (the name of a script in analyses/); results go to reports/STUDY/."""
     from workbench.report import run_study
 
     overrides = {key: _literal(text) for key, text in _pairs(settings, "parameter").items()}
@@ -235,15 +250,29 @@ def _literal(text: str) -> Any:
 @_parallel_options
 @command_options
 def reproduce(force_datasets: bool, small: bool, seed: int, jobs: int | None, scheduler: str | None) -> None:
-    """Make the bundled datasets if missing, run every study, build the report."""
+    """Make the bundled datasets if missing, run every study, build the report.
+
+    A study that fails does not stop the others: the report marks it with its error,
+    and the command exits with status 1 once every study has run.
+    """
+    from workbench.errors import StudyError
     from workbench.report import available_studies, build_report, project_root, run_study
     from workbench.synth import make_datasets
 
     root = project_root()
     make_datasets(root / "datasets", seed=seed, force=force_datasets, small=small, n_jobs=jobs, scheduler=scheduler)
-    for study in available_studies(root):
-        click.echo(f"{study}: {run_study(study, root=root, seed=seed, n_jobs=jobs, scheduler=scheduler)}")
-    click.echo(f"report: {build_report(root / 'reports')}")
+    studies = available_studies(root)
+    failed = []
+    for study in studies:
+        try:
+            click.echo(f"{study}: {run_study(study, root=root, seed=seed, n_jobs=jobs, scheduler=scheduler)}")
+        except Exception as error:  # recorded for the report; the next study still runs
+            failed.append(study)
+            click.echo(f"{study}: failed: {error_line(error)}")
+    page = build_report(root / "reports")
+    click.echo(f"report: {page}")
+    if failed:
+        raise StudyError(f"{len(failed)} of {len(studies)} studies failed ({', '.join(failed)}); see {page}")
 
 
 @app.command()
@@ -262,13 +291,29 @@ def view(study: str) -> None:
     """Open reports/STUDY/STUDY.rrd in the rerun viewer (needs a display)."""
     from workbench.errors import StudyError
     from workbench.report import project_root
+    from workbench.report.study import study_script
 
-    path = project_root() / "reports" / study / f"{study}.rrd"
+    root = project_root()
+    study_script(study, root)
+    path = root / "reports" / study / f"{study}.rrd"
     if not path.is_file():
         raise StudyError(f"no rerun recording; run `workbench run {study}` first", path=path)
+    if not _has_display():
+        raise UsageError(
+            f"no display to open the viewer on (neither DISPLAY nor WAYLAND_DISPLAY is set); inspect the recording "
+            f"with `rerun rrd stats {path}` or `rerun rrd print {path}`, or copy it to a machine with a display "
+            "and open it there with `rerun FILE`"
+        )
     code = subprocess.call([sys.executable, "-m", "rerun", str(path)])
     if code:
         raise UsageError(f"the rerun viewer exited with status {code} (is there a display?)")
+
+
+def _has_display() -> bool:
+    """Whether a window can open: always on macOS and Windows, with an X11 or Wayland display elsewhere."""
+    if sys.platform == "darwin" or sys.platform.startswith("win"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -6,7 +6,9 @@ from a network, so it opens from the file system without a server. Each study
 contributes one section from its ``manifest.json`` (see
 :mod:`workbench.report.study`). Columns whose name starts with ``paper`` hold
 the published values and are set apart so reproduced and published numbers
-read side by side.
+read side by side. A study whose last run failed (``<study>.failed.json``) is
+marked as failed with its error, above the results of its last run that went
+through, if any.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from typing import Any
 import pandas as pd
 
 from workbench import __version__
+from workbench.errors import StudyError
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2rem auto; max-width: 72rem; color: #222; line-height: 1.45; }
@@ -35,6 +38,7 @@ figure { margin: 1rem 0; }
 figure img { max-width: 100%; }
 figcaption, caption { font-size: 0.9rem; color: #555; caption-side: top; text-align: left; }
 code { background: #f3f3f3; padding: 0 0.2rem; }
+.failed { background: #fde8e8; border-left: 4px solid #c0392b; padding: 0.4rem 0.8rem; }
 """
 
 
@@ -47,15 +51,20 @@ def build_report(reports_dir: str | Path, *, title: str = "grasp-workbench resul
         The written ``index.html``.
     """
     reports_dir = Path(reports_dir)
-    manifests = []
-    for manifest_file in sorted(reports_dir.glob("*/manifest.json")):
-        manifest = json.loads(manifest_file.read_text())
-        manifests.append((manifest_file.parent, manifest))
+    manifests = {path.parent.name: _read_json(path) for path in sorted(reports_dir.glob("*/manifest.json"))}
+    failures = {path.name.removesuffix(".failed.json"): _read_json(path)
+                for path in sorted(reports_dir.glob("*.failed.json"))}
+    studies = sorted(set(manifests) | set(failures))
+    titles = {study: str((manifests.get(study) or failures[study]).get("title", study)) for study in studies}
     nav = " ".join(
-        f'<a href="#{html.escape(m["study"])}">{html.escape(m.get("title", m["study"]))}</a>' for _, m in manifests
+        f'<a href="#{html.escape(study)}">{html.escape(titles[study])}{" (failed)" if study in failures else ""}</a>'
+        for study in studies
     )
-    sections = "\n".join(_section(folder, manifest) for folder, manifest in manifests)
-    if not manifests:
+    sections = "\n".join(
+        _section(reports_dir / study, study, titles[study], manifests.get(study), failures.get(study))
+        for study in studies
+    )
+    if not studies:
         sections = "<p>No study has been run yet: <code>workbench reproduce</code> runs them all.</p>"
     page = (
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -71,14 +80,39 @@ def build_report(reports_dir: str | Path, *, title: str = "grasp-workbench resul
     return target
 
 
-def _section(folder: Path, manifest: dict[str, Any]) -> str:
-    parts = [f'<section id="{html.escape(manifest["study"])}"><h2>{html.escape(manifest.get("title", ""))}</h2>']
-    parts += [markdown_to_html(text) for text in manifest.get("text", [])]
+def _read_json(path: Path) -> dict[str, Any]:
+    """A manifest or failure record, or a typed error naming the file."""
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise StudyError(f"invalid JSON: {exc.msg}", path=path, line=exc.lineno) from None
+    if not isinstance(record, dict):
+        raise StudyError("not a JSON object", path=path)
+    return record
+
+
+def _section(folder: Path, study: str, title: str, manifest: dict[str, Any] | None,
+             failure: dict[str, Any] | None) -> str:
+    parts = [f'<section id="{html.escape(study)}"><h2>{html.escape(title)}</h2>']
+    if failure is not None:
+        before = " The results below are those of its last run that went through." if manifest else ""
+        parts.append(f'<p class="failed"><strong>The last run failed:</strong> '
+                     f'<code>{html.escape(str(failure.get("error", "")))}</code>.{before}</p>')
+    if manifest is not None:
+        parts += _results(folder, manifest)
+    parts.append("</section>")
+    return "\n".join(parts)
+
+
+def _results(folder: Path, manifest: dict[str, Any]) -> list[str]:
+    parts = [markdown_to_html(text) for text in manifest.get("text", [])]
     for table in manifest.get("tables", []):
+        _check_listed(folder / table["file"])
         frame = pd.read_csv(folder / table["file"], index_col=0 if table.get("index") else None)
         relative = f"{folder.name}/{table['file']}"
         parts.append(table_html(frame, table.get("caption", ""), file_name=relative))
     for figure in manifest.get("figures", []):
+        _check_listed(folder / figure["file"])
         data = base64.b64encode((folder / figure["file"]).read_bytes()).decode("ascii")
         parts.append(
             f'<figure><img alt="{html.escape(figure["name"])}" src="data:image/png;base64,{data}">'
@@ -89,8 +123,13 @@ def _section(folder: Path, manifest: dict[str, Any]) -> str:
             f"<p>Rerun recording: <code>{html.escape(manifest['study'])}/{html.escape(manifest['rerun'])}</code> "
             f"(open it with <code>workbench view {html.escape(manifest['study'])}</code>).</p>"
         )
-    parts.append("</section>")
-    return "\n".join(parts)
+    return parts
+
+
+def _check_listed(path: Path) -> None:
+    """A file a manifest lists must be there."""
+    if not path.is_file():
+        raise StudyError(f"listed in {path.parent / 'manifest.json'} but missing", path=path)
 
 
 #: Tables longer than this show their first rows only; the CSV beside the page has them all.

@@ -3,13 +3,22 @@
 A study is a script ``analyses/<name>.py`` with a function ``run(ctx)``. The
 :class:`StudyContext` it receives opens datasets, maps work over the parallel
 map, opens the study's rerun recording, and saves tables, figures and text.
-Everything is written into a staging folder ``reports/.<name>.partial`` and
-moved to ``reports/<name>/`` only when ``run`` returns, so a failed study
-leaves the previous results (or nothing) behind, never a half-written folder.
+Everything is written into a staging folder of the run's own,
+``reports/.<name>.<random>.partial``, and moved to ``reports/<name>/`` only
+when ``run`` returns, so a failed study leaves the previous results (or
+nothing) behind, never a half-written folder; the failure itself is recorded in
+``reports/<name>.failed.json`` (its one-line error) until the study next runs
+through.
 
-Each study folder holds ``manifest.json``: the study's title, text, tables
-(CSV, with the paper's values beside the reproduced ones where the paper gives
-them) and figures, which :func:`workbench.report.build_report` assembles.
+Each study folder holds ``manifest.json``: the study's name, title, text,
+tables (CSV, with the paper's values beside the reproduced ones where the paper
+gives them) and figures, which :func:`workbench.report.build_report`
+assembles. The manifest is also the mark of a folder the workbench wrote: a run
+replaces ``reports/<name>/`` only if it holds the manifest of study ``<name>``,
+and refuses, before any work, to touch a folder of that name that does not.
+
+A study is named by its script's stem, an identifier; nothing else (no path)
+is accepted as a study name.
 """
 
 from __future__ import annotations
@@ -20,15 +29,18 @@ import json
 import os
 import shutil
 import sys
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import ModuleType
 from typing import Any, Callable, Iterable, Iterator
 
 import pandas as pd
 
 from workbench.data import Dataset
-from workbench.errors import StudyError
-from workbench.parallel import parallel_map
+from workbench.errors import StudyError, StudyUsageError, error_line
+from workbench.parallel import check_scheduler, parallel_map
+from workbench.report.parameters import resolve_parameters
 from workbench.viz.rerun import study_recording
 
 ROOT_ENV = "WORKBENCH_ROOT"
@@ -51,11 +63,11 @@ def project_root() -> Path:
 
 
 def available_studies(root: Path | None = None) -> list[str]:
-    """Names of the scripts in ``analyses/`` that define ``run``."""
+    """Names of the scripts in ``analyses/`` that define ``run`` (names that are identifiers)."""
     folder = (root or project_root()) / "analyses"
     names = []
     for script in sorted(folder.glob("*.py")):
-        if not script.name.startswith("_") and "def run(" in script.read_text():
+        if script.stem.isidentifier() and not script.name.startswith("_") and "def run(" in script.read_text():
             names.append(script.stem)
     return names
 
@@ -88,7 +100,7 @@ class StudyContext:
 
     def __post_init__(self) -> None:
         self.manifest = {"study": self.name, "title": self.name, "text": [], "tables": [], "figures": []}
-        self.staging = self.reports_dir / f".{self.name}.partial"
+        self.staging: Path | None = None
 
     # -- inputs -----------------------------------------------------------------
     @property
@@ -102,6 +114,8 @@ class StudyContext:
     @property
     def out_dir(self) -> Path:
         """Where the study writes while it runs (moved to ``reports/<name>`` at the end)."""
+        if self.staging is None:
+            raise StudyError(f"study {self.name} writes outputs only while it runs (through run_study)")
         return self.staging
 
     def dataset(self, name: str) -> Dataset:
@@ -120,20 +134,14 @@ class StudyContext:
             raise StudyError("reference table is missing", path=path)
         return pd.read_csv(path, comment="#")
 
-    def parameters(self, defaults: dict[str, Any]) -> dict[str, Any]:
+    def parameters(self, declared: dict[str, Any]) -> dict[str, Any]:
         """The study's parameters: its defaults with this run's overrides, recorded in the manifest.
 
-        An override must name a default and keep its type (an int may stand for a float).
+        ``declared`` maps each name to its default or a
+        :class:`~workbench.report.parameters.Parameter`; see
+        :func:`~workbench.report.parameters.resolve_parameters` for what an override must be.
         """
-        unknown = sorted(set(self.overrides) - set(defaults))
-        if unknown:
-            raise StudyError(f"study {self.name} has no parameter {unknown[0]!r}; parameters: {', '.join(defaults)}")
-        merged = dict(defaults)
-        for key, value in self.overrides.items():
-            expected = type(defaults[key])
-            if not isinstance(value, expected) and not (expected is float and isinstance(value, int)):
-                raise StudyError(f"parameter {key} must be {expected.__name__}, got {value!r}", field=key)
-            merged[key] = value
+        merged = resolve_parameters(self.name, declared, self.overrides)
         self.manifest["parameters"] = merged
         return merged
 
@@ -175,41 +183,103 @@ class StudyContext:
         return path
 
     # -- life cycle -------------------------------------------------------------
+    @property
+    def results_dir(self) -> Path:
+        """``reports/<name>``, where the results are once the run is through."""
+        return self.reports_dir / self.name
+
+    @property
+    def failure_file(self) -> Path:
+        """``reports/<name>.failed.json``: the error of the last run, if it failed."""
+        return self.reports_dir / f"{self.name}.failed.json"
+
+    def _check_replaceable(self) -> None:
+        """Refuse a ``reports/<name>`` that the workbench did not write (no manifest of this study)."""
+        final = self.results_dir
+        if not (final.exists() or final.is_symlink()):
+            return
+        if final.is_symlink() or not final.is_dir() or written_by_study(final) != self.name:
+            raise StudyError(
+                f"not replacing it with the results of study {self.name}: it holds no manifest.json of that "
+                "study, so the workbench did not write it; move it away and run again",
+                path=final,
+            )
+
     def _begin(self) -> None:
-        shutil.rmtree(self.staging, ignore_errors=True)
-        self.staging.mkdir(parents=True)
+        self._check_replaceable()
+        self.reports_dir.mkdir(parents=True, exist_ok=True)
+        self.staging = Path(tempfile.mkdtemp(prefix=f".{self.name}.", suffix=".partial", dir=self.reports_dir))
 
     def _commit(self) -> Path:
-        (self.staging / "manifest.json").write_text(json.dumps(self.manifest, indent=2) + "\n")
-        final = self.reports_dir / self.name
-        old = self.reports_dir / f".{self.name}.old"
-        shutil.rmtree(old, ignore_errors=True)
+        (self.out_dir / "manifest.json").write_text(json.dumps(self.manifest, indent=2) + "\n")
+        self._check_replaceable()
+        final = self.results_dir
         if final.exists():
-            os.replace(final, old)
-        os.replace(self.staging, final)
-        shutil.rmtree(old, ignore_errors=True)
+            old = Path(tempfile.mkdtemp(prefix=f".{self.name}.", suffix=".old", dir=self.reports_dir))
+            os.replace(final, old)  # onto the empty folder just made: a name no other run uses
+            os.replace(self.out_dir, final)
+            shutil.rmtree(old)
+        else:
+            os.replace(self.out_dir, final)
+        self.staging = None
+        self.failure_file.unlink(missing_ok=True)
         return final
 
-    def _abort(self) -> None:
-        shutil.rmtree(self.staging, ignore_errors=True)
+    def _abort(self, error: BaseException) -> None:
+        if self.staging is not None:
+            shutil.rmtree(self.staging, ignore_errors=True)
+            self.staging = None
+        if isinstance(error, Exception):  # not an interruption
+            record = {"study": self.name, "title": self.manifest["title"], "error": error_line(error)}
+            partial = self.failure_file.with_name(f"{self.failure_file.name}.{os.getpid()}.partial")
+            partial.write_text(json.dumps(record, indent=2) + "\n")
+            os.replace(partial, self.failure_file)
 
 
-def load_study(name: str, root: Path | None = None) -> Callable[[StudyContext], None]:
-    """The ``run`` function of ``analyses/<name>.py``."""
+def written_by_study(folder: Path) -> str | None:
+    """The study whose results ``folder`` holds, from its ``manifest.json``; ``None`` if it holds none."""
+    try:
+        manifest = json.loads((folder / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return None
+    study = manifest.get("study") if isinstance(manifest, dict) else None
+    return study if isinstance(study, str) else None
+
+
+def study_script(name: str, root: Path | None = None) -> Path:
+    """``analyses/<name>.py`` of a study in the project.
+
+    Raises
+    ------
+    StudyUsageError
+        ``name`` is not the name of a study in ``analyses/`` (a path, or an unknown name);
+        the message lists the studies there.
+    """
     root = root or project_root()
-    script = root / "analyses" / f"{name}.py"
-    if not script.is_file():
-        known = ", ".join(available_studies(root)) or "none"
-        raise StudyError(f"no study named {name!r} (known studies: {known})", path=script)
+    known = available_studies(root)
+    if name not in known:
+        what = f"no study named {name!r}" if name.isidentifier() else (
+            f"{name!r} is not a study name: a study is named by its script in analyses/, an identifier without a path")
+        raise StudyUsageError(f"{what} (known studies: {', '.join(known) or 'none'})")
+    return root / "analyses" / f"{name}.py"
+
+
+def load_study_module(name: str, root: Path | None = None) -> ModuleType:
+    """The module of ``analyses/<name>.py``, with its ``run(ctx)`` function."""
+    script = study_script(name, root)
     spec = importlib.util.spec_from_file_location(f"analyses.{name}", script)
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module
     spec.loader.exec_module(module)
     _pickle_by_value(module)
-    run = getattr(module, "run", None)
-    if not callable(run):
+    if not callable(getattr(module, "run", None)):
         raise StudyError("study script defines no run(ctx) function", path=script)
-    return run
+    return module
+
+
+def load_study(name: str, root: Path | None = None) -> Callable[[StudyContext], None]:
+    """The ``run`` function of ``analyses/<name>.py``."""
+    return load_study_module(name, root).run
 
 
 def _pickle_by_value(module: Any) -> None:
@@ -228,16 +298,32 @@ def run_study(
     scheduler: str | None = None,
     overrides: dict[str, Any] | None = None,
 ) -> Path:
-    """Run one study and return its results folder ``reports/<name>``."""
+    """Run one study and return its results folder ``reports/<name>``.
+
+    Before any work, the name, the overrides (against the script's ``PARAMETERS``), the
+    scheduler and the results folder are checked. A study that fails leaves its previous
+    results as they were and its one-line error in ``reports/<name>.failed.json``.
+
+    Raises
+    ------
+    StudyUsageError
+        An unknown study, or an override the study's parameters do not accept.
+    SchedulerError
+        The scheduler (argument or ``$WORKBENCH_SCHEDULER``) does not answer.
+    StudyError
+        ``reports/<name>`` exists but was not written by the workbench, or the study failed.
+    """
     root = root or project_root()
-    run = load_study(name, root)
+    module = load_study_module(name, root)
     ctx = StudyContext(
         name=name, root=root, seed=seed, n_jobs=n_jobs, scheduler=scheduler, overrides=dict(overrides or {})
     )
+    resolve_parameters(name, getattr(module, "PARAMETERS", {}), ctx.overrides)
+    check_scheduler(scheduler)
     ctx._begin()
     try:
-        run(ctx)
-    except BaseException:
-        ctx._abort()
+        module.run(ctx)
+        return ctx._commit()
+    except BaseException as error:
+        ctx._abort(error)
         raise
-    return ctx._commit()
