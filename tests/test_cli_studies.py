@@ -260,7 +260,8 @@ def test_run_never_replaces_or_deletes_a_folder_it_did_not_write(tmp_path, cli):
     assert f"{mine}: not replacing it" in one_line(result) and "no manifest.json" in result.stderr
     assert (mine / "notes.txt").read_text() == "keep me" and (lookalike / "draft.txt").read_text() == "keep me too"
     assert not (root / "started_demo").exists()
-    assert sorted(p.name for p in (root / "reports").iterdir()) == [".demo.partial", "demo"]
+    assert sorted(p.name for p in (root / "reports").iterdir()) == [".demo.partial", "demo", "demo.failed.json"]
+    assert "not replacing it" in json.loads((root / "reports" / "demo.failed.json").read_text())["error"]
 
     (mine / "manifest.json").write_text(json.dumps({"study": "other"}))  # the results of another study
     assert cli(root, "run", "demo", "--quiet").returncode == 1 and (mine / "notes.txt").exists()

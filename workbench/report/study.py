@@ -320,8 +320,8 @@ def run_study(
     )
     resolve_parameters(name, getattr(module, "PARAMETERS", {}), ctx.overrides)
     check_scheduler(scheduler)
-    ctx._begin()
     try:
+        ctx._begin()
         module.run(ctx)
         return ctx._commit()
     except BaseException as error:
