@@ -172,12 +172,15 @@ def test_a_bad_metric_for_grasp_recognition_is_refused_at_once(tmp_path, cli):
 
 
 @pytest.mark.parametrize("jobs", ["0", "-2"])
-@pytest.mark.parametrize("command", [("run", "demo"), ("reproduce",), ("datasets", "make")])
+@pytest.mark.parametrize(
+    "command", [("run", "demo"), ("reproduce",), ("datasets", "make"), ("ingest", "glove", "x.csv", "--dataset", "d")]
+)
 def test_jobs_below_one_is_bad_usage(tmp_path, command, jobs, cli):
     root = make_root(tmp_path, {"demo": STUDY})
+    (root / "x.csv").write_text("time,thumb_mcp\n0,0.1\n0.01,0.2\n")
     result = cli(root, *command, "--jobs", jobs)
     assert result.returncode == 2 and "--jobs" in one_line(result)
-    assert not (root / "started_demo").exists()
+    assert not (root / "started_demo").exists() and not (root / "d").exists()
 
 
 # -- the scheduler --------------------------------------------------------------------

@@ -11,7 +11,6 @@ from __future__ import annotations
 import functools
 import json
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -189,7 +188,7 @@ def datasets_make(
 @click.option("--manifest", type=click.Path(path_type=Path), default=None, help="CSV with a file column and label columns.")
 @click.option("--name-pattern", default=None, help="Labels from file names, e.g. '{subject}_{object}_{grasp_type}_t{trial}'.")
 @click.option("--option", "-o", "reader_options", multiple=True, help="Reader option key=value (see datasets/FORMATS.md).")
-@click.option("--jobs", "-j", type=int, default=1, show_default=True, help="Files read in parallel.")
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True, help="Files read in parallel.")
 @click.option(
     "--wait",
     "wait_s",
