@@ -20,7 +20,7 @@ Parsing rules of the numeric block
 - cells are decimal numbers as pyarrow reads them (``1``, ``-2.5``, ``1e-3``,
   ``nan``, ``inf``; surrounding blanks are ignored, thousands separators and
   decimal commas are not numbers);
-- empty lines are skipped (they still count for line numbers);
+- empty lines and lines of blanks (spaces, tabs) only are skipped (they still count for line numbers);
 - ``\\n`` and ``\\r\\n`` line ends are accepted, a UTF-8 byte-order mark is ignored;
 - a blank cell is missing: ``NaN`` when ``allow_missing``, an error otherwise;
 - every row has as many cells as there are columns.
@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -53,6 +54,7 @@ __all__ = [
     "read_numeric_arrow",
     "read_numeric_columns",
     "read_numeric_table",
+    "shift_to_start",
     "split_fields",
 ]
 
@@ -281,12 +283,42 @@ def _block_start(
 def _parse_or_locate(
     parse: Callable[..., Any], path: Path, offset: int, line: int, names: list[str], delimiter: str, allow_missing: bool
 ) -> Any:
-    """``parse(...)``; when pyarrow refuses the block, an IngestError naming the line and field at fault."""
+    """``parse(text, offset, ...)`` on the mapped file; when pyarrow refuses the block, an IngestError at the fault.
+
+    pyarrow skips empty lines but reads a line of blanks as a row of one cell,
+    so a refused block that holds such lines is parsed again from a copy in
+    which they are empty (same line ends, so the same line numbers). Files
+    without them never pay for the copy.
+    """
     try:
-        return parse(path, offset, names, delimiter, allow_missing)
+        with pa.memory_map(str(path)) as source:
+            text = source.read_buffer()  # the whole file, mapped: no copy
+            try:
+                return parse(text, offset, names, delimiter, allow_missing)
+            except (pa.ArrowInvalid, pa.ArrowException):
+                emptied = _empty_blank_lines(text, offset)
+            del text
+            if emptied is not None:
+                return parse(emptied, 0, names, delimiter, allow_missing)
+            raise pa.ArrowInvalid("the block has no line of blanks to skip")
     except (pa.ArrowInvalid, pa.ArrowException) as exc:
         _locate_problem(path, offset, line, names, delimiter, allow_missing)
         raise IngestError(f"cannot parse the data: {exc}", path=path, line=line) from None
+
+
+_BLANK_LINE = re.compile(rb"^[ \t]+(?=\r?$)", re.MULTILINE)
+
+
+def _empty_blank_lines(text: pa.Buffer, offset: int) -> pa.Buffer | None:
+    """A copy of ``text`` from ``offset`` with every line of blanks made empty; ``None`` if there is none."""
+    block = memoryview(text)[offset:].tobytes()
+    emptied, count = _BLANK_LINE.subn(b"", block)
+    return pa.py_buffer(emptied) if count else None
+
+
+def _is_blank(raw: bytes) -> bool:
+    """True for a line that holds nothing but blanks and its line end (the parser skips it)."""
+    return not raw.strip(b" \t\r\n")
 
 
 def data_row_line(path: str | Path, first_data_line: int, row: int) -> int:
@@ -311,11 +343,35 @@ def data_row_line(path: str | Path, first_data_line: int, row: int) -> int:
     number = first_data_line - 1
     with _open(path) as handle:
         for number, raw in enumerate(_lines_from(handle, first_data_line), start=first_data_line):
-            if raw.strip(b"\r\n"):
+            if not _is_blank(raw):
                 seen += 1
                 if seen == row:
                     return number
     return number + (row - seen)
+
+
+def shift_to_start(time: np.ndarray) -> float | None:
+    """Shift sample times in place so that they start at 0, as every reader's ``time_s`` does.
+
+    Parameters
+    ----------
+    time
+        The times in seconds (float array, changed in place).
+
+    Returns
+    -------
+    float or None
+        The original first time (for ``extra["time_origin_s"]``); ``None``
+        when it is not finite (the times are then left as they are, for
+        validation to refuse). A span too large for a double becomes
+        infinite, without a warning: validation refuses it, naming the sample.
+    """
+    origin = float(time[0])
+    if not np.isfinite(origin):
+        return None
+    with np.errstate(over="ignore"):
+        time -= origin
+    return origin
 
 
 def build_recording(
@@ -444,15 +500,15 @@ def _csv_options(
     )
 
 
-def _fast_parse(path: Path, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> pa.Table:
+def _fast_parse(text: pa.Buffer, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> pa.Table:
+    """The block of ``text`` from ``offset``, parsed in one go."""
     read, parse, convert = _csv_options(names, delimiter, allow_missing)
-    with pa.memory_map(str(path)) as source:
-        source.seek(offset)
-        return pacsv.read_csv(source, read_options=read, parse_options=parse, convert_options=convert)
+    source = pa.BufferReader(text.slice(offset))
+    return pacsv.read_csv(source, read_options=read, parse_options=parse, convert_options=convert)
 
 
-def _stream_parse(path: Path, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> np.ndarray:
-    """The block as ``(len(names), n_rows)`` float64, copied batch by batch into one preallocated array.
+def _stream_parse(text: pa.Buffer, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> np.ndarray:
+    """The block of ``text`` from ``offset`` as ``(len(names), n_rows)`` float64, batch by batch into one array.
 
     A large block is cut after line ends into one piece per CPU, streamed side
     by side (unless a line is longer than half a block: see below). Each piece
@@ -465,23 +521,20 @@ def _stream_parse(path: Path, offset: int, names: list[str], delimiter: str, all
     same lines (a line longer than a block may straddle two).
     """
     options = _csv_options(names, delimiter, allow_missing)
-    with pa.memory_map(str(path)) as source:
-        text = source.read_buffer()  # the whole file, mapped: no copy
-        pieces = _pieces(text, offset)
-        lines = [_line_ends(text, start, end) for start, end in pieces]
-        if len(pieces) > 1 and max(longest for _, longest in lines) > _BLOCK_SIZE // 2:
-            # a line near the block size: whether pyarrow accepts it depends on where the blocks fall, and
-            # they fall where they do in one go only when the block is streamed as one piece
-            pieces, lines = [(offset, text.size)], [_line_ends(text, offset, text.size)]
-        capacities = [count for count, _ in lines]
-        try:
-            filled = _fill(text, pieces, capacities, len(names), options, grow=len(pieces) == 1)
-        except _Overflow:
-            filled = None  # retried after the except clause, which holds on to the first array
-        if filled is None:
-            capacities = [sum(capacities)]
-            filled = _fill(text, [(offset, text.size)], capacities, len(names), options, grow=True)
-        del text
+    pieces = _pieces(text, offset)
+    lines = [_line_ends(text, start, end) for start, end in pieces]
+    if len(pieces) > 1 and max(longest for _, longest in lines) > _BLOCK_SIZE // 2:
+        # a line near the block size: whether pyarrow accepts it depends on where the blocks fall, and
+        # they fall where they do in one go only when the block is streamed as one piece
+        pieces, lines = [(offset, text.size)], [_line_ends(text, offset, text.size)]
+    capacities = [count for count, _ in lines]
+    try:
+        filled = _fill(text, pieces, capacities, len(names), options, grow=len(pieces) == 1)
+    except _Overflow:
+        filled = None  # retried after the except clause, which holds on to the first array
+    if filled is None:
+        capacities = [sum(capacities)]
+        filled = _fill(text, [(offset, text.size)], capacities, len(names), options, grow=True)
     values, starts, rows = filled
     del filled
     pa.default_memory_pool().release_unused()  # the batches' buffers go back to the system
@@ -616,7 +669,7 @@ def _locate_problem(
     """Scan the data block line by line and raise an IngestError at the first bad row or cell."""
     with _open(path) as handle:
         handle.seek(offset)
-        text = (_decode(raw, path, line + i) for i, raw in enumerate(handle))
+        text = ("\n" if _is_blank(raw) else _decode(raw, path, line + i) for i, raw in enumerate(handle))
         reader = csv.reader(text, delimiter=delimiter)
         rows = 0
         try:
