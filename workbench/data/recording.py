@@ -10,6 +10,11 @@ samples, so a Recording that exists is a Recording that obeys the data model:
 - every other column is numeric and finite, except in modalities that allow
   gaps (motion capture, where an occluded marker is ``NaN``);
 - every column has a unit from :data:`~workbench.data.units.KNOWN_UNITS`;
+- every value lies within the range its unit may plausibly take in the
+  modality (:func:`~workbench.data.units.plausible_range`: forces within
+  100 kN, positions within 1 km, a time span under 10^6 s, glove values
+  within [-0.25, 1.25], ...), so a corrupt file or a wrong unit is refused
+  here, once for every reader;
 - the modality is one of :data:`MODALITIES`.
 """
 
@@ -24,7 +29,7 @@ from typing import Any, Final, Mapping
 import numpy as np
 import pandas as pd
 
-from workbench.data.units import KNOWN_UNITS
+from workbench.data.units import KNOWN_UNITS, plausible_range
 from workbench.errors import ValidationError
 
 #: The four kinds of instrument the workbench ingests.
@@ -276,6 +281,20 @@ def _validate_samples(samples: pd.DataFrame, meta: RecordingMeta, where: str | N
     bad = ~np.isfinite(time)
     if bad.any():
         raise ValidationError("time is not finite", path=where, frame=int(np.argmax(bad)), field="time_s")
+    if len(time):
+        low, high = plausible_range(meta.modality, meta.units["time_s"])
+        with np.errstate(over="ignore"):  # a span too large for a double is infinite, and refused
+            span = time - time[0]
+        beyond = _outside(span, low, high)
+        if beyond.any():
+            row = int(np.argmax(beyond))
+            raise ValidationError(
+                f"time {time[row]:g} s is {span[row]:g} s from the first sample; no recording spans more than "
+                f"{high:g} s",
+                path=where,
+                frame=row,
+                field="time_s",
+            )
     steps = np.diff(time)
     if (steps == 0).any():
         raise ValidationError(
@@ -288,19 +307,40 @@ def _validate_samples(samples: pd.DataFrame, meta: RecordingMeta, where: str | N
 
     # column by column, so validation never holds a second copy of the samples
     allowed_nan = meta.modality in GAP_MODALITIES
-    first_bad: tuple[int, str, float] | None = None
+    first_bad: tuple[int, str, str] | None = None
     for column in samples.columns.drop("time_s"):
         values = samples[column].to_numpy(dtype=float)
         invalid = np.isinf(values) if allowed_nan else ~np.isfinite(values)
-        if invalid.any():
-            row = int(np.argmax(invalid))
-            if first_bad is None or row < first_bad[0]:
-                first_bad = (row, column, float(values[row]))
+        low, high = plausible_range(meta.modality, meta.units[column])
+        implausible = _outside(values, low, high)
+        for mask, problem in ((invalid, _not_finite), (implausible, _implausible)):
+            if mask.any():
+                row = int(np.argmax(mask))
+                if first_bad is None or row < first_bad[0]:
+                    first_bad = (row, column, problem(float(values[row]), meta, column))
     if first_bad is not None:
-        row, column, value = first_bad
-        message = "infinite value" if np.isinf(value) else f"NaN value; the {meta.modality} modality allows no gaps"
+        row, column, message = first_bad
         raise ValidationError(message, path=where, frame=row, field=column)
     return samples.reset_index(drop=True)
+
+
+def _outside(values: np.ndarray, low: float, high: float) -> np.ndarray:
+    """Where finite ``values`` lie outside ``[low, high]`` (infinities too; NaN never)."""
+    return (values < low) | (values > high)
+
+
+def _not_finite(value: float, meta: RecordingMeta, column: str) -> str:
+    return "infinite value" if np.isinf(value) else f"NaN value; the {meta.modality} modality allows no gaps"
+
+
+def _implausible(value: float, meta: RecordingMeta, column: str) -> str:
+    unit = meta.units[column]
+    low, high = plausible_range(meta.modality, unit)
+    unit_text = "" if unit == "1" else f" {unit}"
+    return (
+        f"value {value:g} is outside [{low:g}, {high:g}]{unit_text}, which no {meta.modality} instrument "
+        "produces (a corrupt file or a wrong unit)"
+    )
 
 
 _COLUMN = re.compile(r"[a-z0-9_.]+")

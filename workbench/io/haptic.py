@@ -222,8 +222,13 @@ def _finish(
     rate_hz: float | None,
     extra: Mapping[str, Any],
     row_line: Callable[[int], int],
+    file_fields: Mapping[str, str] | None = None,
 ) -> Recording:
-    """Order the columns, check the tool pose and contact flag, and build the Recording."""
+    """Order the columns, check the tool pose and contact flag, and build the Recording.
+
+    ``file_fields`` maps recording columns to the file's names for them, for
+    the errors of Recording validation.
+    """
     samples = samples[[c for c in COLUMNS if c in samples.columns]]
     if "tool.qw" in samples:
         bad = first_bad_quaternion(samples[list(POSE[3:])].to_numpy())
@@ -249,6 +254,7 @@ def _finish(
         sample_rate_hz=rate_hz,
         extra=dict(extra),
         row_line=row_line,
+        file_fields=file_fields,
     )
 
 
@@ -661,6 +667,7 @@ def read_ft_csv(
             "ignored_columns": ignored,
         },
         row_line=lambda r: data_row_line(path, header_line + 1, r),
+        file_fields=source_of,
     )
 
 
@@ -784,6 +791,7 @@ def read_haptic_columns(
             "source_units": units,
         },
         row_line=lambda r: data_row_line(path, header_line + 1, r),
+        file_fields=columns,
     )
 
 

@@ -146,7 +146,12 @@ def first_bad_quaternion(
     """
     finite = np.isfinite(quaternions)
     partial = finite.any(axis=1) & ~finite.all(axis=1)
-    norm = np.linalg.norm(np.where(finite, quaternions, 0.0), axis=1)
+    components = np.where(finite, quaternions, 0.0)
+    # the norm scaled by the largest component, so that squaring a huge component cannot overflow
+    scale = np.abs(components).max(axis=1, initial=0.0)
+    scale[scale == 0.0] = 1.0
+    with np.errstate(over="ignore"):  # a norm beyond the largest double is infinite, and refused
+        norm = scale * np.linalg.norm(components / scale[:, None], axis=1)
     bad = partial | (finite.all(axis=1) & (np.abs(norm - 1.0) > tolerance))
     if not bad.any():
         return None
