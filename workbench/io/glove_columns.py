@@ -22,7 +22,7 @@ header name or by its 0-based position::
     time_unit = "ms"
     values = "raw"
     raw_range = [0, 255]
-    calibration = "cyberglove_s01.json"   # optional, relative to this file
+    calibration = "cyberglove_s01.json"   # optional, a file in this file's folder
 
     [sensors]
     thumb_mcp = 2
@@ -54,7 +54,9 @@ import numpy as np
 import pandas as pd
 
 from workbench.data import Recording, to_si
+from workbench.data.units import plausible_range
 from workbench.errors import IngestError
+from workbench.io.file_references import key_line, referenced_file
 from workbench.io.glove_calibration import GloveCalibration, read_glove_calibration, session_calibration
 from workbench.io.text import (
     build_recording,
@@ -62,6 +64,7 @@ from workbench.io.text import (
     read_fields_file,
     read_header_lines,
     read_numeric_table,
+    shift_to_start,
     split_fields,
 )
 
@@ -73,8 +76,8 @@ __all__ = [
     "read_glove_spec",
 ]
 
-#: Scaled values outside this interval are "far outside 0..1" and refused.
-SCALED_LIMITS: tuple[float, float] = (-0.25, 1.25)
+#: Scaled values outside this interval are "far outside 0..1" and refused (by Recording validation).
+SCALED_LIMITS: tuple[float, float] = plausible_range("glove", "1")
 
 _NAME = re.compile(r"[a-z][a-z0-9_]*")
 _DELIMITERS = {"tab": "\t", "comma": ",", "semicolon": ";", "\\t": "\t"}
@@ -196,8 +199,9 @@ def read_glove_spec(path: str | Path) -> GloveColumnMap:
     Parameters
     ----------
     path
-        ``.toml`` or ``.json`` file. A relative ``calibration`` path is taken
-        relative to this file's folder.
+        ``.toml`` or ``.json`` file. Its ``calibration`` names a file in this
+        file's folder (or below), relative to it: absolute paths and paths
+        leading out of the folder (``..``, symbolic links) are refused.
 
     Returns
     -------
@@ -206,13 +210,16 @@ def read_glove_spec(path: str | Path) -> GloveColumnMap:
     Raises
     ------
     IngestError
-        If the file cannot be read or parsed, or a field is invalid (naming it).
+        If the file cannot be read or parsed, or a field is invalid (naming
+        it, and the line of a ``calibration`` that names a file not allowed).
     """
     path = Path(path)
     document = read_fields_file(path, "column map", toml=True)
     calibration = document.get("calibration")
-    if isinstance(calibration, str) and not Path(calibration).is_absolute():
-        document = {**document, "calibration": str(path.parent / calibration)}
+    if isinstance(calibration, str):
+        line = key_line(path.read_text(encoding="utf-8"), "calibration")
+        found = referenced_file(calibration, path.parent, path=path, line=line, field="calibration")
+        document = {**document, "calibration": str(found)}
     try:
         return GloveColumnMap.from_dict(document)
     except (ValueError, TypeError) as exc:
@@ -291,10 +298,10 @@ def read_glove_columns(
     sensors = list(cm.sensors)
     columns = [column_name(c, s) for s, c in cm.sensors.items()]
     values = table[columns].to_numpy(dtype=float)
-    _check_values(values, columns, cm, path, row_line)
 
     calibration = None
     if cm.values == "raw":
+        _check_raw_values(values, columns, cm, path, row_line)
         calibration = _calibration(cm, values, sensors)
         values = calibration.scale(values, sensors)
 
@@ -305,16 +312,15 @@ def read_glove_columns(
     else:
         _, factor = to_si(cm.time_unit)
         file_fields["time_s"] = column_name(cm.time_column, "time")
-        raw_time = table[file_fields["time_s"]].to_numpy(dtype=float) * factor
-        origin = float(raw_time[0])
-        time_s = raw_time - origin
+        time_s = table[file_fields["time_s"]].to_numpy(dtype=float) * factor
+        origin = shift_to_start(time_s)
     samples = pd.DataFrame(values, columns=sensors)
     samples.insert(0, "time_s", time_s)
     meta_extra = {
         "values": cm.values,
         "columns": dict(zip(sensors, columns)),
         "time_source": "rate" if cm.time_column is None else "column",
-        "time_origin_s": origin if np.isfinite(origin) else None,
+        "time_origin_s": origin,
         "calibration": None if calibration is None else calibration.to_dict(),
     }
     if cm.values == "raw":
@@ -335,9 +341,13 @@ def read_glove_columns(
     )
 
 
-def _check_values(values: np.ndarray, columns: list[str], cm: GloveColumnMap, path: Path, row_line) -> None:
-    """Refuse NaN and readings outside the sensor's range, naming the line and field."""
-    lo, hi = cm.raw_range if cm.values == "raw" else SCALED_LIMITS
+def _check_raw_values(values: np.ndarray, columns: list[str], cm: GloveColumnMap, path: Path, row_line) -> None:
+    """Refuse NaN and raw readings outside the sensor's range before calibrating, naming the line and field.
+
+    Scaled values (read or calibrated) are checked by Recording validation
+    against :data:`SCALED_LIMITS`.
+    """
+    lo, hi = cm.raw_range
     checks = (
         (~np.isfinite(values), "value is not finite; the glove modality allows no gaps"),
         ((values < lo) | (values > hi), None),
@@ -346,8 +356,7 @@ def _check_values(values: np.ndarray, columns: list[str], cm: GloveColumnMap, pa
         if mask.any():
             row, col = np.argwhere(mask)[0]
             if message is None:
-                kind = "raw value" if cm.values == "raw" else "scaled value"
-                message = f"{kind} {values[row, col]:g} is outside the sensor range [{lo:g}, {hi:g}]"
+                message = f"raw value {values[row, col]:g} is outside the sensor range [{lo:g}, {hi:g}]"
             raise IngestError(message, path=path, line=row_line(int(row)), field=columns[col])
 
 

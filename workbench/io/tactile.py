@@ -32,8 +32,10 @@ one row per frame::
     frame,time,t_0_0,t_0_1,...,t_10_19
     0,0,0,0,...
 
-- ``layout`` is a built-in layout name or a layout file (relative to the data
-  file's folder); the reader option ``layout`` overrides it;
+- ``layout`` is a built-in layout name or a layout file in the data file's
+  folder, relative to it (:mod:`workbench.io.file_references`: absolute paths
+  and paths leading out of the folder are refused); the reader option
+  ``layout`` overrides it and may name any file;
 - ``sample_rate_hz`` is the frame rate the device was set to;
 - ``time_unit`` is ``s`` or ``ms`` for the ``time`` column, or ``none`` when
   there is no time column and frame ``f`` was taken at ``f / sample_rate_hz``;
@@ -49,13 +51,16 @@ A NumPy ``.npz`` archive with the members ``time_s`` (float seconds, shape
 integer ADC readings) or ``pressure_kpa`` (same shape, kPa); optional
 ``frame`` (``(T,)`` integers), ``layout`` (a string as in the CSV header),
 ``sample_rate_hz`` and ``device`` (scalars). Grid cells without a tactel are
-ignored.
+ignored. Members are stored or deflated, as NumPy writes them, and together
+take at most :data:`MAX_RECORDING_BYTES` as float64 (reader option
+``max_bytes``), checked from their headers before they are decompressed.
 
 Format ``iobject-npy``
 ----------------------
 A NumPy ``.npy`` array of shape ``(T, n_rows, n_cols)`` of counts, frame
 ``k`` at ``k / sample_rate_hz`` (reader options ``sample_rate_hz``, default
-300, ``layout``, default ``iobject``, and ``values``, default ``counts``).
+300, ``layout``, default ``iobject``, ``values``, default ``counts``, and
+``max_bytes``, default :data:`MAX_RECORDING_BYTES`, checked from the header).
 """
 
 from __future__ import annotations
@@ -78,12 +83,22 @@ import pyarrow.csv as pacsv
 from workbench.data import Recording, file_sha256, to_si
 from workbench.data.layout import TactileLayout, builtin_layout_names, load_builtin_layout, read_layout
 from workbench.errors import IngestError
+from workbench.io.file_references import referenced_file
 from workbench.io.registry import Format, register_format
 from workbench.io.tactile_calibration import DEFAULT_CALIBRATION, TactileCalibration, read_tactile_calibration
-from workbench.io.text import build_recording, data_row_line, key_value, read_header_lines, read_numeric_arrow, split_fields
+from workbench.io.text import (
+    build_recording,
+    data_row_line,
+    key_value,
+    read_header_lines,
+    read_numeric_arrow,
+    shift_to_start,
+    split_fields,
+)
 
 __all__ = [
     "IOBJECT_SAMPLE_RATE_HZ",
+    "MAX_RECORDING_BYTES",
     "read_iobject_csv",
     "read_iobject_npy",
     "read_iobject_npz",
@@ -96,14 +111,22 @@ __all__ = [
 #: Frame rate of the iObject in the grasp-quality study (paper 004, Sec. IV-C).
 IOBJECT_SAMPLE_RATE_HZ: Final[float] = 300.0
 
+#: Most bytes the arrays of one ``.npz``/``.npy`` recording may take as float64 (1 GiB: 34 minutes of
+#: the 220 iObject tactels at 300 frames/s; a demonstration lasts seconds). Checked from the array
+#: headers before anything is decompressed or read; the reader option ``max_bytes`` raises it.
+MAX_RECORDING_BYTES: Final[int] = 1 << 30
+
 _TITLE = "# iObject tactile frames"
 _HEADER_KEYS = ("layout", "sample_rate_hz", "time_unit", "values")
 _N_HEADER = 1 + len(_HEADER_KEYS)
 _VALUES = ("counts", "kPa")
 _DEVICE = "iObject"
 _CHUNK_VALUES = 1 << 17
+_FLOAT_BYTES = np.dtype(np.float64).itemsize
 _MAX_EXACT_INTEGER = 2.0**53
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+#: Zip compression methods of NumPy's archives (``savez``, ``savez_compressed``).
+_NPZ_COMPRESSIONS = frozenset({zipfile.ZIP_STORED, zipfile.ZIP_DEFLATED})
 #: What NumPy's and zipfile's readers raise on damaged archives and headers.
 _NPZ_ERRORS = (
     OSError,
@@ -127,7 +150,11 @@ def resolve_layout(layout: str | Path | TactileLayout, base: Path | None = None)
     layout
         A :class:`TactileLayout`, a built-in layout name, or a layout file.
     base
-        Folder that relative layout paths are relative to.
+        Folder of the file that names ``layout``: the name is then a
+        reference read from that file, and a layout file must lie in that
+        folder (:func:`~workbench.io.file_references.referenced_file`: no
+        absolute path, no ``..`` or link leading out). ``None`` for a layout
+        the user names (a reader option), which may be anywhere.
 
     Returns
     -------
@@ -138,21 +165,26 @@ def resolve_layout(layout: str | Path | TactileLayout, base: Path | None = None)
     Raises
     ------
     IngestError
-        If the named file cannot be read as a layout.
+        If the named file is not allowed, does not exist, or cannot be read as a layout.
     """
     if isinstance(layout, TactileLayout):
         return layout, {"name": layout.name, "source": "object", "sha256": None}
     if isinstance(layout, str) and layout in builtin_layout_names():
         found = _builtin_layout(layout)
         return found, {"name": found.name, "source": "builtin", "sha256": None}
-    path = Path(layout)
-    if base is not None and not path.is_absolute():
-        path = base / path
-    if not path.is_file():
-        raise IngestError(
-            f"layout {str(layout)!r} is neither a built-in layout ({', '.join(builtin_layout_names())}) nor a file",
-            field="layout",
-        )
+    if base is not None:
+        try:
+            path = referenced_file(str(layout), base, field="layout")
+        except IngestError as exc:
+            builtin = ", ".join(builtin_layout_names())
+            raise IngestError(f"not a built-in layout ({builtin}) and {exc.message}", field="layout") from None
+    else:
+        path = Path(layout)
+        if not path.is_file():
+            raise IngestError(
+                f"layout {str(layout)!r} is neither a built-in layout ({', '.join(builtin_layout_names())}) nor a file",
+                field="layout",
+            )
     found = read_layout(path)
     return found, {"name": found.name, "source": str(path), "sha256": file_sha256(path)}
 
@@ -217,30 +249,66 @@ def _npy_header(handle) -> tuple[tuple[int, ...], np.dtype]:
     return shape, dtype
 
 
-def _load_npy(handle, size: int, path: Path, member: str) -> np.ndarray:
-    """Read one ``.npy`` stream of ``size`` bytes, refusing headers that claim more data than there is."""
+def _load_npy(handle, size: int, path: Path, member: str, max_bytes: int) -> np.ndarray:
+    """Read one ``.npy`` stream of ``size`` bytes; refuse a header that claims more data than there is or than fits.
+
+    The header alone (shape and dtype) decides, before the array is read:
+    its values as float64 (what the reader makes of them) may take at most
+    ``max_bytes``.
+    """
     with warnings.catch_warnings():  # a damaged header may look like a Python 2 one
         warnings.simplefilter("ignore", UserWarning)
         shape, dtype = _npy_header(handle)
         if dtype.hasobject:
             raise IngestError("array holds Python objects", path=path, field=member)
-        claimed = dtype.itemsize * int(np.prod(shape, dtype=object))
+        count = int(np.prod(shape, dtype=object))
+        claimed = dtype.itemsize * count
         if claimed > size:
             raise IngestError(f"array header claims {claimed} bytes, the file holds {size}", path=path, field=member)
+        if count * _FLOAT_BYTES > max_bytes:
+            raise IngestError(
+                f"array of shape {tuple(shape)} would take {count * _FLOAT_BYTES:,} bytes as float64, above the "
+                f"limit of {max_bytes:,} bytes per recording (raise it with the reader option max_bytes)",
+                path=path,
+                field=member,
+            )
         handle.seek(0)
         return np.lib.format.read_array(handle, allow_pickle=False)
 
 
-def _load_npz(path: Path) -> dict[str, np.ndarray]:
-    """The ``.npy`` members of an archive by name (without ``.npy``); other members are ignored."""
+def _load_npz(path: Path, max_bytes: int) -> dict[str, np.ndarray]:
+    """The ``.npy`` members of an archive by name (without ``.npy``); other members are ignored.
+
+    Together the members may take at most ``max_bytes`` as float64; each is
+    checked from its header before it is decompressed. Members must be stored
+    or deflated, as NumPy writes them: :mod:`zipfile` inflates those a little
+    at a time, but decompresses a bzip2 or LZMA member whole at the first read.
+    """
     members = {}
+    left = max_bytes
     with zipfile.ZipFile(path) as archive:
         for info in archive.infolist():
             if info.filename.endswith(".npy"):
                 name = info.filename[: -len(".npy")]
+                if info.compress_type not in _NPZ_COMPRESSIONS:
+                    raise IngestError(
+                        f"member is compressed with zip method {info.compress_type}; "
+                        "NumPy archives are stored (0) or deflated (8)",
+                        path=path,
+                        field=name,
+                    )
                 with archive.open(info) as handle:
-                    members[name] = _load_npy(handle, info.file_size, path, name)
+                    members[name] = _load_npy(handle, info.file_size, path, name, left)
+                left -= members[name].size * _FLOAT_BYTES
     return members
+
+
+def _byte_count(text: str) -> int:
+    """A positive number of bytes from an option's text (``2000000000`` or ``2e9``)."""
+    value = float(text)
+    if not (np.isfinite(value) and value >= 1):
+        raise ValueError(f"must be a positive number of bytes, got {text!r}")
+    return int(value)
 
 
 def _parse_csv_header(path: Path) -> dict[str, Any]:
@@ -423,12 +491,12 @@ def _tactile_recording(
     dropped = 0
     first_frame = None
     if frame is not None:
-        steps = np.diff(frame)
         bad = ~(np.abs(frame) <= _MAX_EXACT_INTEGER) | (frame != np.round(frame))
         if bad.any():
             raise IngestError(
                 "frame number is not an integer (within +-2**53)", path=path, field="frame", **where(int(np.argmax(bad)))
             )
+        steps = np.diff(frame)  # exact: the frame numbers are integers within +-2**53
         if (steps <= 0).any():
             raise IngestError(
                 "frame number does not increase", path=path, field="frame", **where(int(np.argmax(steps <= 0)) + 1)
@@ -439,9 +507,7 @@ def _tactile_recording(
             data[:, 0] = (frame - frame[0]) / sample_rate_hz
     elif not timed:
         data[:, 0] = np.arange(len(data)) / sample_rate_hz
-    origin = float(data[0, 0])
-    if np.isfinite(origin):
-        data[:, 0] -= origin
+    origin = shift_to_start(data[:, 0])
     samples = pd.DataFrame(data, columns=["time_s", *layout.tactels], copy=False)
     return build_recording(
         samples,
@@ -456,7 +522,7 @@ def _tactile_recording(
             "layout": layout_info,
             "calibration": calibration.to_dict() if values == "counts" else None,
             "values": values,
-            "time_origin_s": origin if np.isfinite(origin) else None,
+            "time_origin_s": origin,
             "first_frame": first_frame,
             "dropped_frames": dropped,
         },
@@ -492,6 +558,7 @@ def read_iobject_npz(
     meta: Mapping[str, Any] | None = None,
     layout: str | Path | TactileLayout | None = None,
     calibration: str | Path | TactileCalibration | None = None,
+    max_bytes: int = MAX_RECORDING_BYTES,
 ) -> Recording:
     """Read tactile frames from a NumPy archive (format ``iobject-npz``, see the module docstring).
 
@@ -505,6 +572,9 @@ def read_iobject_npz(
         Layout to use instead of the archive's ``layout`` (default ``iobject``).
     calibration
         Calibration file or object (default :data:`DEFAULT_CALIBRATION`).
+    max_bytes
+        Most bytes the members may take as float64 (:data:`MAX_RECORDING_BYTES`),
+        checked from their headers before they are decompressed.
 
     Returns
     -------
@@ -514,12 +584,12 @@ def read_iobject_npz(
     ------
     IngestError
         Naming the member (field) and frame: a missing or malformed member,
-        a grid that does not match the layout, a negative or out-of-range
-        reading, times that repeat or go back.
+        a member larger than ``max_bytes``, a grid that does not match the
+        layout, a negative or out-of-range reading, times that repeat or go back.
     """
     path = Path(path)
     try:
-        members = _load_npz(path)
+        members = _load_npz(path, max_bytes)
     except _NPZ_ERRORS as exc:
         raise IngestError(f"cannot read the archive: {exc}", path=path) from None
     values = "counts" if "counts" in members else "kPa"
@@ -563,6 +633,7 @@ def read_iobject_npy(
     calibration: str | Path | TactileCalibration | None = None,
     sample_rate_hz: float = IOBJECT_SAMPLE_RATE_HZ,
     values: str = "counts",
+    max_bytes: int = MAX_RECORDING_BYTES,
 ) -> Recording:
     """Read tactile frames from a ``.npy`` array (format ``iobject-npy``, see the module docstring).
 
@@ -580,10 +651,20 @@ def read_iobject_npy(
         Frame rate; frame ``k`` is at ``k / sample_rate_hz``.
     values
         ``"counts"`` or ``"kPa"``: what the array holds.
+    max_bytes
+        Most bytes the array may take as float64 (:data:`MAX_RECORDING_BYTES`),
+        checked from its header before it is read.
 
     Returns
     -------
     Recording
+
+    Raises
+    ------
+    IngestError
+        Naming the frame and field: a damaged array, one larger than
+        ``max_bytes``, a grid that does not match the layout, a negative or
+        out-of-range reading.
     """
     if not (np.isfinite(sample_rate_hz) and sample_rate_hz > 0):
         raise ValueError(f"sample_rate_hz must be positive, got {sample_rate_hz!r}")
@@ -592,7 +673,7 @@ def read_iobject_npy(
     path = Path(path)
     try:
         with open(path, "rb") as handle:
-            grid = _load_npy(handle, path.stat().st_size, path, "array")
+            grid = _load_npy(handle, path.stat().st_size, path, "array", max_bytes)
     except _NPZ_ERRORS as exc:
         raise IngestError(f"cannot read the array: {exc}", path=path) from None
     found, layout_info = _layout_for(path, "iobject", layout)
@@ -808,7 +889,7 @@ register_format(
         read=read_iobject_npz,
         sniff=sniff_iobject_npz,
         description="iObject tactile frames as a NumPy archive: time_s and counts (frames x rows x columns)",
-        options={"layout": str, "calibration": str},
+        options={"layout": str, "calibration": str, "max_bytes": _byte_count},
         extensions=(".npz",),
     )
 )
@@ -820,7 +901,7 @@ register_format(
         read=read_iobject_npy,
         sniff=sniff_iobject_npy,
         description="iObject tactile frames as a .npy array of counts (frames x rows x columns) at a stated rate",
-        options={"layout": str, "calibration": str, "sample_rate_hz": float, "values": str},
+        options={"layout": str, "calibration": str, "sample_rate_hz": float, "values": str, "max_bytes": _byte_count},
         extensions=(".npy",),
     )
 )
