@@ -2,7 +2,9 @@
 
 The corpus lives in ``tests/data/bad/<modality>/``, one file per case, listed in
 that folder's ``cases.csv`` (``file, modality, format, expected_field,
-expected_line`` and, where frames are meant, ``expected_frame``).
+expected_line`` and, where frames are meant, ``expected_frame``). A NumPy
+RuntimeWarning (an overflow or invalid value on the way to the error) fails
+the case: the user sees the one-line error and nothing before it.
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ from workbench.errors import IngestError
 from workbench.io import read_recording
 
 CORPORA = Path(__file__).parent / "data" / "bad"
+
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 
 def corpus_cases(modality: str) -> list[dict[str, str]]:

@@ -2,20 +2,26 @@
 
 Each mutant is read with its format named (and the reader options the sample
 needs) and, where the format identifies itself by content, with the format
-detected.
+detected. Insertions include huge exponents and lines of blanks, so that the
+plausible-value checks and the blank-line rule are exercised; random array
+shapes and size limits exercise the array readers' size check, and random
+layout references the rule that a file names only files in its own folder. A
+NumPy RuntimeWarning fails a test.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from workbench.data import Recording
+from workbench.data import Recording, load_builtin_layout, write_layout
 from workbench.errors import IngestError
 from workbench.io import get_format, read_recording
+from workbench.io import tactile as tactile_io
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 _HAPTIC_COLUMNS = {
@@ -44,7 +50,9 @@ CASES = [
 ]
 
 #: Insertions likely to keep a text file almost valid.
-_TOKENS = [b",", b";", b"\n", b"\r\n", b"-", b"e", b"nan", b'"']
+_TOKENS = [b",", b";", b"\n", b"\r\n", b"-", b"e", b"nan", b'"', b"e308", b"e300", b"9e307", b" \t\n", b"\n  "]
+
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 
 @st.composite
@@ -84,3 +92,76 @@ def test_mutations_give_a_recording_or_an_ingest_error(tmp_path, modality, name,
                 assert isinstance(result, Recording) and result.modality == modality
 
     check()
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    frames=st.integers(1, 40),
+    dtype=st.sampled_from(["u1", "<u2", "<i4", "<f8"]),
+    max_bytes=st.integers(1, 100_000),
+    archive=st.booleans(),
+)
+def test_arrays_above_max_bytes_are_refused_and_the_others_read(tmp_path, frames, dtype, max_bytes, archive):
+    grid = np.zeros((frames, 11, 20), dtype=dtype)
+    if archive:
+        path = tmp_path / "frames.npz"
+        members = {"time_s": np.arange(frames) / 300.0, "counts": grid}
+        np.savez_compressed(path, **members)
+        needed = 8 * sum(m.size for m in members.values())
+    else:
+        path = tmp_path / "frames.npy"
+        np.save(path, grid)
+        needed = 8 * grid.size
+    try:
+        recording = read_recording(path, "tactile", max_bytes=max_bytes)
+    except IngestError as error:
+        assert needed > max_bytes and error.path == path and "max_bytes" in error.message
+    else:
+        assert needed <= max_bytes and recording.n_samples == frames
+
+
+_SEGMENTS = ["..", ".", "sub", "mine.csv", "link_out.csv", "link_in.csv", "etc", "passwd", "outside.csv", "~", ""]
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    segments=st.lists(st.sampled_from(_SEGMENTS), min_size=1, max_size=5),
+    absolute=st.booleans(),
+    archive=st.booleans(),
+)
+def test_a_file_names_no_layout_outside_its_folder(tmp_path_factory, segments, absolute, archive):
+    root = tmp_path_factory.mktemp("references")
+    folder = root / "recordings"
+    (folder / "sub").mkdir(parents=True)
+    layout = load_builtin_layout("iobject")
+    write_layout(layout, folder / "sub" / "mine.csv")
+    write_layout(layout, root / "outside.csv")
+    (folder / "link_out.csv").symlink_to(root / "outside.csv")
+    (folder / "link_in.csv").symlink_to(folder / "sub" / "mine.csv")
+    reference = ("/" if absolute else "") + "/".join(segments)
+    grid = np.zeros((2, 11, 20), dtype=int)
+    if archive:
+        path = folder / "frames.npz"
+        np.savez(path, time_s=np.arange(2) / 300.0, counts=grid, layout=np.array(reference))
+    else:
+        path = tactile_io.write_iobject_csv(np.arange(2) / 300.0, grid, folder / "frames.csv")
+        lines = path.read_text().split("\n")
+        lines[1] = f"# layout: {reference}"
+        path.write_text("\n".join(lines))
+    opened = []
+    read_layout = tactile_io.read_layout
+
+    def spy(name):
+        opened.append(Path(name).resolve())
+        return read_layout(name)
+
+    tactile_io.read_layout = spy
+    try:
+        recording = read_recording(path, "tactile")
+    except IngestError as error:
+        assert error.path == path and error.field == "layout"
+    else:
+        assert recording.meta.extra["layout"]["name"] == "iobject"
+    finally:
+        tactile_io.read_layout = read_layout
+    assert all(p.is_relative_to(folder.resolve()) for p in opened), opened

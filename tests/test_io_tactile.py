@@ -218,7 +218,7 @@ def test_other_layouts_are_data(tmp_path):
     with pytest.raises(IngestError) as info:  # the iObject layout does not fit these columns
         read_iobject_csv(frames, layout="iobject")
     assert "wrong number of tactels" in info.value.message and info.value.line == 6
-    npz = write_iobject_npz(np.arange(3) / 100.0, grid, tmp_path / "plate.npz", layout=str(layout_path))
+    npz = write_iobject_npz(np.arange(3) / 100.0, grid, tmp_path / "plate.npz", layout="plate.csv")
     assert read_iobject_npz(npz).samples.equals(recording.samples)
 
 

@@ -149,7 +149,7 @@ def test_header_helpers(tmp_path):
 
 def test_build_recording_labels_and_located_errors(tmp_path):
     path = write(tmp_path, "t,v\n0,1\n1,2\n\n1,3\n")
-    samples = pd.DataFrame({"time_s": [0.0, 1.0, 1.0], "v": [1.0, 2.0, 3.0]})
+    samples = pd.DataFrame({"time_s": [0.0, 1.0, 1.0], "v": [0.1, 0.2, 0.3]})
     common = dict(modality="glove", units={"time_s": "s", "v": "1"}, path=path, format="x")
     with pytest.raises(IngestError) as info:
         build_recording(samples, **common, row_line=lambda row: data_row_line(path, 2, row))
