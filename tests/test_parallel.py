@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
+import subprocess
+import sys
+import textwrap
+import time
+
 import numpy as np
+import psutil
 import pytest
 
 from workbench.parallel import parallel_map
@@ -36,3 +43,48 @@ def test_local_cluster_gives_the_local_results(monkeypatch):
         assert parallel_map(seeded_work, ITEMS, scheduler=cluster.scheduler_address) == local
         monkeypatch.setenv("WORKBENCH_SCHEDULER", cluster.scheduler_address)
         assert parallel_map(seeded_work, ITEMS) == local
+
+
+def _alive(process) -> bool:
+    """Whether a process still runs (a zombie whose parent died may never be reaped: it does not run)."""
+    try:
+        return process.status() != psutil.STATUS_ZOMBIE
+    except psutil.NoSuchProcess:
+        return False
+
+
+def test_workers_exit_soon_after_their_parent_is_killed(tmp_path):
+    """kill -9 of a run with two busy workers: every process it started is gone within 30 s."""
+    script = textwrap.dedent(f"""
+        import os, pathlib, time
+        from workbench.parallel import parallel_map
+
+        def slow(item):
+            pathlib.Path({str(tmp_path)!r}, f"busy_{{os.getpid()}}").touch()
+            time.sleep(600)
+            return item
+
+        parallel_map(slow, range(4), n_jobs=2)
+    """)
+    main = subprocess.Popen([sys.executable, "-c", script])
+    descendants = []
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(tmp_path.glob("busy_*"))) < 2:
+            assert main.poll() is None and time.monotonic() < deadline, "the workers never started"
+            time.sleep(0.2)
+        descendants = psutil.Process(main.pid).children(recursive=True)
+        workers = {int(f.name.removeprefix("busy_")) for f in tmp_path.glob("busy_*")}
+        assert workers <= {p.pid for p in descendants}
+        main.kill()
+        main.wait()
+        deadline = time.monotonic() + 30
+        while any(_alive(p) for p in descendants) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        survivors = [p.pid for p in descendants if _alive(p)]
+        assert not survivors, f"{len(survivors)} of {len(descendants)} processes outlived their parent by 30 s"
+    finally:
+        main.kill()
+        for process in descendants:
+            with contextlib.suppress(psutil.NoSuchProcess):
+                process.kill()

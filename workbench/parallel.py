@@ -7,11 +7,21 @@ given (argument, or the ``WORKBENCH_SCHEDULER`` environment variable), using
 ``dask.distributed``'s own futures. Results come back in the order of the
 items whichever way they were computed, so a run is reproducible as long as
 each item carries its own seed.
+
+Local workers watch their parent: each runs a daemon thread (started by the
+pool's initializer) that ends the worker within :data:`PARENT_POLL_S` seconds
+once the process that started it is gone, so killing a run (even with
+``kill -9``) leaves no worker computing on. A POSIX process whose parent dies
+is adopted by another (``os.getppid()`` changes), which the thread polls for.
+``prctl(PR_SET_PDEATHSIG)`` is not used: it fires when the *thread* that
+started the worker ends, which need not be the end of the process.
 """
 
 from __future__ import annotations
 
 import os
+import threading
+import time
 from typing import Any, Callable, Iterable, Iterator, Sequence, TypeVar
 
 from joblib import Parallel, delayed
@@ -26,6 +36,8 @@ R = TypeVar("R")
 SCHEDULER_ENV = "WORKBENCH_SCHEDULER"
 #: Environment variable giving the default number of local workers.
 JOBS_ENV = "WORKBENCH_JOBS"
+#: Seconds between two checks by a local worker that its parent is alive.
+PARENT_POLL_S = 1.0
 
 
 def default_n_jobs() -> int:
@@ -97,11 +109,46 @@ def parallel_imap(
             if n_jobs == 1 or len(items) < 2:
                 results = map(func, items)
             else:
-                runner = Parallel(n_jobs=n_jobs, return_as="generator", batch_size=batch_size)
+                runner = Parallel(n_jobs=n_jobs, backend="loky", return_as="generator", batch_size=batch_size,
+                                  initializer=watch_parent, initargs=(os.getpid(),))
                 results = runner(delayed(func)(item) for item in items)
         for result in results:
             yield result
             bar.advance()
+
+
+def watch_parent(parent_pid: int, poll_s: float = PARENT_POLL_S) -> threading.Thread | None:
+    """End this process soon after the process ``parent_pid`` that started it is gone.
+
+    Starts a daemon thread that checks every ``poll_s`` seconds whether this
+    process's parent is still ``parent_pid`` and, when it is not, exits at once
+    with status 1 (:func:`os._exit`: the work in progress belongs to nobody).
+    It is the initializer of :func:`parallel_imap`'s local workers.
+
+    Parameters
+    ----------
+    parent_pid
+        Process id of the parent, read in the parent (``os.getpid()``).
+    poll_s
+        Seconds between two checks.
+
+    Returns
+    -------
+    threading.Thread or None
+        The watching thread, or None where a dead parent cannot be told from
+        the process id (Windows keeps reporting the old parent id).
+    """
+    if os.name != "posix":
+        return None
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(poll_s)
+        os._exit(1)
+
+    thread = threading.Thread(target=watch, name="workbench-parent-watch", daemon=True)
+    thread.start()
+    return thread
 
 
 def _dask_imap(func: Callable[[Any], Any], items: Sequence[Any], scheduler: str) -> Iterator[Any]:
