@@ -28,11 +28,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet
 import pybullet_data
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry.rigid_motion import GRAVITY, inertial_wrench, time_derivative
+from workbench.sim.engine import pybullet
 from workbench.sim.world import PybulletClient
 
 

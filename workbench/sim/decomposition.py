@@ -35,11 +35,11 @@ References
 from __future__ import annotations
 
 import hashlib
-import os
 
 import numpy as np
 import trimesh
 
+from workbench.sim.engine import native_output_silenced, pybullet
 from workbench.sim.urdf import cache_dir
 
 __all__ = ["METHODS", "convex_pieces", "reduce_hull"]
@@ -126,25 +126,19 @@ def _sector_pieces(mesh: trimesh.Trimesh, sectors: int, axis: np.ndarray, origin
 
 
 def _vhacd_pieces(mesh: trimesh.Trimesh) -> list[trimesh.Trimesh]:
-    import pybullet
-
     digest = hashlib.sha256(mesh.vertices.tobytes() + mesh.faces.tobytes()).hexdigest()[:16]
     folder = cache_dir()
     source, target = folder / f"vhacd_in_{digest}.obj", folder / f"vhacd_{digest}.obj"
     if not target.exists():
         mesh.export(source)
         client = pybullet.connect(pybullet.DIRECT)
-        saved = os.dup(1)  # V-HACD prints its progress on the process's standard output
         try:
-            with open(os.devnull, "w") as null:
-                os.dup2(null.fileno(), 1)
+            with native_output_silenced(1):  # V-HACD prints its progress
                 partial = folder / f"vhacd_{digest}.part.obj"
                 pybullet.vhacd(str(source), str(partial), str(folder / f"vhacd_{digest}.log"),
                                physicsClientId=client)
             partial.replace(target)
         finally:
-            os.dup2(saved, 1)
-            os.close(saved)
             pybullet.disconnect(client)
     groups: list[list[list[float]]] = [[]]
     for line in target.read_text().splitlines():

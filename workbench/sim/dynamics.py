@@ -28,9 +28,9 @@ from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
-import pybullet as p
 
 from workbench.sim.closing import CONTACT_TOL, ClosedGrasp, hand_contacts, penetration_depth
+from workbench.sim.engine import pybullet as p
 from workbench.sim.hand_spec import HandSpec
 from workbench.sim.world import GraspWorld, HandBody, ObjectBody, PybulletClient, SimObject, matrix_to_pose
 

@@ -25,12 +25,12 @@ References
 from __future__ import annotations
 
 import numpy as np
-import pybullet
 from scipy.interpolate import interp1d
 from scipy.spatial.transform import Rotation, Slerp
 
 from workbench.geometry import invert_pose
 from workbench.sim.arm_effort import Arm, end_effector_trajectory
+from workbench.sim.engine import pybullet
 
 __all__ = ["arm_link_positions", "place_motion", "resample_motion", "start_configuration", "tool_in_hand"]
 

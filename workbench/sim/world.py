@@ -34,12 +34,12 @@ from functools import cached_property
 from typing import Mapping
 
 import numpy as np
-import pybullet as p
 import trimesh
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import RigidObject
 from workbench.sim.decomposition import convex_pieces, reduce_hull
+from workbench.sim.engine import pybullet as p
 from workbench.sim.hand_spec import HandSpec
 from workbench.sim.urdf import cache_dir, hand_urdf_path, joint_name, link_name
 
