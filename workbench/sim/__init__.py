@@ -5,7 +5,8 @@ Modules, from the description of the hand to the studies' building blocks:
 * :mod:`~workbench.sim.hand_spec` - a hand as data (:data:`BARRETT_BH8`);
   :mod:`~workbench.sim.urdf` - its generated URDF;
   :mod:`~workbench.sim.kinematics` - finger and thumb-chain kinematics (003 Eq. 6-9).
-* :mod:`~workbench.sim.engine` - pybullet, imported without its banner.
+* :mod:`~workbench.sim.engine` - pybullet, imported without its banner;
+  :mod:`~workbench.sim.cache` - generated files, safe to build from many processes at once.
 * :mod:`~workbench.sim.decomposition`, :mod:`~workbench.sim.world` - objects
   and hands in pybullet (DIRECT clients owned by the caller).
 * :mod:`~workbench.sim.closing` - kinematic closing, contacts, approach;

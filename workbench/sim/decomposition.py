@@ -35,12 +35,13 @@ References
 from __future__ import annotations
 
 import hashlib
+from pathlib import Path
 
 import numpy as np
 import trimesh
 
+from workbench.sim.cache import cached_file
 from workbench.sim.engine import native_output_silenced, pybullet
-from workbench.sim.urdf import cache_dir
 
 __all__ = ["METHODS", "convex_pieces", "reduce_hull"]
 
@@ -127,19 +128,7 @@ def _sector_pieces(mesh: trimesh.Trimesh, sectors: int, axis: np.ndarray, origin
 
 def _vhacd_pieces(mesh: trimesh.Trimesh) -> list[trimesh.Trimesh]:
     digest = hashlib.sha256(mesh.vertices.tobytes() + mesh.faces.tobytes()).hexdigest()[:16]
-    folder = cache_dir()
-    source, target = folder / f"vhacd_in_{digest}.obj", folder / f"vhacd_{digest}.obj"
-    if not target.exists():
-        mesh.export(source)
-        client = pybullet.connect(pybullet.DIRECT)
-        try:
-            with native_output_silenced(1):  # V-HACD prints its progress
-                partial = folder / f"vhacd_{digest}.part.obj"
-                pybullet.vhacd(str(source), str(partial), str(folder / f"vhacd_{digest}.log"),
-                               physicsClientId=client)
-            partial.replace(target)
-        finally:
-            pybullet.disconnect(client)
+    target = cached_file(f"vhacd_{digest}.obj", lambda output: _run_vhacd(mesh, output))
     groups: list[list[list[float]]] = [[]]
     for line in target.read_text().splitlines():
         if line.startswith("o "):
@@ -147,6 +136,30 @@ def _vhacd_pieces(mesh: trimesh.Trimesh) -> list[trimesh.Trimesh]:
         elif line.startswith("v "):
             groups[-1].append([float(v) for v in line.split()[1:4]])
     return [trimesh.convex.convex_hull(np.array(g)) for g in groups if len(g) >= 4]
+
+
+def _run_vhacd(mesh: trimesh.Trimesh, output: str) -> None:
+    """Write pybullet's V-HACD pieces of ``mesh`` to the OBJ file ``output``.
+
+    The engine reads its input from a file and writes a log; both are named
+    after ``output`` (unique to the caller) and removed afterwards. Raises
+    :class:`RuntimeError` if the engine wrote nothing, so that no empty file
+    is cached.
+    """
+    source, log = Path(f"{output}.in.obj"), Path(f"{output}.log")
+    try:
+        mesh.export(source)
+        client = pybullet.connect(pybullet.DIRECT)
+        try:
+            with native_output_silenced(1):  # V-HACD prints its progress
+                pybullet.vhacd(str(source), output, str(log), physicsClientId=client)
+        finally:
+            pybullet.disconnect(client)
+        if Path(output).stat().st_size == 0:
+            raise RuntimeError(f"V-HACD wrote no pieces to {output}")
+    finally:
+        source.unlink(missing_ok=True)
+        log.unlink(missing_ok=True)
 
 
 def reduce_hull(piece: trimesh.Trimesh, max_vertices: int) -> tuple[trimesh.Trimesh, float]:

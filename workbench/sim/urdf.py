@@ -22,25 +22,14 @@ References
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from workbench.sim.cache import cached_file
 from workbench.sim.hand_spec import FingerSpec, HandSpec
 
 __all__ = ["hand_urdf", "hand_urdf_path", "joint_name", "link_name"]
-
-#: Environment variable naming the cache folder of generated files.
-CACHE_ENV = "WORKBENCH_SIM_CACHE"
-
-
-def cache_dir() -> Path:
-    """Folder for generated URDF and mesh files (``$WORKBENCH_SIM_CACHE`` or a temp folder)."""
-    path = Path(os.environ.get(CACHE_ENV) or Path(tempfile.gettempdir()) / "workbench_sim")
-    path.mkdir(parents=True, exist_ok=True)
-    return path
 
 
 def link_name(finger: str, part: str) -> str:
@@ -134,18 +123,10 @@ def hand_urdf(hand: HandSpec) -> str:
 
 
 def hand_urdf_path(hand: HandSpec) -> Path:
-    """Path of the hand's URDF in the cache, written if missing.
+    """Path of the hand's URDF in the cache (:func:`~workbench.sim.cache.cached_file`), written if missing.
 
-    The file name is ``<hand.name>_<first 16 hex digits of sha256(text)>.urdf``;
-    the file is written to a temporary name and renamed, so concurrent worker
-    processes never read a partial file.
+    The file name is ``<hand.name>_<first 16 hex digits of sha256(text)>.urdf``.
     """
     text = hand_urdf(hand)
     digest = hashlib.sha256(text.encode()).hexdigest()[:16]
-    path = cache_dir() / f"{hand.name}_{digest}.urdf"
-    if not path.exists():
-        handle, tmp = tempfile.mkstemp(dir=path.parent, suffix=".urdf.part")
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(tmp, path)
-    return path
+    return cached_file(f"{hand.name}_{digest}.urdf", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))

@@ -38,10 +38,11 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import RigidObject
+from workbench.sim.cache import cached_file
 from workbench.sim.decomposition import convex_pieces, reduce_hull
 from workbench.sim.engine import pybullet as p
 from workbench.sim.hand_spec import HandSpec
-from workbench.sim.urdf import cache_dir, hand_urdf_path, joint_name, link_name
+from workbench.sim.urdf import hand_urdf_path, joint_name, link_name
 
 __all__ = ["GraspWorld", "HandBody", "ObjectBody", "SimObject", "matrix_to_pose", "pose_to_matrix4"]
 
@@ -184,12 +185,10 @@ class ObjectBody:
     @staticmethod
     def _piece_file(vertices: np.ndarray) -> str:
         digest = hashlib.sha256(np.ascontiguousarray(vertices).tobytes()).hexdigest()[:20]
-        path = cache_dir() / f"piece_{digest}.obj"
-        if not path.exists():
-            part = path.with_suffix(".part")
-            trimesh.convex.convex_hull(vertices).export(part, file_type="obj")
-            part.replace(path)
-        return str(path)
+        def write(tmp: str) -> None:
+            trimesh.convex.convex_hull(vertices).export(tmp, file_type="obj")
+
+        return str(cached_file(f"piece_{digest}.obj", write))
 
     def set_pose(self, world_object: np.ndarray) -> None:
         """Place the object frame at ``world_object`` (4 x 4) and stop the body."""
