@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pytest
 
 from test_dataset import snapshot
@@ -44,3 +47,22 @@ def test_same_seed_same_bytes_and_existing_datasets_are_kept(small, tmp_path):
 def test_unknown_generator():
     with pytest.raises(UsageError, match="no generator named 'nope'"):
         make_datasets("/nonexistent", only=["nope"])
+
+
+_MAKE_ONE = """
+import sys
+from workbench.synth import make_datasets
+make_datasets(sys.argv[1], seed=0, small=True, n_jobs=1, only=["haptic-default"], force=True)
+"""
+
+
+def test_two_processes_making_one_dataset_at_once_both_succeed(small, tmp_path):
+    """Each run stages in a folder of its own and swaps under the dataset's lock."""
+    out, _ = small
+    for repetition in range(2):
+        target = tmp_path / f"r{repetition}"
+        runs = [subprocess.Popen([sys.executable, "-c", _MAKE_ONE, str(target)], stderr=subprocess.PIPE) for _ in range(2)]
+        errors = [run.communicate()[1].decode() for run in runs]
+        assert [run.returncode for run in runs] == [0, 0], errors
+        assert snapshot(target / "haptic-default") == snapshot(out / "haptic-default")
+        assert not list(target.glob(".*.partial"))

@@ -5,7 +5,7 @@ rules each enforces.
 """
 
 from workbench.data.catalog import CATALOG_COLUMNS
-from workbench.data.dataset import SCHEMA_VERSION, AddResult, Dataset, file_sha256, read_recording_file
+from workbench.data.dataset import SCHEMA_VERSION, AddResult, Dataset, file_sha256, read_recording_file, write_atomic
 from workbench.data.recording_id import MAX_TRIAL, check_recording_id, make_recording_id, slug
 from workbench.data.writer_lock import DEFAULT_WAIT_S
 from workbench.data.layout import (
@@ -51,5 +51,6 @@ __all__ = [
     "slug",
     "tactel_name",
     "to_si",
+    "write_atomic",
     "write_layout",
 ]

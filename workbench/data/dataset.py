@@ -48,9 +48,10 @@ import json
 import os
 import shutil
 import tempfile
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Final, Iterable, Iterator
+from typing import Any, Callable, Final, Iterable, Iterator
 
 import pandas as pd
 import pyarrow as pa
@@ -333,7 +334,7 @@ class Dataset:
             (_INFO, lambda f: Path(f).write_text(json.dumps(self.info, indent=2, sort_keys=True) + "\n")),
         ):
             created.append(self.path / name)
-            _write_atomic(self.path / name, write)
+            write_atomic(self.path / name, write)
         self._on_disk = True
 
     def _recording_file(self, recording_id: str) -> Path:
@@ -476,15 +477,21 @@ def read_recording_file(file: str | Path) -> Recording:
     return Recording(table.to_pandas(), RecordingMeta.from_json(raw.decode()))
 
 
-def _write_atomic(target: Path, write) -> None:
-    """Write ``target`` through a temporary file in the same folder and a rename."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
-    os.close(fd)
+def write_atomic(target: Path, write: Callable[[str], object]) -> None:
+    """Write ``target`` through a temporary file of a unique name in the same folder, then :func:`os.replace`.
+
+    Any number of processes may write the same target at once: each writes its
+    own temporary file (``.<name>.<random hex>.tmp``, created by ``write`` with
+    the usual permissions), and readers see either no file or a whole one.
+    ``write`` is called with the temporary file's path; on an error the
+    temporary file is removed and the target is left as it was.
+    """
+    tmp = target.with_name(f".{target.name}.{uuid.uuid4().hex}.tmp")
     try:
-        write(tmp)
+        write(str(tmp))
         os.replace(tmp, target)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
 
 

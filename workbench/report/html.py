@@ -23,6 +23,7 @@ from typing import Any
 import pandas as pd
 
 from workbench import __version__
+from workbench.data import write_atomic
 from workbench.errors import StudyError
 
 _STYLE = """
@@ -74,9 +75,7 @@ def build_report(reports_dir: str | Path, *, title: str = "grasp-workbench resul
         f"<nav>{nav}</nav>{sections}</body></html>\n"
     )
     target = reports_dir / "index.html"
-    tmp = target.with_suffix(".html.partial")
-    tmp.write_text(page, encoding="utf-8")
-    tmp.replace(target)
+    write_atomic(target, lambda tmp: Path(tmp).write_text(page, encoding="utf-8"))
     return target
 
 

@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 from typing import Callable
 
-from workbench.data.dataset import _write_atomic
+from workbench.data import write_atomic
 
 __all__ = ["CACHE_ENV", "cache_dir", "cached_file"]
 
@@ -49,5 +49,5 @@ def cached_file(name: str, write: Callable[[str], None]) -> Path:
     """
     path = cache_dir() / name
     if not path.exists():
-        _write_atomic(path, write)
+        write_atomic(path, write)
     return path

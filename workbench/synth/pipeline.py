@@ -9,14 +9,18 @@ runs each generator into ``datasets/<name>/raw/``, writes the manifest as
 (:func:`workbench.io.ingest_files`, format detected from the content), so the
 synthetic data takes exactly the path real data takes.
 
-Everything is built in ``datasets/.<name>.partial/`` and moved into
-``datasets/<name>/`` only when the generator and the ingestion both succeed;
-the tracked dataset card ``datasets/<name>/README.md`` is left as it is.
+Everything is built in a staging folder of its own,
+``datasets/.<name>.<random>.partial/``, and moved into ``datasets/<name>/``
+only when the generator and the ingestion both succeed, while holding the
+dataset's writer lock (:mod:`workbench.data.writer_lock`), so two runs making
+the same dataset at once neither delete each other's work nor mix their
+files; the tracked dataset card ``datasets/<name>/README.md`` is left as it is.
 """
 
 from __future__ import annotations
 
 import shutil
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
@@ -24,6 +28,7 @@ from typing import Any, Callable, Mapping
 import pandas as pd
 
 from workbench.data import Dataset
+from workbench.data.writer_lock import writer_lock
 from workbench.errors import UsageError
 
 #: Items a generated folder holds besides the tracked card.
@@ -121,10 +126,10 @@ def make_dataset(
     """Run one generator and ingest its files into ``folder``."""
     from workbench.io import ingest_files
 
-    partial = folder.parent / f".{folder.name}.partial"
-    shutil.rmtree(partial, ignore_errors=True)
+    folder.mkdir(parents=True, exist_ok=True)
+    partial = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".partial", dir=folder.parent))
     raw = partial / "raw"
-    raw.mkdir(parents=True)
+    raw.mkdir()
     try:
         manifest = generator.generate(raw, seed, n_jobs, scheduler, **(generator.small if small else {}))
         manifest.to_csv(raw / "manifest.csv", index=False)
@@ -143,14 +148,14 @@ def make_dataset(
             n_jobs=n_jobs,
             scheduler=scheduler,
         )
-        folder.mkdir(parents=True, exist_ok=True)
-        for item in _GENERATED:
-            target = folder / item
-            if target.is_dir():
-                shutil.rmtree(target)
-            elif target.exists():
-                target.unlink()
-            (partial / item).replace(target)
+        with writer_lock(folder):
+            for item in _GENERATED:
+                target = folder / item
+                if target.is_dir() and not target.is_symlink():
+                    shutil.rmtree(target)
+                elif target.exists() or target.is_symlink():
+                    target.unlink()
+                (partial / item).replace(target)
     finally:
         shutil.rmtree(partial, ignore_errors=True)
     return Dataset.open(folder)
