@@ -159,8 +159,7 @@ def test_sub_ridge_keys_that_collide_are_refused_not_mismatched():
     equal = np.zeros(len(x), np.uint64)
     equal.setflags(write=False)             # typed like vertex_keys: no second compilation
     for keys, expected in [(q.vertex_keys(len(x)), q._OK), (equal, q._BROKEN)]:
-        status, *_ = q._build(x, start, normals, offsets, interior, tol, keys, q.MAX_FACETS,
-                              (0,) * 6)
+        status, *_ = q._build(x, start, normals, offsets, interior, tol, keys, q.MAX_FACETS)
         assert status == expected
 
 
@@ -172,7 +171,7 @@ def build_cube(d):
     tol = q.PLANE_RTOL * np.sqrt(d)
     start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
     status, topo, geo, alive, count = q._build(x, start, normals, offsets, interior, tol,
-                                               q.vertex_keys(len(x)), q.MAX_FACETS, (0,) * d)
+                                               q.vertex_keys(len(x)), q.MAX_FACETS)
     assert ok and status == q._OK
     return x, topo, geo, alive, count, interior, q.CHECK_FACTOR * tol
 
@@ -191,7 +190,7 @@ def test_the_finished_hull_checks_refuse_a_tampered_triangulation(tamper):
     elif tamper == "link":          # a neighbour that does not list the simplex back
         g = topo[f, d]
         topo[f, d] = next(h for h in np.flatnonzero(alive[:count]) if h not in (f, g))
-    *_, volume, ok = _finish(x, topo, geo, alive, count, interior, check_tol, (0,) * d)
+    *_, volume, ok = _finish(x, topo, geo, alive, count, interior, check_tol)
     assert ok == (tamper == "none")
     if ok:
         assert volume == pytest.approx(2.0 ** d, rel=1e-13)

@@ -77,7 +77,7 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 __all__ = ["PLANE_RTOL", "Triangulation", "partial_pivot", "quickhull"]
 
@@ -149,16 +149,15 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
     if dim < 2 or n <= dim:
         return None
     limit = PLANE_RTOL * float(np.max(np.linalg.norm(x, axis=1))) if tol is None else float(tol)
-    axes = (0,) * dim
     start, normals, offsets, interior, ok = _initial_simplex(x, limit)
     if not ok:
         return None
     status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
-                                             vertex_keys(n), MAX_FACETS, axes)
+                                             vertex_keys(n), MAX_FACETS)
     if status != _OK:
         return None
     simplices, neighbors, normals, offsets, is_vertex, volume, ok = _finish(
-        x, topo, geo, alive, count, interior, CHECK_FACTOR * limit, axes)
+        x, topo, geo, alive, count, interior, CHECK_FACTOR * limit)
     if not ok:
         return None
     return Triangulation(simplices, neighbors, normals, offsets, np.flatnonzero(is_vertex),
@@ -272,7 +271,7 @@ def _pop(keys, items, size):
 
 
 @njit(cache=True, nogil=True)
-def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
+def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
     """Steps 1-4 of the module docstring; the facet arrays grow as needed up to ``max_facets``.
 
     A facet slot is one row of ``geo`` (unit normal, offset, and the step that
@@ -294,14 +293,10 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
     combinatorial check (module docstring) returns ``_BROKEN``; the geometric
     ones are :func:`_finish`'s.
 
-    ``axes`` is any tuple of ``d`` items: numba compiles one specialisation of
-    this function (and of :func:`_finish`) per tuple length, so that every
-    loop over coordinates has a constant trip count and is unrolled.
-
     Returns ``(status, topo, geo, alive, count)``; slots ``< count`` with
     ``alive`` set are the hull's simplices.
     """
-    n, d = x.shape[0], len(axes)
+    n, d = x.shape
     head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
     capacity = min(128 * n + 1024, max_facets)
     topo = np.empty((capacity, 2 * d + 4), np.int32)
@@ -559,12 +554,8 @@ def _height(planes, s, point, d):
     return value
 
 
-_CHUNK = 1024
-"""Simplices (or points) per task of the parallel loops in :func:`_finish`."""
-
-
-@njit(cache=True, nogil=True, parallel=True)
-def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
+@njit(cache=True, nogil=True)
+def _finish(x, topo, geo, alive, count, interior, check_tol):
     """The live simplices renumbered, checked, and their cone volumes summed (step 5).
 
     Returns ``(simplices, neighbors, normals, offsets, is_vertex, volume,
@@ -578,11 +569,14 @@ def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
     orientation of the initial simplex's facets (a new simplex takes its
     visible parent's order with the apex in place of the vertex off the
     horizon ridge), so simplices folded over one another inside a flat facet,
-    which inconsistent coplanarity decisions can leave, cancel out. The
-    copies, determinants and checks run in parallel; the sum is serial, so
-    the result does not depend on the number of threads.
+    which inconsistent coplanarity decisions can leave, cancel out.
+
+    The function is serial: its threads would wait for cores that other
+    processes hold (``benchmarks/bench_under_load.py``), and on an idle
+    machine the parallel version saved less than its thread start-up on
+    the hulls of grasps.
     """
-    n, d = x.shape[0], len(axes)
+    n, d = x.shape
     slot = np.empty(count, np.int64)
     m = 0
     for f in range(count):
@@ -597,57 +591,42 @@ def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
     normals = np.empty((m, d))
     offsets = np.empty(m)
     is_vertex = np.zeros(n, np.bool_)
-    cones = np.empty(m)
-    n_chunks = (m + _CHUNK - 1) // _CHUNK
-    valid = np.ones(n_chunks, np.bool_)
-    for k in prange(n_chunks):
-        ok = True
-        for s in range(k * _CHUNK, min(m, (k + 1) * _CHUNK)):
-            f = live[s]
-            for c in range(d):
-                normals[s, c] = geo[f, c]
-            offsets[s] = geo[f, d]
-            for j in range(d):
-                simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
-                ok &= neighbors[s, j] >= 0
-        valid[k] = ok
-    if not valid.all():
-        return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
     for s in range(m):
+        f = live[s]
+        for c in range(d):
+            normals[s, c] = geo[f, c]
+        offsets[s] = geo[f, d]
         for j in range(d):
+            simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
+            if neighbors[s, j] < 0:
+                return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
             is_vertex[simplices[s, j]] = True
-    for k in prange(n_chunks):
-        work = np.empty((d, d))
-        ok = True
-        for s in range(k * _CHUNK, min(m, (k + 1) * _CHUNK)):
-            f = live[s]
-            cones[s] = _cone(x, simplices, s, interior, work, d)
-            ok &= _height(geo, f, interior, d) < 0.0
-            for j in range(d):
-                t = neighbors[s, j]
-                at = 0
-                while at < d - 1 and neighbors[t, at] != s:
-                    at += 1
-                ok &= neighbors[t, at] == s
-                ok &= _height(geo, f, x[simplices[t, at]], d) <= check_tol
-        valid[k] = ok
-    inner = np.flatnonzero(~is_vertex)
-    below = np.ones(len(inner), np.bool_)
-    for i in prange(len(inner)):
-        point = x[inner[i]]
-        for s in range(m):
-            if _height(geo, live[s], point, d) > check_tol:
-                below[i] = False
-                break
+    work = np.empty((d, d))
     volume, carry = 0.0, 0.0                # Neumaier's compensated sum
     for s in range(m):
-        total = volume + cones[s]
-        if abs(volume) >= abs(cones[s]):
-            carry += (volume - total) + cones[s]
+        f = live[s]
+        if _height(geo, f, interior, d) >= 0.0:
+            return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+        for j in range(d):
+            t = neighbors[s, j]
+            at = 0
+            while at < d - 1 and neighbors[t, at] != s:
+                at += 1
+            if neighbors[t, at] != s or _height(geo, f, x[simplices[t, at]], d) > check_tol:
+                return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+        cone = _cone(x, simplices, s, interior, work, d)
+        total = volume + cone
+        if abs(volume) >= abs(cone):
+            carry += (volume - total) + cone
         else:
-            carry += (cones[s] - total) + volume
+            carry += (cone - total) + volume
         volume = total
     volume += carry
+    for q in range(n):
+        if not is_vertex[q]:
+            for s in range(m):
+                if _height(geo, live[s], x[q], d) > check_tol:
+                    return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
     for k in range(2, d + 1):
         volume /= k
-    return simplices, neighbors, normals, offsets, is_vertex, volume, valid.all() and below.all()
+    return simplices, neighbors, normals, offsets, is_vertex, volume, True
