@@ -159,7 +159,7 @@ def test_sub_ridge_keys_that_collide_are_refused_not_mismatched():
     equal = np.zeros(len(x), np.uint64)
     equal.setflags(write=False)             # typed like vertex_keys: no second compilation
     for keys, expected in [(q.vertex_keys(len(x)), q._OK), (equal, q._BROKEN)]:
-        status, *_ = q._build(x, start, normals, offsets, interior, tol, keys, q.MAX_FACETS)
+        status, *_ = q._build(x, start, normals, offsets, interior, tol, keys, 128 * len(x) + 1024)
         assert status == expected
 
 
@@ -171,7 +171,7 @@ def build_cube(d):
     tol = q.PLANE_RTOL * np.sqrt(d)
     start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
     status, topo, geo, alive, count = q._build(x, start, normals, offsets, interior, tol,
-                                               q.vertex_keys(len(x)), q.MAX_FACETS)
+                                               q.vertex_keys(len(x)), 128 * len(x) + 1024)
     assert ok and status == q._OK
     return x, topo, geo, alive, count, interior, q.CHECK_FACTOR * tol
 
@@ -194,3 +194,15 @@ def test_the_finished_hull_checks_refuse_a_tampered_triangulation(tamper):
     assert ok == (tamper == "none")
     if ok:
         assert volume == pytest.approx(2.0 ** d, rel=1e-13)
+
+
+def test_a_build_that_runs_out_of_slots_starts_again_with_more(monkeypatch):
+    import workbench.grasp.quickhull as quickhull_module
+
+    x = np.random.default_rng(6).normal(size=(120, 6))
+    roomy = quickhull(x)
+    monkeypatch.setattr(quickhull_module, "SLOTS_PER_POINT", 1)
+    cramped = quickhull(x)
+    assert cramped is not None
+    assert cramped.volume == roomy.volume
+    np.testing.assert_array_equal(cramped.vertices, roomy.vertices)

@@ -46,9 +46,10 @@ References
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba.core.types import boolean, float64, int8, int64
 
 from .hull import facet_limits
+from .kernels import array, kernel
 from .quickhull import partial_pivot
 
 __all__ = ["CentralFan"]
@@ -63,7 +64,10 @@ INSIDE, OUTSIDE, UNDECIDED = 1, 0, -1
 """States returned by :meth:`CentralFan.locate`."""
 
 
-@njit(cache=True, nogil=True)
+@kernel(array(float64, 2, True), array(float64, 1, True), float64, array(float64, 3, True),
+        array(float64, 1, True), array(boolean, 1, True), array(int64, 2, True),
+        array(float64, 2, True), array(float64, 1, True), float64, float64, float64, int64,
+        array(int8, 1))
 def _walk(x, norms, ball, inverses, residual, degenerate, neighbors, normals, limits, eps, k,
           slack, max_steps, state):  # pragma: no cover - compiled
     """Walk every point of ``x`` in turn from where the previous one was located; fill ``state``.
@@ -112,7 +116,7 @@ def _walk(x, norms, ball, inverses, residual, degenerate, neighbors, normals, li
             simplex = neighbors[simplex, opposite]
 
 
-@njit(cache=True, nogil=True)
+@kernel(array(float64, 3, True), array(float64, 3), array(boolean, 1), array(float64, 1))
 def _invert(vertices, inverses, degenerate, residual):  # pragma: no cover - compiled
     """Gauss-Jordan inverses with partial pivoting of many small matrices, with error bounds.
 

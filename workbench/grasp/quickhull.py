@@ -78,6 +78,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+from numba.core.types import boolean, float64, int32, int64, uint64
+
+from .kernels import array, kernel
 
 __all__ = ["PLANE_RTOL", "Triangulation", "partial_pivot", "quickhull"]
 
@@ -92,6 +95,9 @@ _OK, _FULL, _BROKEN = 0, 1, 2
 
 MAX_FACETS = 1 << 23
 """Facet slots (live and recycled) beyond which :func:`quickhull` gives up (about 1 GB in 6-D)."""
+
+SLOTS_PER_POINT = 128
+"""Facet slots per point of the first attempt (the 224-wrench region set uses about 125)."""
 
 KEY_SEED = 0x5EED
 """Seed of the random vertex keys whose sums identify sub-ridges (:func:`vertex_keys`)."""
@@ -152,8 +158,13 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
     start, normals, offsets, interior, ok = _initial_simplex(x, limit)
     if not ok:
         return None
-    status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
-                                             vertex_keys(n), MAX_FACETS)
+    keys, capacity = vertex_keys(n), min(SLOTS_PER_POINT * n + 1024, MAX_FACETS)
+    while True:
+        status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
+                                                 keys, capacity)
+        if status != _FULL or capacity == MAX_FACETS:
+            break
+        capacity = min(4 * capacity, MAX_FACETS)
     if status != _OK:
         return None
     simplices, neighbors, normals, offsets, is_vertex, volume, ok = _finish(
@@ -182,57 +193,97 @@ def _key_table(bits: int) -> np.ndarray:
     return keys
 
 
-@njit(cache=True, nogil=True)
+_POINTS = array(float64, 2, readonly=True)
+"""Type of the point array the kernels read (C-contiguous float64, read-only or not)."""
+
+
+@kernel(_POINTS, float64)
 def _initial_simplex(x, tol):
     """Step 1: ``d + 1`` points, each the farthest from the affine span of the previous ones.
 
     Returns ``(start, normals, offsets, interior, ok)``: the points' indices,
     the outward unit normals and offsets of the simplex's facets (facet ``i``
     omits corner ``i``), its centroid, and False if the simplex is too flat
-    (its centroid within ``tol`` of a facet). Column ``i`` of the inverse of
-    ``[corners, 1]`` is the affine function that is 1 at corner ``i`` and 0 at
-    the others (a barycentric coordinate); its gradient is the inward normal
-    of facet ``i``.
+    (its centroid within ``tol`` of a facet, or a zero pivot). Column ``i`` of
+    the inverse of ``[corners, 1]`` is the affine function that is 1 at corner
+    ``i`` and 0 at the others (a barycentric coordinate); its gradient is the
+    inward normal of facet ``i``. Written with loops only (the inverse by
+    Gauss-Jordan elimination): numpy's array expressions and LAPACK bindings
+    took most of the first call's compilation time.
     """
     n, d = x.shape
+    start = np.zeros(d + 1, np.int64)
+    normals = np.zeros((d + 1, d))
+    offsets = np.zeros(d + 1)
+    interior = np.zeros(d)
+    mean = np.zeros(d)
+    for q in range(n):
+        for c in range(d):
+            mean[c] += x[q, c] / n
+    best = -1.0
+    for q in range(n):
+        length = 0.0
+        for c in range(d):
+            length += (x[q, c] - mean[c]) ** 2
+        if length > best:
+            best, start[0] = length, q
     residual = np.empty((n, d))
-    for c in range(d):
-        residual[:, c] = x[:, c] - x[:, c].mean()
-    start = np.empty(d + 1, np.int64)
-    start[0] = np.argmax(np.sum(residual * residual, axis=1))
-    residual = x - x[start[0]]
-    corners = np.ones((d + 1, d + 1))
-    corners[0, :d] = x[start[0]]
+    for q in range(n):
+        for c in range(d):
+            residual[q, c] = x[q, c] - x[start[0], c]
+    direction = np.empty(d)
     for k in range(1, d + 1):
-        lengths = np.sum(residual * residual, axis=1)
-        start[k] = np.argmax(lengths)
-        corners[k, :d] = x[start[k]]
-        if lengths[start[k]] == 0.0:
-            return start, corners[:, :d], corners[:, 0], corners[0, :d], False
-        direction = residual[start[k]] / np.sqrt(lengths[start[k]])
-        residual = residual - np.outer(residual @ direction, direction)
-    interior = corners[:, :d].sum(axis=0) / (d + 1)
-    if _det(corners.copy(), d + 1) == 0.0:
-        return start, corners[:, :d], corners[:, 0], interior, False
-    barycentric = np.linalg.inv(corners)
-    normals = np.empty((d + 1, d))
-    offsets = np.empty(d + 1)
+        best = -1.0
+        for q in range(n):
+            length = 0.0
+            for c in range(d):
+                length += residual[q, c] ** 2
+            if length > best:
+                best, start[k] = length, q
+        if best == 0.0:
+            return start, normals, offsets, interior, False
+        for c in range(d):
+            direction[c] = residual[start[k], c] / np.sqrt(best)
+        for q in range(n):
+            along = 0.0
+            for c in range(d):
+                along += residual[q, c] * direction[c]
+            for c in range(d):
+                residual[q, c] -= along * direction[c]
+    size = d + 1
+    work = np.zeros((size, 2 * size))
+    for r in range(size):
+        for c in range(d):
+            work[r, c] = x[start[r], c]
+            interior[c] += x[start[r], c] / size
+        work[r, d] = 1.0
+        work[r, size + r] = 1.0
+    for c in range(size):
+        partial_pivot(work, c, size, 2 * size)
+        if work[c, c] == 0.0:
+            return start, normals, offsets, interior, False
+        pivot = work[c, c]
+        for q in range(2 * size):
+            work[c, q] /= pivot
+        for r in range(size):
+            if r != c and work[r, c] != 0.0:
+                factor = work[r, c]
+                for q in range(2 * size):
+                    work[r, q] -= factor * work[c, q]
     ok = True
-    for i in range(d + 1):
-        scale = np.sqrt(np.sum(barycentric[:d, i] ** 2))
-        normals[i] = -barycentric[:d, i] / scale
-        offsets[i] = barycentric[d, i] / scale
-        height = np.sum(normals[i] * interior) - offsets[i]
+    for i in range(size):
+        scale = 0.0
+        for c in range(d):
+            scale += work[c, size + i] ** 2
+        scale = np.sqrt(scale)
+        height = 0.0
+        for c in range(d):
+            normals[i, c] = -work[c, size + i] / scale
+            height += normals[i, c] * interior[c]
+        offsets[i] = work[d, size + i] / scale
+        height -= offsets[i]
         ok &= np.isfinite(height) and height < -tol
     return start, normals, offsets, interior, ok
-
-
-@njit(cache=True, nogil=True)
-def _grown(a, size):
-    """A copy of ``a`` with ``size`` rows, the first ``len(a)`` copied."""
-    out = np.empty((size,) + a.shape[1:], a.dtype)
-    out[:a.shape[0]] = a
-    return out
 
 
 @njit(cache=True, nogil=True)
@@ -270,9 +321,10 @@ def _pop(keys, items, size):
     return size
 
 
-@njit(cache=True, nogil=True)
-def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
-    """Steps 1-4 of the module docstring; the facet arrays grow as needed up to ``max_facets``.
+@kernel(_POINTS, array(int64, 1, True), array(float64, 2, True), array(float64, 1, True),
+        array(float64, 1, True), float64, array(uint64, 1, True), int64)
+def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
+    """Steps 1-4 of the module docstring in ``capacity`` facet slots.
 
     A facet slot is one row of ``geo`` (unit normal, offset, and the step that
     last classified it, negated if it was hidden then) and one row of ``topo``
@@ -283,11 +335,14 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
     ``alive``. In 6-D either row is 64 bytes, one cache line: the visibility
     search reads the ``geo`` rows of neighbours in no particular order, one
     line each, and the ``topo`` rows only of the facets found visible. The
-    arrays are allocated uninitialised with room for ``128 n + 1024`` slots;
-    a slot is written in full when it is created, so only the memory of the
-    slots in use is ever touched (each fresh page costs a page fault; zeroing
-    the whole capacity cost about a sixth of the time on the 224-wrench
-    region set).
+    arrays are allocated uninitialised; a slot is written in full when it is
+    created, so only the memory of the slots in use is ever touched (each
+    fresh page costs a page fault; zeroing the whole capacity cost about a
+    sixth of the time on the 224-wrench region set). When the slots (or the
+    heap of pending facets, as long) run out the build stops with ``_FULL``
+    and :func:`quickhull` starts again with more: the arrays never grow, which
+    keeps this function one compilation (growing them compiled a copy routine
+    per array type).
 
     ``keys`` are the points' :func:`vertex_keys` (``uint64``). A failed
     combinatorial check (module docstring) returns ``_BROKEN``; the geometric
@@ -298,7 +353,6 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
     """
     n, d = x.shape
     head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
-    capacity = min(128 * n + 1024, max_facets)
     topo = np.empty((capacity, 2 * d + 4), np.int32)
     geo = np.empty((capacity, d + 2))
     far = np.empty(capacity)
@@ -313,14 +367,17 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
     table = np.zeros((1 << 12, 4), np.int64)     # step, key, facet, position
     own = np.empty(d, np.int64)                  # the new simplex over each ridge of a facet
     work = np.empty((d, d))
-    n_free, n_heap, count = 0, 0, d + 1
+    n_free, count = 0, d + 1
+    n_heap = np.int64(0)                         # not a literal: one compilation of _push, _pop
     for i in range(d + 1):
         k = 0
         for j in range(d + 1):
             if j != i:
                 topo[i, k], topo[i, d + k] = start[j], j
                 k += 1
-        geo[i, :d], geo[i, d], geo[i, d + 1] = normals0[i], offsets0[i], 0.0
+        for c in range(d):
+            geo[i, c] = normals0[i, c]
+        geo[i, d], geo[i, d + 1] = offsets0[i], 0.0
         topo[i, head], topo[i, farthest], topo[i, reach], far[i], alive[i] = -1, -1, 0, 0.0, True
         if _cone(x, topo, i, interior, work, d) < 0.0:
             topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
@@ -372,13 +429,7 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
                 if mark == -step:
                     n_horizon += 1
         if count + n_horizon > capacity:
-            capacity = max(2 * capacity, count + n_horizon)
-            if capacity > max_facets:
-                return _FULL, topo, geo, alive, count
-            topo, geo, far, alive = (_grown(topo, capacity), _grown(geo, capacity),
-                                     _grown(far, capacity), _grown(alive, capacity))
-            free, queue = _grown(free, capacity), _grown(queue, capacity)
-            visible, created = _grown(visible, capacity), _grown(created, capacity)
+            return _FULL, topo, geo, alive, count
         size = 1
         while size < 2 * n_horizon * d:
             size *= 2
@@ -411,7 +462,8 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
                 topo[h, j], topo[h, d + j] = apex, g
                 below = _height(geo, g, point, d)
                 if below >= -tol:
-                    geo[h, :d + 1] = geo[g, :d + 1]
+                    for c in range(d + 1):
+                        geo[h, c] = geo[g, c]
                 else:
                     norm = 0.0
                     for c in range(d + 1):
@@ -492,9 +544,8 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets):
         for b in range(n_created):
             h = created[b]
             if topo[h, head] >= 0:
-                if n_heap == len(heap_keys):
-                    heap_keys = _grown(heap_keys, 2 * n_heap)
-                    heap_items = _grown(heap_items, 2 * n_heap)
+                if n_heap == capacity:
+                    return _FULL, topo, geo, alive, count
                 n_heap = _push(heap_keys, heap_items, n_heap, far[h], h)
     return _OK, topo, geo, alive, count
 
@@ -554,7 +605,8 @@ def _height(planes, s, point, d):
     return value
 
 
-@njit(cache=True, nogil=True)
+@kernel(_POINTS, array(int32, 2), array(float64, 2), array(boolean, 1), int64,
+        array(float64, 1, True), float64)
 def _finish(x, topo, geo, alive, count, interior, check_tol):
     """The live simplices renumbered, checked, and their cone volumes summed (step 5).
 

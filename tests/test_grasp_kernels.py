@@ -1,0 +1,79 @@
+"""Compiled kernels: one signature each, and no broken state after an interrupted compilation."""
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from workbench.grasp.quickhull import _initial_simplex
+
+INTERRUPTED = textwrap.dedent("""
+    import json, signal, sys
+    import numpy as np
+    from scipy.spatial import ConvexHull
+    from workbench.grasp import quality_measures
+
+    class Timeout(Exception):
+        pass
+
+    def alarm(signum, frame):
+        raise Timeout
+
+    rng = np.random.default_rng(3)
+    u = rng.normal(size=(5, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    points, normals = 0.04 * u, -u
+    signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, 0.05, 0.05)   # an alarm every 50 ms, for ever
+    interrupted, result = 0, None
+    for attempt in range(40):
+        try:
+            result = quality_measures(points, normals, mu=0.4, center_of_mass=np.zeros(3))
+            break
+        except Timeout:
+            interrupted += 1
+    signal.setitimer(signal.ITIMER_REAL, 0.0)
+    again = quality_measures(points, normals, mu=0.4, center_of_mass=np.zeros(3))
+    print(json.dumps({"interrupted": interrupted, "done": result is not None,
+                      "q1": again.q1, "q2": again.q2, "fc": again.force_closure}))
+""")
+
+
+def test_alarms_during_the_first_compilation_leave_the_kernels_working(tmp_path):
+    """An exception raised by a signal handler while the kernels compile must not break them.
+
+    Every 50 ms the handler raises; each call either raises that exception or
+    returns, and once the calls return, their values are those of a process
+    that was never interrupted. Without deferring the signals, numba is
+    interrupted half-way (an overload without object code, a registry half
+    imported) and no call ever succeeds, or every later call fails.
+    """
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"),
+               PYTHONPATH=os.getcwd() + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    run = subprocess.run([sys.executable, "-c", INTERRUPTED], capture_output=True, text=True,
+                         env=env, timeout=600)
+    assert run.returncode == 0, run.stderr[-2000:]
+    interrupted = json.loads(run.stdout.splitlines()[-1])
+    quiet = subprocess.run([sys.executable, "-c", INTERRUPTED.replace("0.05, 0.05", "0.0, 0.0")],
+                           capture_output=True, text=True, env=env, timeout=600)
+    reference = json.loads(quiet.stdout.splitlines()[-1])
+    assert interrupted["interrupted"] >= 1 and interrupted["done"]
+    assert reference["interrupted"] == 0
+    for key in ("q1", "q2", "fc"):
+        assert interrupted[key] == reference[key]
+
+
+def test_a_kernel_has_one_signature_and_refuses_other_types():
+    x = np.random.default_rng(0).normal(size=(12, 4))
+    _initial_simplex(x, 1e-9)
+    _initial_simplex(x.astype(np.float32).astype(float), 1e-9)
+    readonly = x.copy()
+    readonly.setflags(write=False)
+    _initial_simplex(readonly, 1e-9)
+    assert len(_initial_simplex.dispatcher.signatures) == 1
+    with pytest.raises(TypeError):
+        _initial_simplex(x.astype(np.float32), 1e-9)

@@ -1,0 +1,116 @@
+"""Compiled kernels with one signature each, compiled on first use and never half-compiled.
+
+numba compiles a function for every combination of argument types it is
+called with, on the first call with each; with ``cache=True`` the machine code
+is written to numba's cache and read back by later processes. Two things make
+that fragile in an interactive session:
+
+* every distinct signature is a compilation of its own (tens of seconds for
+  the hull builder), so a kernel called with arrays of another layout, or
+  specialised per dimension, multiplies the first call's wait;
+* an exception raised by a signal handler in the middle of a compilation
+  (a notebook's interrupt, a ``SIGALRM`` timeout) can leave numba's state
+  half-updated: an overload registered whose object code was never kept for
+  the cache (every later save fails with ``RuntimeError: no compiled object
+  yet``), or a registry module half-imported (every later compilation fails
+  with ``KeyError: duplicate registration``). Neither is undone when the
+  exception propagates, so the kernels stay broken for the rest of the process.
+
+A :class:`Kernel` therefore compiles exactly one signature, the first time it
+is called, with the handlers of the signals that may raise an exception held
+back (:func:`signals_deferred`); a signal that arrives meanwhile is raised
+again, and its handler runs, as soon as the compilation is complete.
+Further compilation is then disabled, so a call with other argument types is
+a ``TypeError`` rather than a silent second compilation.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from contextlib import contextmanager
+from typing import Callable, Iterator
+
+from numba import njit
+from numba.core import types
+
+__all__ = ["DEFERRED_SIGNALS", "Kernel", "array", "kernel", "signals_deferred"]
+
+DEFERRED_SIGNALS = tuple(
+    getattr(signal, name) for name in ("SIGINT", "SIGALRM", "SIGVTALRM", "SIGPROF", "SIGHUP",
+                                       "SIGTERM", "SIGUSR1", "SIGUSR2") if hasattr(signal, name))
+"""Signals held back while a kernel compiles (those a handler may turn into an exception)."""
+
+
+def array(dtype, ndim: int, readonly: bool = False) -> types.Array:
+    """The numba type of a C-contiguous array of ``dtype`` (a numba scalar type)."""
+    return types.Array(dtype, ndim, "C", readonly=readonly)
+
+
+@contextmanager
+def signals_deferred() -> Iterator[None]:
+    """Hold back the Python handlers of :data:`DEFERRED_SIGNALS` for the duration of the block.
+
+    Python runs signal handlers in the main thread, between two bytecodes,
+    whichever thread the operating system delivered the signal to (blocking
+    it with ``pthread_sigmask`` in this thread is not enough: numpy's BLAS
+    threads would take it). So, in the main thread, each Python handler is
+    replaced by one that only notes the signal; at the end of the block the
+    handlers are put back and every noted signal is raised again, so that its
+    handler runs (and may raise) after the block, not inside it. Signals left
+    to the operating system's default action or ignored are not touched. In
+    another thread no handler can interrupt the block, and nothing is done.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    noted: list[int] = []
+    previous = {}
+    for number in DEFERRED_SIGNALS:
+        if callable(signal.getsignal(number)):
+            previous[number] = signal.signal(number, lambda signum, frame: noted.append(signum))
+    try:
+        yield
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        for number in dict.fromkeys(noted):
+            signal.raise_signal(number)
+
+
+class Kernel:
+    """A numba function (``nogil``, cached on disk) compiled for one signature on its first call.
+
+    Parameters
+    ----------
+    function : callable
+        The Python function to compile.
+    signature : tuple of numba types
+        Its argument types; arrays are best C-contiguous (:func:`array`).
+    """
+
+    def __init__(self, function: Callable, signature: tuple):
+        self.dispatcher = njit(cache=True, nogil=True)(function)
+        self.signature = tuple(signature)
+        self.__doc__ = function.__doc__
+        self.__name__ = function.__name__
+        self._compiled = False
+
+    def compile(self) -> None:
+        """Compile (or load from numba's cache) the signature, with signals deferred."""
+        if self._compiled:
+            return
+        with signals_deferred():
+            self.dispatcher.compile(self.signature)
+            self.dispatcher.disable_compile()
+            self._compiled = True
+
+    def __call__(self, *args):
+        if not self._compiled:
+            self.compile()
+        return self.dispatcher(*args)
+
+
+def kernel(*signature) -> Callable[[Callable], Kernel]:
+    """Decorator: ``@kernel(type, ...)`` makes a :class:`Kernel` of the function below it."""
+    return lambda function: Kernel(function, signature)
