@@ -157,6 +157,7 @@ def test_tolerance_decides_an_origin_near_a_facet():
 
 
 def test_qhull_failure_falls_back_to_the_full_hull(monkeypatch):
+    """Subset hulls that neither the compiled Quickhull nor Qhull can build."""
     import workbench.grasp.epsilon as epsilon_module
     from scipy.spatial import QhullError
 
@@ -167,6 +168,7 @@ def test_qhull_failure_falls_back_to_the_full_hull(monkeypatch):
     w = grasp_wrenches(p, normals, mu=0.4, center_of_mass=np.zeros(3))
     expected = epsilon_quality(w)
     monkeypatch.setattr(epsilon_module, "ConvexHull", failing)
+    monkeypatch.setattr(epsilon_module, "quickhull", lambda points: None)
     fallback = epsilon_quality(w)
     assert fallback.q1 == pytest.approx(expected.q1, rel=1e-12)
     assert fallback.force_closure == expected.force_closure
@@ -185,3 +187,15 @@ def test_bad_arguments():
     with pytest.raises(ValueError):
         grasp_epsilon_quality(np.zeros((2, 3)), np.ones((2, 3)), mu=0.4,
                               center_of_mass=np.zeros(3), model="l2")
+
+
+def test_subset_hulls_refused_by_quickhull_are_built_by_qhull(monkeypatch):
+    import workbench.grasp.epsilon as epsilon_module
+
+    p, normals = sphere_contacts(np.random.default_rng(4), 30)
+    w = grasp_wrenches(p, normals, mu=0.4, center_of_mass=np.zeros(3))
+    expected = WrenchHull(w)
+    monkeypatch.setattr(epsilon_module, "quickhull", lambda points: None)
+    fallback = epsilon_quality(w)
+    assert fallback.q1 == pytest.approx(expected.q1, rel=1e-12)
+    assert fallback.force_closure == expected.force_closure

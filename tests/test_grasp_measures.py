@@ -215,3 +215,43 @@ def test_batch_matches_single_calls():
                                       center_of_mass=np.zeros(3))
     assert repeated.iloc[0].equals(repeated.iloc[3])
     assert repeated.loc[0, "q3"] != repeated.loc[2, "q3"]
+
+
+@pytest.mark.parametrize("seed, n", [(0, 3), (1, 6), (2, 12), (3, 40), (4, 120)])
+def test_q1_without_the_volume_equals_the_whole_hull(seed, n):
+    p, normals = random_contacts(np.random.default_rng(seed), n)
+    full = quality_measures(p, normals, mu=0.4, center_of_mass=np.zeros(3))
+    fast = quality_measures(p, normals, mu=0.4, center_of_mass=np.zeros(3), volume=False)
+    assert fast.force_closure == full.force_closure
+    assert fast.q1 == pytest.approx(full.q1, rel=1e-9, abs=1e-12)
+    assert np.isnan(fast.q2) and full.q2 > 0.0
+    assert (fast.q3, fast.q4, fast.q5, fast.q6) == (full.q3, full.q4, full.q5, full.q6)
+
+
+def test_q1_without_the_volume_of_analytic_and_degenerate_grasps():
+    octahedral = on_sphere(OCTAHEDRON, tangents=OCTAHEDRON_T, volume=False)
+    assert octahedral.q1 == pytest.approx(on_sphere(OCTAHEDRON, tangents=OCTAHEDRON_T).q1,
+                                          rel=1e-12)
+    for u in [AXES[:1], np.array([AXES[0], -AXES[0]]), np.empty((0, 3))]:
+        flat = quality_measures(R * u, -u, mu=0.5, center_of_mass=np.zeros(3), volume=False)
+        assert flat.q1 == 0.0 and not flat.force_closure
+
+
+def test_the_volume_of_too_many_wrenches_is_refused_at_once():
+    import time
+
+    from workbench.errors import WorkbenchError
+    from workbench.grasp import VOLUME_BUDGET, VolumeBudgetError
+
+    p, normals = random_contacts(np.random.default_rng(5), VOLUME_BUDGET // 8 + 1)
+    start = time.perf_counter()
+    with pytest.raises(VolumeBudgetError, match="budget of 2048.*volume=False") as error:
+        quality_measures(p, normals, mu=0.4, center_of_mass=np.zeros(3))
+    assert time.perf_counter() - start < 1.0
+    assert isinstance(error.value, WorkbenchError) and error.value.field == "volume_budget"
+    small = quality_measures(p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3),
+                             volume_budget=160)
+    assert small.q2 > 0.0
+    with pytest.raises(VolumeBudgetError):
+        quality_measures(p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3),
+                         volume_budget=159)

@@ -9,7 +9,8 @@ iteration on a growing subset ``S`` of the wrenches ``W``:
    the principal axes of ``W`` (both signs), completed, if needed, by the
    points farthest from the affine span of ``S`` until ``S`` is full-rank.
    Nothing is random, so the result is a function of the input alone.
-2. Qhull builds ``conv(S)`` (small). Its facets ``a_f . x <= b_f`` with the
+2. :func:`~workbench.grasp.quickhull.quickhull` (or Qhull, should it refuse
+   the set) builds ``conv(S)`` (small). Its facets ``a_f . x <= b_f`` with the
    lowest offsets are checked against the support function of the full set,
    ``h_W(a_f) = max_i a_f . w_i`` (one small matrix product); every point that
    lies beyond one of these facets by more than ``1e-12`` of the largest point
@@ -53,6 +54,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from .hull import AffineSpan, WrenchHull, affine_span, check_point_set
+from .quickhull import quickhull
 
 SUPPORT_RTOL = 1e-12
 """Support tolerance relative to the largest point norm (step 3 of the iteration)."""
@@ -181,6 +183,25 @@ def _spanning_subset(span: AffineSpan, rtol: float) -> np.ndarray | None:
     return None
 
 
+def _facet_planes(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """Facet hyperplanes ``normals @ x <= offsets`` of a full-rank set; None if no hull is found.
+
+    The compiled :func:`~workbench.grasp.quickhull.quickhull` (on the set
+    centred on its mean) first, Qhull if it refuses the set: on the subsets of
+    a few hundred wrenches of many contacts Qhull spends tens of milliseconds
+    merging coplanar facets, each round.
+    """
+    center = points.mean(axis=0)
+    built = quickhull(points - center)
+    if built is not None:
+        return built.normals, built.offsets + built.normals @ center
+    try:
+        hull = ConvexHull(points)
+    except QhullError:
+        return None
+    return hull.equations[:, :-1], -hull.equations[:, -1]
+
+
 def _cutting_planes(span: AffineSpan, rtol: float, support_tol: float):
     """Steps 2-3: grow ``S`` until its nearest facet supports the whole set.
 
@@ -192,11 +213,10 @@ def _cutting_planes(span: AffineSpan, rtol: float, support_tol: float):
     if subset is None:
         return None
     while True:
-        try:
-            hull = ConvexHull(c[subset])
-        except QhullError:
+        planes = _facet_planes(c[subset])
+        if planes is None:
             return None
-        normals, centred_offsets = hull.equations[:, :-1], -hull.equations[:, -1]
+        normals, centred_offsets = planes
         offsets = centred_offsets + normals @ span.center
         count = min(FACETS_PER_ROUND, len(offsets))
         lowest = np.argpartition(offsets, count - 1)[:count]

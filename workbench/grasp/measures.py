@@ -6,7 +6,17 @@ Rules for degenerate input (each gives a value, never an exception):
   origin is not strictly inside the grasp wrench space, including every wrench
   set without a 6-D interior (one contact, two hard contacts, all normals on
   one side, no contacts). See :class:`~workbench.grasp.hull.WrenchHull`.
-* Q2 (6-D volume of the wrench space) is 0 for wrench sets of affine rank < 6.
+* Q2 (6-D volume of the wrench space) is 0 for wrench sets of affine rank < 6,
+  and NaN when it is skipped (``volume=False``).
+
+Cost. Q1 and force closure never need the whole hull of the wrenches: with
+``volume=False`` they come from the cutting-plane iteration of
+:func:`~workbench.grasp.epsilon.epsilon_quality`, about a second for 1,000
+contacts and a few for 10,000 (``benchmarks/bench_contact_count.py``). Q2
+needs the whole hull, whose size grows quickly with the contacts; it is built
+only for at most ``volume_budget`` wrenches (default :data:`VOLUME_BUDGET`,
+after the shared-normal reduction) and a larger set raises
+:class:`VolumeBudgetError` before any hull is built.
 * Q3 (distance from the contacts' centroid to the centre of mass) is NaN for no
   contacts.
 * Q4 (volume of the contacts' convex hull) is 0 for fewer than four contacts
@@ -27,10 +37,19 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 
+from ..errors import WorkbenchError
 from ._validation import as_points, as_vector, check_positive
+from .epsilon import epsilon_quality
 from .hull import WrenchHull
-from .wrench_space import grasp_wrench_space
+from .wrench_space import grasp_wrenches
 from .wrenches import default_torque_scale, grasp_matrix
+
+VOLUME_BUDGET = 2048
+"""Most wrenches whose whole hull :func:`quality_measures` builds for Q2 (about 2 s on 2 cores)."""
+
+
+class VolumeBudgetError(WorkbenchError, ValueError):
+    """Q2 was asked of a wrench set larger than the volume budget."""
 
 
 @dataclass(frozen=True)
@@ -124,7 +143,8 @@ def quality_measures(points, normals, *, mu: float, n_edges: int = 8, center_of_
                      torque_scale: float | None = None, surface_points=None,
                      model: str = "l1", unit_edges: bool = False, soft_finger: bool = False,
                      torsional_friction: float | None = None, tangents=None,
-                     reduce: bool = True, rtol: float = 1e-9) -> QualityMeasures:
+                     reduce: bool = True, rtol: float = 1e-9, volume: bool = True,
+                     volume_budget: int = VOLUME_BUDGET) -> QualityMeasures:
     """Q1-Q6 and force closure of one grasp.
 
     Parameters
@@ -149,11 +169,23 @@ def quality_measures(points, normals, *, mu: float, n_edges: int = 8, center_of_
         Exact shared-normal reduction before the hull (L1 only).
     rtol : float
         Tolerance of the rank and boundary tests.
+    volume : bool, default True
+        Compute Q2, which needs the whole hull of the wrenches (Q1 and force
+        closure are then read from it too). False: Q2 is NaN and Q1 and force
+        closure come from cutting planes, exact and fast for any number of
+        contacts.
+    volume_budget : int, default ``VOLUME_BUDGET``
+        Most wrenches (after the reduction) whose whole hull is built.
 
     Returns
     -------
     QualityMeasures
         Q5 and Q6 use the hard-finger grasp matrix in every case.
+
+    Raises
+    ------
+    VolumeBudgetError
+        ``volume`` is True and the grasp has more than ``volume_budget`` wrenches.
 
     References
     ----------
@@ -166,15 +198,25 @@ def quality_measures(points, normals, *, mu: float, n_edges: int = 8, center_of_
                if len(p) or surface_points is not None else 1.0)
     else:
         lam = check_positive(torque_scale, "torque_scale")
-    hull = grasp_wrench_space(p, normals, mu=mu, n_edges=n_edges, center_of_mass=c,
+    wrenches = grasp_wrenches(p, normals, mu=mu, n_edges=n_edges, center_of_mass=c,
                               torque_scale=lam, model=model, reduce=reduce, rtol=rtol,
                               unit_edges=unit_edges, soft_finger=soft_finger,
                               torsional_friction=torsional_friction, tangents=tangents)
+    if volume:
+        if len(wrenches) > volume_budget:
+            raise VolumeBudgetError(
+                f"Q2 needs the whole hull of {len(wrenches)} wrenches, more than the budget of "
+                f"{volume_budget}; pass volume=False to skip Q2 (Q1 and force closure stay "
+                f"exact) or a larger volume_budget", field="volume_budget")
+        hull = WrenchHull(wrenches, rtol=rtol)
+        q1, q2, closure = hull.q1, hull.volume, hull.force_closure
+    else:
+        found = epsilon_quality(wrenches, rtol=rtol)
+        q1, q2, closure = found.q1, float("nan"), found.force_closure
     s = grasp_matrix_singular_values(p, center_of_mass=c, torque_scale=lam)
     q6 = float(s[-1] / s[0]) if s[0] > 0.0 else float("nan")
-    return QualityMeasures(q1=hull.q1, q2=hull.volume, q3=centroid_distance(p, c),
-                           q4=contact_volume(p), q5=float(s[-1]), q6=q6,
-                           force_closure=hull.force_closure, n_contacts=len(p),
+    return QualityMeasures(q1=q1, q2=q2, q3=centroid_distance(p, c), q4=contact_volume(p),
+                           q5=float(s[-1]), q6=q6, force_closure=closure, n_contacts=len(p),
                            torque_scale=lam)
 
 
