@@ -50,7 +50,7 @@ from numba.core.types import boolean, float64, int8, int64
 
 from .hull import facet_limits
 from .kernels import array, kernel
-from .quickhull import partial_pivot
+from .quickhull import gauss_jordan
 
 __all__ = ["CentralFan"]
 
@@ -142,21 +142,7 @@ def _invert(vertices, inverses, degenerate, residual):  # pragma: no cover - com
             for c in range(dim):
                 work[r, c] = vertices[s, r, c]
                 work[r, dim + c] = 1.0 if r == c else 0.0
-        determinant = 1.0
-        for c in range(dim):
-            partial_pivot(work, c, dim, 2 * dim)
-            if work[c, c] == 0.0:
-                determinant = 0.0
-                break
-            value = work[c, c]
-            determinant *= abs(value)
-            for q in range(2 * dim):
-                work[c, q] /= value
-            for r in range(dim):
-                if r != c and work[r, c] != 0.0:
-                    factor = work[r, c]
-                    for q in range(2 * dim):
-                        work[r, q] -= factor * work[c, q]
+        determinant = gauss_jordan(work, dim)
         degenerate[s] = determinant <= _DEGENERATE * size
         if degenerate[s]:
             inverses[s] = 0.0

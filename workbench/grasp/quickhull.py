@@ -46,6 +46,9 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
 5. The volume is the signed sum of the cones from an interior point over the
    simplices (:func:`_finish`).
 
+The three steps are :class:`~workbench.grasp.kernels.Kernel` s: one compiled
+signature each, whatever the dimension.
+
 Checks that make :func:`quickhull` refuse the set (return None). While it
 builds: a sub-ridge key met more than twice in one step or only once, and new
 simplices that are not connected (a hidden island in the visible region).
@@ -82,7 +85,7 @@ from numba.core.types import boolean, float64, int32, int64, uint64
 
 from .kernels import array, kernel
 
-__all__ = ["PLANE_RTOL", "Triangulation", "partial_pivot", "quickhull"]
+__all__ = ["PLANE_RTOL", "Triangulation", "gauss_jordan", "partial_pivot", "quickhull"]
 
 PLANE_RTOL = 1e-11
 """Distance, relative to the largest point norm, below which a point does not see a facet."""
@@ -258,18 +261,8 @@ def _initial_simplex(x, tol):
             interior[c] += x[start[r], c] / size
         work[r, d] = 1.0
         work[r, size + r] = 1.0
-    for c in range(size):
-        partial_pivot(work, c, size, 2 * size)
-        if work[c, c] == 0.0:
-            return start, normals, offsets, interior, False
-        pivot = work[c, c]
-        for q in range(2 * size):
-            work[c, q] /= pivot
-        for r in range(size):
-            if r != c and work[r, c] != 0.0:
-                factor = work[r, c]
-                for q in range(2 * size):
-                    work[r, q] -= factor * work[c, q]
+    if gauss_jordan(work, size) == 0.0:
+        return start, normals, offsets, interior, False
     ok = True
     for i in range(size):
         scale = 0.0
@@ -569,6 +562,32 @@ def partial_pivot(work, c, rows, columns):
 
 
 @njit(cache=True, nogil=True)
+def gauss_jordan(work, rows):
+    """Reduce ``[A, B]`` (``work``, ``A`` square of ``rows`` rows) in place to ``[I, A^-1 B]``.
+
+    Gauss-Jordan elimination with partial pivoting. Returns ``|det A|``, the
+    product of the pivots' magnitudes, or 0 at the first zero pivot (``work``
+    is then left half reduced).
+    """
+    columns = work.shape[1]
+    determinant = 1.0
+    for c in range(rows):
+        partial_pivot(work, c, rows, columns)
+        if work[c, c] == 0.0:
+            return 0.0
+        value = work[c, c]
+        determinant *= abs(value)
+        for q in range(columns):
+            work[c, q] /= value
+        for r in range(rows):
+            if r != c and work[r, c] != 0.0:
+                factor = work[r, c]
+                for q in range(columns):
+                    work[r, q] -= factor * work[c, q]
+    return determinant
+
+
+@njit(cache=True, nogil=True)
 def _det(work, d):
     """``det work`` (``d x d``) by Gaussian elimination with partial pivoting (overwrites it)."""
     det = 1.0
@@ -623,10 +642,10 @@ def _finish(x, topo, geo, alive, count, interior, check_tol):
     horizon ridge), so simplices folded over one another inside a flat facet,
     which inconsistent coplanarity decisions can leave, cancel out.
 
-    The function is serial: its threads would wait for cores that other
-    processes hold (``benchmarks/bench_under_load.py``), and on an idle
-    machine the parallel version saved less than its thread start-up on
-    the hulls of grasps.
+    The function is serial: as a parallel loop its threads spin-waited for
+    cores that other processes held, which made the hull of a 2-contact
+    grasp a hundred times slower on a busy machine
+    (``benchmarks/bench_under_load.py`` measures the ratio).
     """
     n, d = x.shape
     slot = np.empty(count, np.int64)
