@@ -46,10 +46,11 @@ References
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba.core.types import boolean, float64, int8, int64
 
 from .hull import facet_limits
-from .quickhull import partial_pivot
+from .kernels import array, kernel
+from .quickhull import gauss_jordan
 
 __all__ = ["CentralFan"]
 
@@ -63,7 +64,10 @@ INSIDE, OUTSIDE, UNDECIDED = 1, 0, -1
 """States returned by :meth:`CentralFan.locate`."""
 
 
-@njit(cache=True, nogil=True)
+@kernel(array(float64, 2, True), array(float64, 1, True), float64, array(float64, 3, True),
+        array(float64, 1, True), array(boolean, 1, True), array(int64, 2, True),
+        array(float64, 2, True), array(float64, 1, True), float64, float64, float64, int64,
+        array(int8, 1))
 def _walk(x, norms, ball, inverses, residual, degenerate, neighbors, normals, limits, eps, k,
           slack, max_steps, state):  # pragma: no cover - compiled
     """Walk every point of ``x`` in turn from where the previous one was located; fill ``state``.
@@ -112,7 +116,7 @@ def _walk(x, norms, ball, inverses, residual, degenerate, neighbors, normals, li
             simplex = neighbors[simplex, opposite]
 
 
-@njit(cache=True, nogil=True)
+@kernel(array(float64, 3, True), array(float64, 3), array(boolean, 1), array(float64, 1))
 def _invert(vertices, inverses, degenerate, residual):  # pragma: no cover - compiled
     """Gauss-Jordan inverses with partial pivoting of many small matrices, with error bounds.
 
@@ -138,21 +142,7 @@ def _invert(vertices, inverses, degenerate, residual):  # pragma: no cover - com
             for c in range(dim):
                 work[r, c] = vertices[s, r, c]
                 work[r, dim + c] = 1.0 if r == c else 0.0
-        determinant = 1.0
-        for c in range(dim):
-            partial_pivot(work, c, dim, 2 * dim)
-            if work[c, c] == 0.0:
-                determinant = 0.0
-                break
-            value = work[c, c]
-            determinant *= abs(value)
-            for q in range(2 * dim):
-                work[c, q] /= value
-            for r in range(dim):
-                if r != c and work[r, c] != 0.0:
-                    factor = work[r, c]
-                    for q in range(2 * dim):
-                        work[r, q] -= factor * work[c, q]
+        determinant = gauss_jordan(work, dim)
         degenerate[s] = determinant <= _DEGENERATE * size
         if degenerate[s]:
             inverses[s] = 0.0

@@ -46,6 +46,9 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
 5. The volume is the signed sum of the cones from an interior point over the
    simplices (:func:`_finish`).
 
+The three steps are :class:`~workbench.grasp.kernels.Kernel` s: one compiled
+signature each, whatever the dimension.
+
 Checks that make :func:`quickhull` refuse the set (return None). While it
 builds: a sub-ridge key met more than twice in one step or only once, and new
 simplices that are not connected (a hidden island in the visible region).
@@ -77,9 +80,12 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
+from numba.core.types import boolean, float64, int32, int64, uint64
 
-__all__ = ["PLANE_RTOL", "Triangulation", "partial_pivot", "quickhull"]
+from .kernels import array, kernel
+
+__all__ = ["PLANE_RTOL", "Triangulation", "gauss_jordan", "partial_pivot", "quickhull"]
 
 PLANE_RTOL = 1e-11
 """Distance, relative to the largest point norm, below which a point does not see a facet."""
@@ -92,6 +98,9 @@ _OK, _FULL, _BROKEN = 0, 1, 2
 
 MAX_FACETS = 1 << 23
 """Facet slots (live and recycled) beyond which :func:`quickhull` gives up (about 1 GB in 6-D)."""
+
+SLOTS_PER_POINT = 128
+"""Facet slots per point of the first attempt (the 224-wrench region set uses about 125)."""
 
 KEY_SEED = 0x5EED
 """Seed of the random vertex keys whose sums identify sub-ridges (:func:`vertex_keys`)."""
@@ -149,16 +158,20 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
     if dim < 2 or n <= dim:
         return None
     limit = PLANE_RTOL * float(np.max(np.linalg.norm(x, axis=1))) if tol is None else float(tol)
-    axes = (0,) * dim
     start, normals, offsets, interior, ok = _initial_simplex(x, limit)
     if not ok:
         return None
-    status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
-                                             vertex_keys(n), MAX_FACETS, axes)
+    keys, capacity = vertex_keys(n), min(SLOTS_PER_POINT * n + 1024, MAX_FACETS)
+    while True:
+        status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
+                                                 keys, capacity)
+        if status != _FULL or capacity == MAX_FACETS:
+            break
+        capacity = min(4 * capacity, MAX_FACETS)
     if status != _OK:
         return None
     simplices, neighbors, normals, offsets, is_vertex, volume, ok = _finish(
-        x, topo, geo, alive, count, interior, CHECK_FACTOR * limit, axes)
+        x, topo, geo, alive, count, interior, CHECK_FACTOR * limit)
     if not ok:
         return None
     return Triangulation(simplices, neighbors, normals, offsets, np.flatnonzero(is_vertex),
@@ -183,57 +196,87 @@ def _key_table(bits: int) -> np.ndarray:
     return keys
 
 
-@njit(cache=True, nogil=True)
+_POINTS = array(float64, 2, readonly=True)
+"""Type of the point array the kernels read (C-contiguous float64, read-only or not)."""
+
+
+@kernel(_POINTS, float64)
 def _initial_simplex(x, tol):
     """Step 1: ``d + 1`` points, each the farthest from the affine span of the previous ones.
 
     Returns ``(start, normals, offsets, interior, ok)``: the points' indices,
     the outward unit normals and offsets of the simplex's facets (facet ``i``
     omits corner ``i``), its centroid, and False if the simplex is too flat
-    (its centroid within ``tol`` of a facet). Column ``i`` of the inverse of
-    ``[corners, 1]`` is the affine function that is 1 at corner ``i`` and 0 at
-    the others (a barycentric coordinate); its gradient is the inward normal
-    of facet ``i``.
+    (its centroid within ``tol`` of a facet, or a zero pivot). Column ``i`` of
+    the inverse of ``[corners, 1]`` is the affine function that is 1 at corner
+    ``i`` and 0 at the others (a barycentric coordinate); its gradient is the
+    inward normal of facet ``i``. Written with loops only (the inverse by
+    Gauss-Jordan elimination): numpy's array expressions and LAPACK bindings
+    took most of the first call's compilation time.
     """
     n, d = x.shape
+    start = np.zeros(d + 1, np.int64)
+    normals = np.zeros((d + 1, d))
+    offsets = np.zeros(d + 1)
+    interior = np.zeros(d)
+    mean = np.zeros(d)
+    for q in range(n):
+        for c in range(d):
+            mean[c] += x[q, c] / n
+    best = -1.0
+    for q in range(n):
+        length = 0.0
+        for c in range(d):
+            length += (x[q, c] - mean[c]) ** 2
+        if length > best:
+            best, start[0] = length, q
     residual = np.empty((n, d))
-    for c in range(d):
-        residual[:, c] = x[:, c] - x[:, c].mean()
-    start = np.empty(d + 1, np.int64)
-    start[0] = np.argmax(np.sum(residual * residual, axis=1))
-    residual = x - x[start[0]]
-    corners = np.ones((d + 1, d + 1))
-    corners[0, :d] = x[start[0]]
+    for q in range(n):
+        for c in range(d):
+            residual[q, c] = x[q, c] - x[start[0], c]
+    direction = np.empty(d)
     for k in range(1, d + 1):
-        lengths = np.sum(residual * residual, axis=1)
-        start[k] = np.argmax(lengths)
-        corners[k, :d] = x[start[k]]
-        if lengths[start[k]] == 0.0:
-            return start, corners[:, :d], corners[:, 0], corners[0, :d], False
-        direction = residual[start[k]] / np.sqrt(lengths[start[k]])
-        residual = residual - np.outer(residual @ direction, direction)
-    interior = corners[:, :d].sum(axis=0) / (d + 1)
-    if _det(corners.copy(), d + 1) == 0.0:
-        return start, corners[:, :d], corners[:, 0], interior, False
-    barycentric = np.linalg.inv(corners)
-    normals = np.empty((d + 1, d))
-    offsets = np.empty(d + 1)
+        best = -1.0
+        for q in range(n):
+            length = 0.0
+            for c in range(d):
+                length += residual[q, c] ** 2
+            if length > best:
+                best, start[k] = length, q
+        if best == 0.0:
+            return start, normals, offsets, interior, False
+        for c in range(d):
+            direction[c] = residual[start[k], c] / np.sqrt(best)
+        for q in range(n):
+            along = 0.0
+            for c in range(d):
+                along += residual[q, c] * direction[c]
+            for c in range(d):
+                residual[q, c] -= along * direction[c]
+    size = d + 1
+    work = np.zeros((size, 2 * size))
+    for r in range(size):
+        for c in range(d):
+            work[r, c] = x[start[r], c]
+            interior[c] += x[start[r], c] / size
+        work[r, d] = 1.0
+        work[r, size + r] = 1.0
+    if gauss_jordan(work, size) == 0.0:
+        return start, normals, offsets, interior, False
     ok = True
-    for i in range(d + 1):
-        scale = np.sqrt(np.sum(barycentric[:d, i] ** 2))
-        normals[i] = -barycentric[:d, i] / scale
-        offsets[i] = barycentric[d, i] / scale
-        height = np.sum(normals[i] * interior) - offsets[i]
+    for i in range(size):
+        scale = 0.0
+        for c in range(d):
+            scale += work[c, size + i] ** 2
+        scale = np.sqrt(scale)
+        height = 0.0
+        for c in range(d):
+            normals[i, c] = -work[c, size + i] / scale
+            height += normals[i, c] * interior[c]
+        offsets[i] = work[d, size + i] / scale
+        height -= offsets[i]
         ok &= np.isfinite(height) and height < -tol
     return start, normals, offsets, interior, ok
-
-
-@njit(cache=True, nogil=True)
-def _grown(a, size):
-    """A copy of ``a`` with ``size`` rows, the first ``len(a)`` copied."""
-    out = np.empty((size,) + a.shape[1:], a.dtype)
-    out[:a.shape[0]] = a
-    return out
 
 
 @njit(cache=True, nogil=True)
@@ -271,9 +314,10 @@ def _pop(keys, items, size):
     return size
 
 
-@njit(cache=True, nogil=True)
-def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
-    """Steps 1-4 of the module docstring; the facet arrays grow as needed up to ``max_facets``.
+@kernel(_POINTS, array(int64, 1, True), array(float64, 2, True), array(float64, 1, True),
+        array(float64, 1, True), float64, array(uint64, 1, True), int64)
+def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
+    """Steps 1-4 of the module docstring in ``capacity`` facet slots.
 
     A facet slot is one row of ``geo`` (unit normal, offset, and the step that
     last classified it, negated if it was hidden then) and one row of ``topo``
@@ -284,26 +328,24 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
     ``alive``. In 6-D either row is 64 bytes, one cache line: the visibility
     search reads the ``geo`` rows of neighbours in no particular order, one
     line each, and the ``topo`` rows only of the facets found visible. The
-    arrays are allocated uninitialised with room for ``128 n + 1024`` slots;
-    a slot is written in full when it is created, so only the memory of the
-    slots in use is ever touched (each fresh page costs a page fault; zeroing
-    the whole capacity cost about a sixth of the time on the 224-wrench
-    region set).
+    arrays are allocated uninitialised; a slot is written in full when it is
+    created, so only the memory of the slots in use is ever touched (each
+    fresh page costs a page fault; zeroing the whole capacity cost about a
+    sixth of the time on the 224-wrench region set). When the slots (or the
+    heap of pending facets, as long) run out the build stops with ``_FULL``
+    and :func:`quickhull` starts again with more: the arrays never grow, which
+    keeps this function one compilation (growing them compiled a copy routine
+    per array type).
 
     ``keys`` are the points' :func:`vertex_keys` (``uint64``). A failed
     combinatorial check (module docstring) returns ``_BROKEN``; the geometric
     ones are :func:`_finish`'s.
 
-    ``axes`` is any tuple of ``d`` items: numba compiles one specialisation of
-    this function (and of :func:`_finish`) per tuple length, so that every
-    loop over coordinates has a constant trip count and is unrolled.
-
     Returns ``(status, topo, geo, alive, count)``; slots ``< count`` with
     ``alive`` set are the hull's simplices.
     """
-    n, d = x.shape[0], len(axes)
+    n, d = x.shape
     head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
-    capacity = min(128 * n + 1024, max_facets)
     topo = np.empty((capacity, 2 * d + 4), np.int32)
     geo = np.empty((capacity, d + 2))
     far = np.empty(capacity)
@@ -318,14 +360,17 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
     table = np.zeros((1 << 12, 4), np.int64)     # step, key, facet, position
     own = np.empty(d, np.int64)                  # the new simplex over each ridge of a facet
     work = np.empty((d, d))
-    n_free, n_heap, count = 0, 0, d + 1
+    n_free, count = 0, d + 1
+    n_heap = np.int64(0)                         # not a literal: one compilation of _push, _pop
     for i in range(d + 1):
         k = 0
         for j in range(d + 1):
             if j != i:
                 topo[i, k], topo[i, d + k] = start[j], j
                 k += 1
-        geo[i, :d], geo[i, d], geo[i, d + 1] = normals0[i], offsets0[i], 0.0
+        for c in range(d):
+            geo[i, c] = normals0[i, c]
+        geo[i, d], geo[i, d + 1] = offsets0[i], 0.0
         topo[i, head], topo[i, farthest], topo[i, reach], far[i], alive[i] = -1, -1, 0, 0.0, True
         if _cone(x, topo, i, interior, work, d) < 0.0:
             topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
@@ -377,13 +422,7 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
                 if mark == -step:
                     n_horizon += 1
         if count + n_horizon > capacity:
-            capacity = max(2 * capacity, count + n_horizon)
-            if capacity > max_facets:
-                return _FULL, topo, geo, alive, count
-            topo, geo, far, alive = (_grown(topo, capacity), _grown(geo, capacity),
-                                     _grown(far, capacity), _grown(alive, capacity))
-            free, queue = _grown(free, capacity), _grown(queue, capacity)
-            visible, created = _grown(visible, capacity), _grown(created, capacity)
+            return _FULL, topo, geo, alive, count
         size = 1
         while size < 2 * n_horizon * d:
             size *= 2
@@ -416,7 +455,8 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
                 topo[h, j], topo[h, d + j] = apex, g
                 below = _height(geo, g, point, d)
                 if below >= -tol:
-                    geo[h, :d + 1] = geo[g, :d + 1]
+                    for c in range(d + 1):
+                        geo[h, c] = geo[g, c]
                 else:
                     norm = 0.0
                     for c in range(d + 1):
@@ -497,9 +537,8 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, max_facets, axes):
         for b in range(n_created):
             h = created[b]
             if topo[h, head] >= 0:
-                if n_heap == len(heap_keys):
-                    heap_keys = _grown(heap_keys, 2 * n_heap)
-                    heap_items = _grown(heap_items, 2 * n_heap)
+                if n_heap == capacity:
+                    return _FULL, topo, geo, alive, count
                 n_heap = _push(heap_keys, heap_items, n_heap, far[h], h)
     return _OK, topo, geo, alive, count
 
@@ -520,6 +559,32 @@ def partial_pivot(work, c, rows, columns):
         for q in range(c, columns):
             work[c, q], work[pivot, q] = work[pivot, q], work[c, q]
     return pivot
+
+
+@njit(cache=True, nogil=True)
+def gauss_jordan(work, rows):
+    """Reduce ``[A, B]`` (``work``, ``A`` square of ``rows`` rows) in place to ``[I, A^-1 B]``.
+
+    Gauss-Jordan elimination with partial pivoting. Returns ``|det A|``, the
+    product of the pivots' magnitudes, or 0 at the first zero pivot (``work``
+    is then left half reduced).
+    """
+    columns = work.shape[1]
+    determinant = 1.0
+    for c in range(rows):
+        partial_pivot(work, c, rows, columns)
+        if work[c, c] == 0.0:
+            return 0.0
+        value = work[c, c]
+        determinant *= abs(value)
+        for q in range(columns):
+            work[c, q] /= value
+        for r in range(rows):
+            if r != c and work[r, c] != 0.0:
+                factor = work[r, c]
+                for q in range(columns):
+                    work[r, q] -= factor * work[c, q]
+    return determinant
 
 
 @njit(cache=True, nogil=True)
@@ -559,12 +624,9 @@ def _height(planes, s, point, d):
     return value
 
 
-_CHUNK = 1024
-"""Simplices (or points) per task of the parallel loops in :func:`_finish`."""
-
-
-@njit(cache=True, nogil=True, parallel=True)
-def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
+@kernel(_POINTS, array(int32, 2), array(float64, 2), array(boolean, 1), int64,
+        array(float64, 1, True), float64)
+def _finish(x, topo, geo, alive, count, interior, check_tol):
     """The live simplices renumbered, checked, and their cone volumes summed (step 5).
 
     Returns ``(simplices, neighbors, normals, offsets, is_vertex, volume,
@@ -578,11 +640,14 @@ def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
     orientation of the initial simplex's facets (a new simplex takes its
     visible parent's order with the apex in place of the vertex off the
     horizon ridge), so simplices folded over one another inside a flat facet,
-    which inconsistent coplanarity decisions can leave, cancel out. The
-    copies, determinants and checks run in parallel; the sum is serial, so
-    the result does not depend on the number of threads.
+    which inconsistent coplanarity decisions can leave, cancel out.
+
+    The function is serial: as a parallel loop its threads spin-waited for
+    cores that other processes held, which made the hull of a 2-contact
+    grasp a hundred times slower on a busy machine
+    (``benchmarks/bench_under_load.py`` measures the ratio).
     """
-    n, d = x.shape[0], len(axes)
+    n, d = x.shape
     slot = np.empty(count, np.int64)
     m = 0
     for f in range(count):
@@ -597,57 +662,42 @@ def _finish(x, topo, geo, alive, count, interior, check_tol, axes):
     normals = np.empty((m, d))
     offsets = np.empty(m)
     is_vertex = np.zeros(n, np.bool_)
-    cones = np.empty(m)
-    n_chunks = (m + _CHUNK - 1) // _CHUNK
-    valid = np.ones(n_chunks, np.bool_)
-    for k in prange(n_chunks):
-        ok = True
-        for s in range(k * _CHUNK, min(m, (k + 1) * _CHUNK)):
-            f = live[s]
-            for c in range(d):
-                normals[s, c] = geo[f, c]
-            offsets[s] = geo[f, d]
-            for j in range(d):
-                simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
-                ok &= neighbors[s, j] >= 0
-        valid[k] = ok
-    if not valid.all():
-        return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
     for s in range(m):
+        f = live[s]
+        for c in range(d):
+            normals[s, c] = geo[f, c]
+        offsets[s] = geo[f, d]
         for j in range(d):
+            simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
+            if neighbors[s, j] < 0:
+                return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
             is_vertex[simplices[s, j]] = True
-    for k in prange(n_chunks):
-        work = np.empty((d, d))
-        ok = True
-        for s in range(k * _CHUNK, min(m, (k + 1) * _CHUNK)):
-            f = live[s]
-            cones[s] = _cone(x, simplices, s, interior, work, d)
-            ok &= _height(geo, f, interior, d) < 0.0
-            for j in range(d):
-                t = neighbors[s, j]
-                at = 0
-                while at < d - 1 and neighbors[t, at] != s:
-                    at += 1
-                ok &= neighbors[t, at] == s
-                ok &= _height(geo, f, x[simplices[t, at]], d) <= check_tol
-        valid[k] = ok
-    inner = np.flatnonzero(~is_vertex)
-    below = np.ones(len(inner), np.bool_)
-    for i in prange(len(inner)):
-        point = x[inner[i]]
-        for s in range(m):
-            if _height(geo, live[s], point, d) > check_tol:
-                below[i] = False
-                break
+    work = np.empty((d, d))
     volume, carry = 0.0, 0.0                # Neumaier's compensated sum
     for s in range(m):
-        total = volume + cones[s]
-        if abs(volume) >= abs(cones[s]):
-            carry += (volume - total) + cones[s]
+        f = live[s]
+        if _height(geo, f, interior, d) >= 0.0:
+            return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+        for j in range(d):
+            t = neighbors[s, j]
+            at = 0
+            while at < d - 1 and neighbors[t, at] != s:
+                at += 1
+            if neighbors[t, at] != s or _height(geo, f, x[simplices[t, at]], d) > check_tol:
+                return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+        cone = _cone(x, simplices, s, interior, work, d)
+        total = volume + cone
+        if abs(volume) >= abs(cone):
+            carry += (volume - total) + cone
         else:
-            carry += (cones[s] - total) + volume
+            carry += (cone - total) + volume
         volume = total
     volume += carry
+    for q in range(n):
+        if not is_vertex[q]:
+            for s in range(m):
+                if _height(geo, live[s], x[q], d) > check_tol:
+                    return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
     for k in range(2, d + 1):
         volume /= k
-    return simplices, neighbors, normals, offsets, is_vertex, volume, valid.all() and below.all()
+    return simplices, neighbors, normals, offsets, is_vertex, volume, True
