@@ -9,6 +9,7 @@ import textwrap
 import numpy as np
 import pytest
 
+from workbench.grasp.kernels import _raised_by_handler
 from workbench.grasp.quickhull import _initial_simplex
 
 INTERRUPTED = textwrap.dedent("""
@@ -77,3 +78,19 @@ def test_a_kernel_has_one_signature_and_refuses_other_types():
     assert len(_initial_simplex.dispatcher.signatures) == 1
     with pytest.raises(TypeError):
         _initial_simplex(x.astype(np.float32), 1e-9)
+
+
+def test_an_exception_of_a_signal_handler_comes_out_of_a_kernel_as_itself():
+    """Boxing a result calls Python code; what a handler raises there is wrapped in SystemErrors."""
+
+    class Timeout(Exception):
+        pass
+
+    timeout = Timeout()
+    inner = SystemError("returned a result with an exception set")
+    inner.__cause__ = timeout
+    outer = SystemError("CPUDispatcher returned a result with an exception set")
+    outer.__cause__ = inner
+    assert _raised_by_handler(outer) is timeout
+    plain = SystemError("a real defect")
+    assert _raised_by_handler(plain) is plain

@@ -20,6 +20,14 @@ A :class:`Kernel` therefore compiles exactly one signature, the first time it
 is called, with the handlers of the signals that may raise an exception held
 back (:func:`signals_deferred`); a signal that arrives meanwhile is raised
 again, and its handler runs, as soon as the compilation is complete.
+
+Running compiled code has one such window too: returning an array calls back
+into Python (``numba.core.serialize._numba_unpickle``, once per array type
+boxed), and an exception raised by a signal handler there comes out of the
+call as a ``SystemError`` whose cause is that exception. Nothing is left
+half-done by it, so a kernel re-raises the handler's exception itself (a
+``KeyboardInterrupt`` stays a ``KeyboardInterrupt``); holding the signals back
+on every call would cost more than most calls take.
 Further compilation is then disabled, so a call with other argument types is
 a ``TypeError`` rather than a silent second compilation.
 """
@@ -108,7 +116,18 @@ class Kernel:
     def __call__(self, *args):
         if not self._compiled:
             self.compile()
-        return self.dispatcher(*args)
+        try:
+            return self.dispatcher(*args)
+        except SystemError as error:  # a signal handler raised while the result was boxed
+            raise _raised_by_handler(error) from None
+
+
+def _raised_by_handler(error: SystemError) -> BaseException:
+    """The exception at the end of ``error``'s chain of causes that is not a ``SystemError`` (else ``error``)."""
+    cause: BaseException = error
+    while isinstance(cause, SystemError) and cause.__cause__ is not None:
+        cause = cause.__cause__
+    return error if isinstance(cause, SystemError) else cause
 
 
 def kernel(*signature) -> Callable[[Callable], Kernel]:
