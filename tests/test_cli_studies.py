@@ -6,6 +6,7 @@ import json
 import os
 import socket
 import subprocess
+import stat
 import sys
 import textwrap
 import time
@@ -293,3 +294,12 @@ def test_view_without_a_display_says_so_and_names_the_alternatives(tmp_path, cli
     assert "copy it to a machine with a display" in line
     result = cli(root, "view", "../demo")
     assert result.returncode == 2 and "is not a study name" in one_line(result)
+
+
+def test_results_have_the_permissions_of_any_new_folder(tmp_path, cli):
+    """Results are staged in a folder of a unique name, made like any other (not owner-only)."""
+    root = make_root(tmp_path, {"demo": STUDY})
+    assert cli(root, "run", "demo", "--quiet").returncode == 0
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE((root / "reports" / "demo").stat().st_mode) == 0o777 & ~umask

@@ -5,7 +5,8 @@ rules each enforces.
 """
 
 from workbench.data.catalog import CATALOG_COLUMNS
-from workbench.data.dataset import SCHEMA_VERSION, AddResult, Dataset, file_sha256, read_recording_file, write_atomic
+from workbench.data.dataset import SCHEMA_VERSION, AddResult, Dataset, file_sha256, read_recording_file
+from workbench.data.files import unique_folder, write_atomic
 from workbench.data.recording_id import MAX_TRIAL, check_recording_id, make_recording_id, slug
 from workbench.data.writer_lock import DEFAULT_WAIT_S
 from workbench.data.layout import (
@@ -51,6 +52,7 @@ __all__ = [
     "slug",
     "tactel_name",
     "to_si",
+    "unique_folder",
     "write_atomic",
     "write_layout",
 ]

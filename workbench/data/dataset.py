@@ -48,10 +48,9 @@ import json
 import os
 import shutil
 import tempfile
-import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Final, Iterable, Iterator
+from typing import Any, Final, Iterable, Iterator
 
 import pandas as pd
 import pyarrow as pa
@@ -60,6 +59,7 @@ import pyarrow.parquet as pq
 from workbench.data.catalog import CATALOG_COLUMNS, catalog_table, empty_catalog, read_catalog, write_catalog
 from workbench.data.recording import METADATA_FIELDS, Recording, RecordingMeta
 from workbench.data.recording_id import check_recording_id, make_recording_id
+from workbench.data.files import write_atomic
 from workbench.data.writer_lock import DEFAULT_WAIT_S, LOCK_NAME, writer_lock
 from workbench.errors import DatasetError
 
@@ -475,24 +475,6 @@ def read_recording_file(file: str | Path) -> Recording:
     if raw is None:
         raise DatasetError("Parquet file carries no workbench metadata", path=file, field="workbench.meta")
     return Recording(table.to_pandas(), RecordingMeta.from_json(raw.decode()))
-
-
-def write_atomic(target: Path, write: Callable[[str], object]) -> None:
-    """Write ``target`` through a temporary file of a unique name in the same folder, then :func:`os.replace`.
-
-    Any number of processes may write the same target at once: each writes its
-    own temporary file (``.<name>.<random hex>.tmp``, created by ``write`` with
-    the usual permissions), and readers see either no file or a whole one.
-    ``write`` is called with the temporary file's path; on an error the
-    temporary file is removed and the target is left as it was.
-    """
-    tmp = target.with_name(f".{target.name}.{uuid.uuid4().hex}.tmp")
-    try:
-        write(str(tmp))
-        os.replace(tmp, target)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 def _read_info(path: Path) -> dict[str, Any]:

@@ -29,7 +29,6 @@ import json
 import os
 import shutil
 import sys
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -37,7 +36,7 @@ from typing import Any, Callable, Iterable, Iterator
 
 import pandas as pd
 
-from workbench.data import Dataset
+from workbench.data import Dataset, unique_folder, write_atomic
 from workbench.errors import StudyError, StudyUsageError, error_line
 from workbench.parallel import check_scheduler, parallel_map
 from workbench.report.parameters import resolve_parameters
@@ -208,14 +207,14 @@ class StudyContext:
     def _begin(self) -> None:
         self._check_replaceable()
         self.reports_dir.mkdir(parents=True, exist_ok=True)
-        self.staging = Path(tempfile.mkdtemp(prefix=f".{self.name}.", suffix=".partial", dir=self.reports_dir))
+        self.staging = unique_folder(self.reports_dir, f".{self.name}.", ".partial")
 
     def _commit(self) -> Path:
         (self.out_dir / "manifest.json").write_text(json.dumps(self.manifest, indent=2) + "\n")
         self._check_replaceable()
         final = self.results_dir
         if final.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{self.name}.", suffix=".old", dir=self.reports_dir))
+            old = unique_folder(self.reports_dir, f".{self.name}.", ".old")
             os.replace(final, old)  # onto the empty folder just made: a name no other run uses
             os.replace(self.out_dir, final)
             shutil.rmtree(old)
@@ -231,9 +230,8 @@ class StudyContext:
             self.staging = None
         if isinstance(error, Exception):  # not an interruption
             record = {"study": self.name, "title": self.manifest["title"], "error": error_line(error)}
-            partial = self.failure_file.with_name(f"{self.failure_file.name}.{os.getpid()}.partial")
-            partial.write_text(json.dumps(record, indent=2) + "\n")
-            os.replace(partial, self.failure_file)
+            text = json.dumps(record, indent=2) + "\n"
+            write_atomic(self.failure_file, lambda tmp: Path(tmp).write_text(text))
 
 
 def written_by_study(folder: Path) -> str | None:

@@ -20,14 +20,13 @@ files; the tracked dataset card ``datasets/<name>/README.md`` is left as it is.
 from __future__ import annotations
 
 import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
 import pandas as pd
 
-from workbench.data import Dataset
+from workbench.data import Dataset, unique_folder
 from workbench.data.writer_lock import writer_lock
 from workbench.errors import UsageError
 
@@ -127,7 +126,7 @@ def make_dataset(
     from workbench.io import ingest_files
 
     folder.mkdir(parents=True, exist_ok=True)
-    partial = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".partial", dir=folder.parent))
+    partial = unique_folder(folder.parent, f".{folder.name}.", ".partial")
     raw = partial / "raw"
     raw.mkdir()
     try:
