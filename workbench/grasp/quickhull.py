@@ -230,11 +230,11 @@ def _initial_simplex(x, tol):
             length += (x[q, c] - mean[c]) ** 2
         if length > best:
             best, start[0] = length, q
-    residual = np.empty((n, d))
+    residual = np.zeros((n, d))
     for q in range(n):
         for c in range(d):
             residual[q, c] = x[q, c] - x[start[0], c]
-    direction = np.empty(d)
+    direction = np.zeros(d)
     for k in range(1, d + 1):
         best = -1.0
         for q in range(n):
@@ -314,8 +314,6 @@ def _pop(keys, items, size):
     return size
 
 
-@kernel(_POINTS, array(int64, 1, True), array(float64, 2, True), array(float64, 1, True),
-        array(float64, 1, True), float64, array(uint64, 1, True), int64)
 def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
     """Steps 1-4 of the module docstring in ``capacity`` facet slots.
 
@@ -328,7 +326,10 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
     ``alive``. In 6-D either row is 64 bytes, one cache line: the visibility
     search reads the ``geo`` rows of neighbours in no particular order, one
     line each, and the ``topo`` rows only of the facets found visible. The
-    arrays are allocated uninitialised; a slot is written in full when it is
+    arrays are allocated here, uninitialised, and filled by the compiled
+    :func:`_place`, which allocates nothing but its hash table (every numpy
+    allocation a kernel makes, one per combination of shape and dtype, is a
+    compilation of its own, with its own machine code); a slot is written in full when it is
     created, so only the memory of the slots in use is ever touched (each
     fresh page costs a page fault; zeroing the whole capacity cost about a
     sixth of the time on the 224-wrench region set). When the slots (or the
@@ -345,21 +346,37 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
     ``alive`` set are the hull's simplices.
     """
     n, d = x.shape
-    head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
     topo = np.empty((capacity, 2 * d + 4), np.int32)
     geo = np.empty((capacity, d + 2))
-    far = np.empty(capacity)
     alive = np.empty(capacity, np.bool_)
-    free = np.empty(capacity, np.int64)
-    queue = np.empty(capacity, np.int64)
-    visible = np.empty(capacity, np.int64)
-    created = np.empty(capacity, np.int64)
-    heap_keys = np.empty(capacity)
-    heap_items = np.empty(capacity, np.int64)
-    following = np.full(n, -1, np.int64)         # next point in the same outside set
-    table = np.zeros((1 << 12, 4), np.int64)     # step, key, facet, position
-    own = np.empty(d, np.int64)                  # the new simplex over each ridge of a facet
-    work = np.empty((d, d))
+    lists = np.empty((5, capacity), np.int64)      # free, queue, visible, created, heap items
+    values = np.empty((2, capacity))               # far, heap keys
+    following = np.full(n, -1, np.int64)           # next point in the same outside set
+    corner = np.zeros(n, np.bool_)
+    corner[start] = True
+    status, count = _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive,
+                           lists, values, following, corner, np.empty(d, np.int64),
+                           np.empty((d, d)))
+    return status, topo, geo, alive, count
+
+
+@kernel(_POINTS, array(int64, 1, True), array(float64, 2, True), array(float64, 1, True),
+        array(float64, 1, True), float64, array(uint64, 1, True), array(int32, 2),
+        array(float64, 2), array(boolean, 1), array(int64, 2), array(float64, 2),
+        array(int64, 1), array(boolean, 1, True), array(int64, 1), array(float64, 2))
+def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, lists, values,
+           following, corner, own, work):  # pragma: no cover - compiled
+    """The loop of :func:`_build` in the arrays it allocated; returns ``(status, count)``.
+
+    ``own`` holds the new simplex over each ridge of a facet, ``work`` is
+    ``d x d`` scratch, ``corner`` marks the initial simplex's points.
+    """
+    n, d = x.shape
+    capacity = len(topo)
+    head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
+    free, queue, visible, created, heap_items = lists[0], lists[1], lists[2], lists[3], lists[4]
+    far, heap_keys = values[0], values[1]
+    table = np.zeros(1 << 14, np.int64).reshape(1 << 12, 4)  # step, key, facet, position
     n_free, count = 0, d + 1
     n_heap = np.int64(0)                         # not a literal: one compilation of _push, _pop
     for i in range(d + 1):
@@ -375,9 +392,6 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
         if _cone(x, topo, i, interior, work, d) < 0.0:
             topo[i, 0], topo[i, 1] = topo[i, 1], topo[i, 0]
             topo[i, d], topo[i, d + 1] = topo[i, d + 1], topo[i, d]
-    corner = np.zeros(n, np.bool_)
-    for j in range(d + 1):
-        corner[start[j]] = True
     for q in range(n):
         if corner[q]:
             continue
@@ -422,12 +436,12 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
                 if mark == -step:
                     n_horizon += 1
         if count + n_horizon > capacity:
-            return _FULL, topo, geo, alive, count
+            return _FULL, count
         size = 1
         while size < 2 * n_horizon * d:
             size *= 2
         if size > len(table):
-            table = np.zeros((size, 4), np.int64)
+            table = np.zeros(4 * size, np.int64).reshape(size, 4)
         # the cone from the apex over the horizon
         n_created = 0
         for a in range(n_visible):
@@ -491,7 +505,7 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
                         if table[slot, 1] == key:
                             other, at = table[slot, 2], table[slot, 3]
                             if other < 0:
-                                return _BROKEN, topo, geo, alive, count
+                                return _BROKEN, count
                             topo[h, d + i], topo[other, d + at] = other, h
                             table[slot, 2] = -1
                             break
@@ -499,7 +513,7 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
         for a in range(n_created):
             for c in range(d):
                 if topo[created[a], d + c] < 0:
-                    return _BROKEN, topo, geo, alive, count
+                    return _BROKEN, count
         # one horizon: the new facets are connected (a hidden island would leave two)
         topo[created[0], reach], queue[0], n_queue, n_reached = step, created[0], 1, 1
         while n_queue > 0:
@@ -513,7 +527,7 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
                     n_queue += 1
                     n_reached += 1
         if n_reached != n_created:
-            return _BROKEN, topo, geo, alive, count
+            return _BROKEN, count
         # the outside points of the deleted facets go to the first new facet they see
         for a in range(n_visible):
             f = visible[a]
@@ -538,9 +552,9 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
             h = created[b]
             if topo[h, head] >= 0:
                 if n_heap == capacity:
-                    return _FULL, topo, geo, alive, count
+                    return _FULL, count
                 n_heap = _push(heap_keys, heap_items, n_heap, far[h], h)
-    return _OK, topo, geo, alive, count
+    return _OK, count
 
 
 @njit(cache=True, nogil=True)
@@ -624,8 +638,6 @@ def _height(planes, s, point, d):
     return value
 
 
-@kernel(_POINTS, array(int32, 2), array(float64, 2), array(boolean, 1), int64,
-        array(float64, 1, True), float64)
 def _finish(x, topo, geo, alive, count, interior, check_tol):
     """The live simplices renumbered, checked, and their cone volumes summed (step 5).
 
@@ -642,26 +654,39 @@ def _finish(x, topo, geo, alive, count, interior, check_tol):
     horizon ridge), so simplices folded over one another inside a flat facet,
     which inconsistent coplanarity decisions can leave, cancel out.
 
-    The function is serial: as a parallel loop its threads spin-waited for
+    The arrays are allocated here and filled by the compiled :func:`_check`.
+    It is serial: as a parallel loop its threads spin-waited for
     cores that other processes held, which made the hull of a 2-contact
     grasp a hundred times slower on a busy machine
     (``benchmarks/bench_under_load.py`` measures the ratio).
     """
     n, d = x.shape
-    slot = np.empty(count, np.int64)
-    m = 0
-    for f in range(count):
-        slot[f] = m if alive[f] else -1
-        m += alive[f]
-    live = np.empty(m, np.int64)
-    for f in range(count):
-        if slot[f] >= 0:
-            live[slot[f]] = f
-    simplices = np.empty((m, d), np.int32)
-    neighbors = np.empty((m, d), np.int32)
-    normals = np.empty((m, d))
-    offsets = np.empty(m)
+    live = np.flatnonzero(alive[:count])
+    slot = np.full(count, -1, np.int64)
+    slot[live] = np.arange(len(live))
+    simplices = np.empty((len(live), d), np.int32)
+    neighbors = np.empty((len(live), d), np.int32)
+    normals = np.empty((len(live), d))
+    offsets = np.empty(len(live))
     is_vertex = np.zeros(n, np.bool_)
+    volume, ok = _check(x, topo, geo, live, slot, interior, check_tol, simplices, neighbors,
+                        normals, offsets, is_vertex, np.empty((d, d)))
+    return simplices, neighbors, normals, offsets, is_vertex, volume, ok
+
+
+@kernel(_POINTS, array(int32, 2, True), array(float64, 2, True), array(int64, 1, True),
+        array(int64, 1, True), array(float64, 1, True), float64, array(int32, 2),
+        array(int32, 2), array(float64, 2), array(float64, 1), array(boolean, 1),
+        array(float64, 2))
+def _check(x, topo, geo, live, slot, interior, check_tol, simplices, neighbors, normals, offsets,
+           is_vertex, work):  # pragma: no cover - compiled
+    """Fill the arrays :func:`_finish` allocated; returns ``(volume, ok)``.
+
+    ``live`` are the slots of the live simplices in order, ``slot`` their new
+    numbers (-1 for a dead slot), ``work`` is ``d x d`` scratch.
+    """
+    n, d = x.shape
+    m = len(live)
     for s in range(m):
         f = live[s]
         for c in range(d):
@@ -670,21 +695,20 @@ def _finish(x, topo, geo, alive, count, interior, check_tol):
         for j in range(d):
             simplices[s, j], neighbors[s, j] = topo[f, j], slot[topo[f, d + j]]
             if neighbors[s, j] < 0:
-                return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+                return 0.0, False
             is_vertex[simplices[s, j]] = True
-    work = np.empty((d, d))
     volume, carry = 0.0, 0.0                # Neumaier's compensated sum
     for s in range(m):
         f = live[s]
         if _height(geo, f, interior, d) >= 0.0:
-            return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+            return 0.0, False
         for j in range(d):
             t = neighbors[s, j]
             at = 0
             while at < d - 1 and neighbors[t, at] != s:
                 at += 1
             if neighbors[t, at] != s or _height(geo, f, x[simplices[t, at]], d) > check_tol:
-                return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+                return 0.0, False
         cone = _cone(x, simplices, s, interior, work, d)
         total = volume + cone
         if abs(volume) >= abs(cone):
@@ -697,7 +721,7 @@ def _finish(x, topo, geo, alive, count, interior, check_tol):
         if not is_vertex[q]:
             for s in range(m):
                 if _height(geo, live[s], x[q], d) > check_tol:
-                    return simplices, neighbors, normals, offsets, is_vertex, 0.0, False
+                    return 0.0, False
     for k in range(2, d + 1):
         volume /= k
-    return simplices, neighbors, normals, offsets, is_vertex, volume, True
+    return volume, True
