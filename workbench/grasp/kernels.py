@@ -34,12 +34,21 @@ from typing import Callable, Iterator
 from numba import njit
 from numba.core import types
 
-__all__ = ["DEFERRED_SIGNALS", "Kernel", "array", "kernel", "signals_deferred"]
+__all__ = ["DEFERRED_SIGNALS", "Kernel", "array", "helper", "kernel", "signals_deferred"]
 
 DEFERRED_SIGNALS = tuple(
     getattr(signal, name) for name in ("SIGINT", "SIGALRM", "SIGVTALRM", "SIGPROF", "SIGHUP",
                                        "SIGTERM", "SIGUSR1", "SIGUSR2") if hasattr(signal, name))
 """Signals held back while a kernel compiles (those a handler may turn into an exception)."""
+
+
+helper = njit(nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+"""Decorator of a numba function that only kernels call, compiled once per argument types.
+
+Its machine code is linked into each kernel that calls it, so it needs no
+cache of its own and no entry points from Python or C, whose compilation
+took about a third of its own. It cannot be called from Python.
+"""
 
 
 def array(dtype, ndim: int, readonly: bool = False) -> types.Array:

@@ -80,10 +80,9 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numba.core.types import boolean, float64, int32, int64, uint64
 
-from .kernels import array, kernel
+from .kernels import array, helper, kernel
 
 __all__ = ["PLANE_RTOL", "Triangulation", "gauss_jordan", "partial_pivot", "quickhull"]
 
@@ -279,7 +278,7 @@ def _initial_simplex(x, tol):
     return start, normals, offsets, interior, ok
 
 
-@njit(cache=True, nogil=True)
+@helper
 def _push(keys, items, size, key, item):
     """Push onto a binary max-heap; returns the new size."""
     i = size
@@ -294,7 +293,7 @@ def _push(keys, items, size, key, item):
     return size + 1
 
 
-@njit(cache=True, nogil=True)
+@helper
 def _pop(keys, items, size):
     """Remove the top of a binary max-heap; returns the new size."""
     size -= 1
@@ -425,7 +424,7 @@ def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, 
             visible[n_visible] = f
             n_visible += 1
             for j in range(d):
-                g = topo[f, d + j]
+                g = np.int64(topo[f, d + j])   # one compilation of _height
                 mark = geo[g, d + 1]
                 if mark != step and mark != -step:
                     mark = step if _height(geo, g, point, d) > tol else -step
@@ -451,7 +450,7 @@ def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, 
             for c in range(d):
                 total += keys[topo[f, c]]
             for j in range(d):
-                g = topo[f, d + j]
+                g = np.int64(topo[f, d + j])
                 if geo[g, d + 1] == step:
                     continue
                 if n_free > 0:
@@ -557,7 +556,7 @@ def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, 
     return _OK, count
 
 
-@njit(cache=True, nogil=True)
+@helper
 def partial_pivot(work, c, rows, columns):
     """Swap into row ``c`` of ``work`` the row ``c .. rows - 1`` of largest ``|work[r, c]|``.
 
@@ -575,7 +574,7 @@ def partial_pivot(work, c, rows, columns):
     return pivot
 
 
-@njit(cache=True, nogil=True)
+@helper
 def gauss_jordan(work, rows):
     """Reduce ``[A, B]`` (``work``, ``A`` square of ``rows`` rows) in place to ``[I, A^-1 B]``.
 
@@ -601,7 +600,7 @@ def gauss_jordan(work, rows):
     return determinant
 
 
-@njit(cache=True, nogil=True)
+@helper
 def _det(work, d):
     """``det work`` (``d x d``) by Gaussian elimination with partial pivoting (overwrites it)."""
     det = 1.0
@@ -619,7 +618,7 @@ def _det(work, d):
     return det
 
 
-@njit(cache=True, nogil=True)
+@helper
 def _cone(x, simplices, s, interior, work, d):
     """``det(x[simplices[s]] - interior)``: ``d!`` times a cone's signed volume (uses ``work``)."""
     for r in range(d):
@@ -629,7 +628,7 @@ def _cone(x, simplices, s, interior, work, d):
     return _det(work, d)
 
 
-@njit(cache=True, nogil=True)
+@helper
 def _height(planes, s, point, d):
     """Signed distance of ``point`` above hyperplane ``s`` (row: unit normal, then offset)."""
     value = -planes[s, d]
@@ -674,7 +673,7 @@ def _finish(x, topo, geo, alive, count, interior, check_tol):
     return simplices, neighbors, normals, offsets, is_vertex, volume, ok
 
 
-@kernel(_POINTS, array(int32, 2, True), array(float64, 2, True), array(int64, 1, True),
+@kernel(_POINTS, array(int32, 2, True), array(float64, 2), array(int64, 1, True),
         array(int64, 1, True), array(float64, 1, True), float64, array(int32, 2),
         array(int32, 2), array(float64, 2), array(float64, 1), array(boolean, 1),
         array(float64, 2))
