@@ -77,6 +77,7 @@ References
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -216,9 +217,8 @@ def _initial_simplex(x, tol):
     n, d = x.shape
     start = np.zeros(d + 1, np.int64)
     normals = np.zeros((d + 1, d))
-    offsets = np.zeros(d + 1)
-    interior = np.zeros(d)
-    mean = np.zeros(d)
+    rows = np.zeros((4, d + 1))     # one allocation routine for the vectors (each is compiled)
+    offsets, interior, mean, direction = rows[0], rows[1, :d], rows[2, :d], rows[3, :d]
     for q in range(n):
         for c in range(d):
             mean[c] += x[q, c] / n
@@ -233,7 +233,6 @@ def _initial_simplex(x, tol):
     for q in range(n):
         for c in range(d):
             residual[q, c] = x[q, c] - x[start[0], c]
-    direction = np.zeros(d)
     for k in range(1, d + 1):
         best = -1.0
         for q in range(n):
@@ -245,7 +244,7 @@ def _initial_simplex(x, tol):
         if best == 0.0:
             return start, normals, offsets, interior, False
         for c in range(d):
-            direction[c] = residual[start[k], c] / np.sqrt(best)
+            direction[c] = residual[start[k], c] / math.sqrt(best)
         for q in range(n):
             along = 0.0
             for c in range(d):
@@ -267,14 +266,14 @@ def _initial_simplex(x, tol):
         scale = 0.0
         for c in range(d):
             scale += work[c, size + i] ** 2
-        scale = np.sqrt(scale)
+        scale = math.sqrt(scale)
         height = 0.0
         for c in range(d):
             normals[i, c] = -work[c, size + i] / scale
             height += normals[i, c] * interior[c]
         offsets[i] = work[d, size + i] / scale
         height -= offsets[i]
-        ok &= np.isfinite(height) and height < -tol
+        ok &= math.isfinite(height) and height < -tol
     return start, normals, offsets, interior, ok
 
 
@@ -476,7 +475,7 @@ def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, 
                         geo[h, c] = above * geo[g, c] - below * geo[f, c]
                     for c in range(d):
                         norm += geo[h, c] * geo[h, c]
-                    norm = np.sqrt(norm)
+                    norm = math.sqrt(norm)
                     for c in range(d + 1):
                         geo[h, c] /= norm
                 geo[h, d + 1] = -step
