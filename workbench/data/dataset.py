@@ -47,7 +47,6 @@ import hashlib
 import json
 import os
 import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final, Iterable, Iterator
@@ -59,7 +58,7 @@ import pyarrow.parquet as pq
 from workbench.data.catalog import CATALOG_COLUMNS, catalog_table, empty_catalog, read_catalog, write_catalog
 from workbench.data.recording import METADATA_FIELDS, Recording, RecordingMeta
 from workbench.data.recording_id import check_recording_id, make_recording_id
-from workbench.data.files import write_atomic
+from workbench.data.files import unique_folder, write_atomic
 from workbench.data.writer_lock import DEFAULT_WAIT_S, LOCK_NAME, writer_lock
 from workbench.errors import DatasetError
 
@@ -286,7 +285,7 @@ class Dataset:
                     existed = self._reload()
                     if existed:
                         self._remove_stale()
-                    staging = Path(tempfile.mkdtemp(prefix=_STAGING_PREFIX, dir=self.path))
+                    staging = unique_folder(self.path, _STAGING_PREFIX, "")
                     try:
                         tx = _Transaction(self, staging, existed=existed, created=created)
                         yield tx

@@ -20,16 +20,16 @@ A :class:`Kernel` therefore compiles exactly one signature, the first time it
 is called, with the handlers of the signals that may raise an exception held
 back (:func:`signals_deferred`); a signal that arrives meanwhile is raised
 again, and its handler runs, as soon as the compilation is complete.
+Further compilation is then disabled, so a call with other argument types is
+a ``TypeError`` rather than a silent second compilation.
 
 Running compiled code has one such window too: returning an array calls back
-into Python (``numba.core.serialize._numba_unpickle``, once per array type
-boxed), and an exception raised by a signal handler there comes out of the
+into Python (``numba.core.serialize._numba_unpickle``, for every array it
+boxes), and an exception raised by a signal handler there comes out of the
 call as a ``SystemError`` whose cause is that exception. Nothing is left
 half-done by it, so a kernel re-raises the handler's exception itself (a
 ``KeyboardInterrupt`` stays a ``KeyboardInterrupt``); holding the signals back
 on every call would cost more than most calls take.
-Further compilation is then disabled, so a call with other argument types is
-a ``TypeError`` rather than a silent second compilation.
 """
 
 from __future__ import annotations

@@ -45,7 +45,7 @@ from .wrench_space import grasp_wrenches
 from .wrenches import default_torque_scale, grasp_matrix
 
 VOLUME_BUDGET = 2048
-"""Most wrenches whose whole hull :func:`quality_measures` builds for Q2 (about 2 s on 2 cores)."""
+"""Most wrenches whose whole hull :func:`quality_measures` builds for Q2 (after the shared-normal reduction)."""
 
 
 class VolumeBudgetError(WorkbenchError, ValueError):

@@ -295,12 +295,12 @@ def _parse_or_locate(
             text = source.read_buffer()  # the whole file, mapped: no copy
             try:
                 return parse(text, offset, names, delimiter, allow_missing)
-            except (pa.ArrowInvalid, pa.ArrowException):
+            except (pa.ArrowInvalid, pa.ArrowException) as first:
                 emptied = _empty_blank_lines(text, offset)
+                if emptied is None:
+                    raise first
             del text
-            if emptied is not None:
-                return parse(emptied, 0, names, delimiter, allow_missing)
-            raise pa.ArrowInvalid("the block has no line of blanks to skip")
+            return parse(emptied, 0, names, delimiter, allow_missing)
     except (pa.ArrowInvalid, pa.ArrowException) as exc:
         _locate_problem(path, offset, line, names, delimiter, allow_missing)
         raise IngestError(f"cannot parse the data: {exc}", path=path, line=line) from None

@@ -216,8 +216,12 @@ class StudyContext:
         if final.exists():
             old = unique_folder(self.reports_dir, f".{self.name}.", ".old")
             os.replace(final, old)  # onto the empty folder just made: a name no other run uses
-            os.replace(self.out_dir, final)
-            shutil.rmtree(old)
+            try:
+                os.replace(self.out_dir, final)
+            except BaseException:
+                os.replace(old, final)  # the previous results stay where they were
+                raise
+            shutil.rmtree(old, ignore_errors=True)
         else:
             os.replace(self.out_dir, final)
         self.staging = None
