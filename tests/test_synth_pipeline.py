@@ -11,6 +11,7 @@ from test_dataset import snapshot
 from workbench.data import Dataset
 from workbench.errors import UsageError
 from workbench.synth import generators, make_datasets
+from workbench.synth.pipeline import Generator, make_dataset
 
 
 @pytest.fixture(scope="module")
@@ -66,3 +67,12 @@ def test_two_processes_making_one_dataset_at_once_both_succeed(small, tmp_path):
         assert [run.returncode for run in runs] == [0, 0], errors
         assert snapshot(target / "haptic-default") == snapshot(out / "haptic-default")
         assert not list(target.glob(".*.partial"))
+
+
+def test_a_failing_generator_leaves_no_folder_behind(tmp_path):
+    def fail(raw, seed, n_jobs, scheduler):
+        raise RuntimeError("generator failed")
+
+    with pytest.raises(RuntimeError, match="generator failed"):
+        make_dataset(Generator("broken", "glove", "fails", fail), tmp_path / "out" / "broken", seed=0)
+    assert list((tmp_path / "out").iterdir()) == []

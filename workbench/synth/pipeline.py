@@ -125,7 +125,7 @@ def make_dataset(
     """Run one generator and ingest its files into ``folder``."""
     from workbench.io import ingest_files
 
-    folder.mkdir(parents=True, exist_ok=True)
+    folder.parent.mkdir(parents=True, exist_ok=True)
     partial = unique_folder(folder.parent, f".{folder.name}.", ".partial")
     raw = partial / "raw"
     raw.mkdir()
@@ -147,6 +147,7 @@ def make_dataset(
             n_jobs=n_jobs,
             scheduler=scheduler,
         )
+        folder.mkdir(exist_ok=True)  # only now: a failed generator leaves no folder behind
         with writer_lock(folder):
             for item in _GENERATED:
                 target = folder / item
