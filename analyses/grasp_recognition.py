@@ -64,7 +64,11 @@ def load(dataset) -> tuple[list[np.ndarray], pd.DataFrame, list[np.ndarray]]:
     """Trajectories (T_i x 14), their catalog rows, and their times."""
     catalog = dataset.catalog.reset_index(drop=True)
     recordings = [dataset.read(rid) for rid in catalog.recording_id]
-    return [r.values(list(GLOVE_14_SENSORS)) for r in recordings], catalog, [r.time_s for r in recordings]
+    return (
+        [r.values(list(GLOVE_14_SENSORS)) for r in recordings],
+        catalog,
+        [r.time_s for r in recordings],
+    )
 
 
 def examples(X: list[np.ndarray], catalog: pd.DataFrame, params: dict, seed: int) -> list[dict]:
@@ -101,39 +105,85 @@ def run(ctx) -> None:
     params = ctx.parameters(PARAMETERS)
     X, catalog, times = load(ctx.dataset("glove-default"))
     y = catalog.grasp_type.to_numpy()
-    groups = {"known_objects": None, "unknown_objects": catalog.object.to_numpy(), "unknown_users": catalog.subject.to_numpy()}
+    groups = {
+        "known_objects": None,
+        "unknown_objects": catalog.object.to_numpy(),
+        "unknown_users": catalog.subject.to_numpy(),
+    }
 
     results: dict[str, list] = {method: [] for method in METHODS}
     for protocol in PROTOCOLS:
         for method, estimator in estimators(params, ctx.seed).items():
-            results[method].append(evaluate_protocol(estimator, X, y, groups[protocol], protocol, n_jobs=ctx.n_jobs))
+            results[method].append(
+                evaluate_protocol(estimator, X, y, groups[protocol], protocol, n_jobs=ctx.n_jobs)
+            )
 
     table = rate_table(results, n_resamples=params["n_bootstrap"], seed=ctx.seed)
     wide = table.pivot(index="protocol", columns="method", values=["rate", "ci_low", "ci_high"])
     wide.columns = [f"{method}_{stat}" for stat, method in wide.columns]
-    table1 = wide.reindex(list(PROTOCOLS)).join(ctx.reference("glove_recognition_table1.csv").set_index("protocol"))
-    ctx.table("table1", table1, "Recognition rate per protocol, 95 % bootstrap interval, beside Table 1 of paper 003", index=True)
+    table1 = wide.reindex(list(PROTOCOLS)).join(
+        ctx.reference("glove_recognition_table1.csv").set_index("protocol")
+    )
+    ctx.table(
+        "table1",
+        table1,
+        "Recognition rate per protocol, 95 % bootstrap interval, beside Table 1 of paper 003",
+        index=True,
+    )
 
     robot = {m: [r.relabel(to_robot_types) for r in rs] for m, rs in results.items()}
-    ctx.table("robot_type_rates", rate_table(robot, n_resamples=params["n_bootstrap"], seed=ctx.seed),
-              "Recognition rate of the Barrett grasp type (Table 2 mapping of the recognised human type)")
+    ctx.table(
+        "robot_type_rates",
+        rate_table(robot, n_resamples=params["n_bootstrap"], seed=ctx.seed),
+        "Recognition rate of the Barrett grasp type (Table 2 mapping of the recognised human type)",
+    )
 
     labels = [t for t in HUMAN_GRASP_TYPES if t in set(y)]
     for index, protocol in enumerate(PROTOCOLS):
-        rates = pd.DataFrame({m: per_class_rates(results[m][index].y_true, results[m][index].y_pred, labels)["rate"] for m in METHODS})
-        ctx.table(f"per_type_rates_{protocol}", rates, f"Recognition rate per grasp type, {protocol}", index=True)
+        rates = pd.DataFrame(
+            {
+                m: per_class_rates(results[m][index].y_true, results[m][index].y_pred, labels)[
+                    "rate"
+                ]
+                for m in METHODS
+            }
+        )
+        ctx.table(
+            f"per_type_rates_{protocol}",
+            rates,
+            f"Recognition rate per grasp type, {protocol}",
+            index=True,
+        )
         if protocol == "unknown_objects":
-            ctx.figure("fig12_per_type_rates", figures.per_type_rates(rates), "Fig. 12: per-type rates for unknown objects")
+            ctx.figure(
+                "fig12_per_type_rates",
+                figures.per_type_rates(rates),
+                "Fig. 12: per-type rates for unknown objects",
+            )
         for method in METHODS:
-            confusion = confusion_table(results[method][index].y_true, results[method][index].y_pred, labels)
-            ctx.table(f"confusion_{method}_{protocol}", confusion, f"Confusion matrix, {METHODS[method]}, {protocol}", index=True)
+            confusion = confusion_table(
+                results[method][index].y_true, results[method][index].y_pred, labels
+            )
+            ctx.table(
+                f"confusion_{method}_{protocol}",
+                confusion,
+                f"Confusion matrix, {METHODS[method]}, {protocol}",
+                index=True,
+            )
 
     full = estimators(params, ctx.seed)["trajectory"].fit(X, y)
     embedded = full.embedding_
-    ctx.figure("fig2_lpp_embedding", figures.embedding_3d(embedded, y, "LPP embedding of all trajectories"),
-               "Fig. 2: every trajectory in the 3-D LPP space, coloured by grasp type")
+    ctx.figure(
+        "fig2_lpp_embedding",
+        figures.embedding_3d(embedded, y, "LPP embedding of all trajectories"),
+        "Fig. 2: every trajectory in the 3-D LPP space, coloured by grasp type",
+    )
     panels = examples(X, catalog, params, ctx.seed)
-    ctx.figure("fig13_neighbours", figures.neighbour_panels(panels), "Fig. 13: five nearest neighbours of held-out trajectories")
+    ctx.figure(
+        "fig13_neighbours",
+        figures.neighbour_panels(panels),
+        "Fig. 13: five nearest neighbours of held-out trajectories",
+    )
 
     rate = table1.loc["unknown_objects"]
     ctx.text(
@@ -142,18 +192,41 @@ def run(ctx) -> None:
         f"on final poses (paper: {rate.paper_trajectory_rate:.0%} and {rate.paper_lda_rate:.0%}). "
         f"Known objects: {table1.loc['known_objects', 'trajectory_rate']:.0%} against "
         f"{table1.loc['known_objects', 'lda_rate']:.0%}; unknown users: "
-        f"{table1.loc['unknown_users', 'trajectory_rate']:.0%} (paper: {table1.loc['unknown_users', 'paper_trajectory_rate']:.0%})."
+        f"{table1.loc['unknown_users', 'trajectory_rate']:.0%} "
+        f"(paper: {table1.loc['unknown_users', 'paper_trajectory_rate']:.0%})."
     )
 
     colors = label_colors(y)
     with ctx.rerun() as stream:
         log_markdown(stream, "notes", f"# Grasp recognition\n\nParameters: `{params}`")
-        log_line_strips(stream, "lpp/trajectories", embedded, labels=list(catalog.recording_id),
-                        colors=np.array([colors[t] for t in y]), radii=0.002, static=True)
+        log_line_strips(
+            stream,
+            "lpp/trajectories",
+            embedded,
+            labels=list(catalog.recording_id),
+            colors=np.array([colors[t] for t in y]),
+            radii=0.002,
+            static=True,
+        )
         for step, panel in enumerate(panels):
             stream.set_time("example", sequence=step)
-            log_line_strips(stream, "lpp/test", [panel["lpp_test"]], labels=[panel["title"]], colors=np.array([[0, 0, 0]], dtype=np.uint8), radii=0.01)
-            log_line_strips(stream, "lpp/neighbours", panel["lpp_neighbours"], labels=panel["lpp_labels"],
-                            colors=np.array([colors[t] for t in panel["lpp_labels"]]), radii=0.006)
+            log_line_strips(
+                stream,
+                "lpp/test",
+                [panel["lpp_test"]],
+                labels=[panel["title"]],
+                colors=np.array([[0, 0, 0]], dtype=np.uint8),
+                radii=0.01,
+            )
+            log_line_strips(
+                stream,
+                "lpp/neighbours",
+                panel["lpp_neighbours"],
+                labels=panel["lpp_labels"],
+                colors=np.array([colors[t] for t in panel["lpp_labels"]]),
+                radii=0.006,
+            )
         for rid, trajectory, time_s in zip(catalog.recording_id, X, times):
-            log_time_series(stream, f"glove/{rid}", time_s - time_s[0], trajectory, names=list(GLOVE_14_SENSORS))
+            log_time_series(
+                stream, f"glove/{rid}", time_s - time_s[0], trajectory, names=list(GLOVE_14_SENSORS)
+            )

@@ -19,7 +19,6 @@ Outputs (``reports/manipulator_effort/``)
 
 from __future__ import annotations
 
-
 import numpy as np
 import pandas as pd
 
@@ -28,13 +27,24 @@ from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
 from workbench.grasp import TaskWrenchSet, k0
 from workbench.grasp.disturbance import disturbance_sample
-from workbench.grasp.task_selection import (CoverageScore, demonstration, rank_agreement, required_wrenches,
-                                            two_stage_selection, weighted_selection)
+from workbench.grasp.task_selection import (
+    CoverageScore,
+    demonstration,
+    rank_agreement,
+    required_wrenches,
+    two_stage_selection,
+    weighted_selection,
+)
 from workbench.report import Parameter
 from workbench.sim import QualitySettings, SearchGrid, SimObject, thumb_constrained_search
 from workbench.sim.arm_effort import Arm, Payload, manipulator_effort
-from workbench.sim.task_execution import (arm_link_positions, place_motion, resample_motion, start_configuration,
-                                         tool_in_hand)
+from workbench.sim.task_execution import (
+    arm_link_positions,
+    place_motion,
+    resample_motion,
+    start_configuration,
+    tool_in_hand,
+)
 from workbench.viz import task_figures as figures
 from workbench.viz.rerun import log_markdown
 from workbench.viz.task_rerun import log_arm_motion, log_tool_motion
@@ -50,18 +60,35 @@ PARAMETERS = {
     # while carried, so its disturbance is its weight (paper 000, Sec. 2.2); window_s: the part of the first
     # demonstration the arm executes (the bulb's first turning stroke: the robot turns without regripping)
     "tasks": {
-        "bulb": {"tool": "light_bulb", "grasp_type": "precision", "thumb": "along", "gravity": False,
-                 "window_s": (0.4, 1.6)},
-        "striking": {"tool": "hammer", "grasp_type": "precision", "thumb": "around", "gravity": False,
-                     "window_s": (0.0, 2.0)},
-        "cup": {"tool": "cup", "grasp_type": "power", "thumb": "around", "gravity": True, "window_s": (0.0, 6.9)},
+        "bulb": {
+            "tool": "light_bulb",
+            "grasp_type": "precision",
+            "thumb": "along",
+            "gravity": False,
+            "window_s": (0.4, 1.6),
+        },
+        "striking": {
+            "tool": "hammer",
+            "grasp_type": "precision",
+            "thumb": "around",
+            "gravity": False,
+            "window_s": (0.0, 2.0),
+        },
+        "cup": {
+            "tool": "cup",
+            "grasp_type": "power",
+            "thumb": "around",
+            "gravity": True,
+            "window_s": (0.0, 6.9),
+        },
     },
     # the demonstration (100 Hz) is resampled to this rate for inverse kinematics (fast swings)
     "ik_rate_hz": Parameter(300.0, gt=0),
     "step_deg": Parameter(15.0, gt=0, le=360),
     "n_along": Parameter(3, ge=1),
     "n_around": Parameter(4, ge=1),
-    # force-closure candidates (distinct, best by Q_w) whose effort is computed; the first stage of Sec. II-D keeps n_stage1
+    # force-closure candidates (distinct, best by Q_w) whose effort is computed; the first stage
+    # of Sec. II-D keeps n_stage1
     "n_candidates": Parameter(12, ge=1),
     "n_stage1": Parameter(5, ge=1),
     # weighted sum of Sec. III, share of the (normalised) coverage
@@ -74,8 +101,12 @@ PARAMETERS = {
     "ik_position_tolerance_m": Parameter(5e-3, gt=0),
     "ik_orientation_tolerance_deg": Parameter(2.0, gt=0),
     # start configurations tried for the first pose (xArm6 joints, rad)
-    "start_seeds": ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, -0.5, -1.0, 0.0, 1.0, 0.0), (0.0, 0.3, -1.5, 0.0, 1.2, 0.0),
-                    (0.0, -0.3, -0.8, 0.0, -1.0, 0.0)),
+    "start_seeds": (
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.0, -0.5, -1.0, 0.0, 1.0, 0.0),
+        (0.0, 0.3, -1.5, 0.0, 1.2, 0.0),
+        (0.0, -0.3, -0.8, 0.0, -1.0, 0.0),
+    ),
     "rerun_stride": Parameter(2, ge=1),
 }
 
@@ -88,17 +119,41 @@ def _disturbances(item: tuple[str, str, bool]) -> np.ndarray:
 
 
 def _effort(item: dict) -> dict:
-    motion, grasp, tool, params = item["motion"], item["grasp"], make_object(item["tool"]), item["params"]
-    with Arm(position_tolerance_m=params["ik_position_tolerance_m"],
-             orientation_tolerance_rad=np.radians(params["ik_orientation_tolerance_deg"])) as arm:
-        start, p_err, _ = start_configuration(arm, motion["positions"][0], motion["quaternions"][0], *grasp,
-                                              np.array(params["start_seeds"]))
-        effort = manipulator_effort(arm, motion["time_s"], motion["positions"], motion["quaternions"], *grasp,
-                                    payload=Payload(tool.mass, np.array(tool.center_mass), np.array(tool.inertia)),
-                                    task_wrench_tool=motion["disturbances"], initial_q=start)
+    motion, grasp, tool, params = (
+        item["motion"],
+        item["grasp"],
+        make_object(item["tool"]),
+        item["params"],
+    )
+    with Arm(
+        position_tolerance_m=params["ik_position_tolerance_m"],
+        orientation_tolerance_rad=np.radians(params["ik_orientation_tolerance_deg"]),
+    ) as arm:
+        start, p_err, _ = start_configuration(
+            arm,
+            motion["positions"][0],
+            motion["quaternions"][0],
+            *grasp,
+            np.array(params["start_seeds"]),
+        )
+        effort = manipulator_effort(
+            arm,
+            motion["time_s"],
+            motion["positions"],
+            motion["quaternions"],
+            *grasp,
+            payload=Payload(tool.mass, np.array(tool.center_mass), np.array(tool.inertia)),
+            task_wrench_tool=motion["disturbances"],
+            initial_q=start,
+        )
         links = arm_link_positions(arm, effort.q) if effort.feasible else None
-    return {"feasible": effort.feasible, "reason": effort.reason, "q_e": effort.q_e, "links": links,
-            "tau_rms_nm": float(np.sqrt(np.mean(effort.tau ** 2))) if effort.feasible else np.nan}
+    return {
+        "feasible": effort.feasible,
+        "reason": effort.reason,
+        "q_e": effort.q_e,
+        "links": links,
+        "tau_rms_nm": float(np.sqrt(np.mean(effort.tau**2))) if effort.feasible else np.nan,
+    }
 
 
 def task_motion(dataset: Dataset, recording_id: str, task: dict, params: dict) -> dict:
@@ -109,11 +164,23 @@ def task_motion(dataset: Dataset, recording_id: str, task: dict, params: dict) -
     keep = (demo.time_s >= lo) & (demo.time_s <= hi)
     tool = make_object(task["tool"])
     time_s, positions, quaternions, disturbances = resample_motion(
-        demo.time_s[keep] - demo.time_s[keep][0], demo.positions[keep], demo.quaternions[keep], demo.disturbances[keep],
-        params["ik_rate_hz"])
-    positions, offset = place_motion(positions, quaternions, tool.center_mass, params["workspace_point_m"])
-    return {"recording_id": recording_id, "time_s": time_s, "positions": positions, "quaternions": quaternions,
-            "disturbances": disturbances, "offset": offset}
+        demo.time_s[keep] - demo.time_s[keep][0],
+        demo.positions[keep],
+        demo.quaternions[keep],
+        demo.disturbances[keep],
+        params["ik_rate_hz"],
+    )
+    positions, offset = place_motion(
+        positions, quaternions, tool.center_mass, params["workspace_point_m"]
+    )
+    return {
+        "recording_id": recording_id,
+        "time_s": time_s,
+        "positions": positions,
+        "quaternions": quaternions,
+        "disturbances": disturbances,
+        "offset": offset,
+    }
 
 
 def run(ctx) -> None:
@@ -125,83 +192,221 @@ def run(ctx) -> None:
     tables, motions, tools = [], {}, {}
     for i, (task, spec) in enumerate(params["tasks"].items()):
         ids = catalog[catalog.task == task].recording_id
-        pooled = np.vstack(ctx.map(_disturbances, [(str(dataset.path), rid, spec["gravity"]) for rid in ids],
-                                   desc=f"{task} recordings"))
-        observations, _ = disturbance_sample(pooled, max_samples=params["max_samples"], seed=ctx.seed + i)
+        pooled = np.vstack(
+            ctx.map(
+                _disturbances,
+                [(str(dataset.path), rid, spec["gravity"]) for rid in ids],
+                desc=f"{task} recordings",
+            )
+        )
+        observations, _ = disturbance_sample(
+            pooled, max_samples=params["max_samples"], seed=ctx.seed + i
+        )
         tool = make_object(spec["tool"])
         lam = 1.0 / tool.max_radius
         required = required_wrenches(observations, lam)
         k_0 = k0(required, params["eta_max"])
-        score = CoverageScore(TaskWrenchSet(required), k_0, params["mu"], params["n_edges"],
-                              tuple(tool.center_mass), lam)
-        points, directions = region_placements(tool.features["thumb_region"], params["n_along"],
-                                               params["n_around"], thumb=spec["thumb"])
-        result = thumb_constrained_search(SimObject.from_rigid(tool), spec["grasp_type"], points, directions,
-                                          grid=SearchGrid(step_deg=params["step_deg"]),
-                                          settings=QualitySettings(mu=params["mu"], n_edges=params["n_edges"],
-                                                                   torque_scale=lam),
-                                          extra_scores={"q_w": score}, n_jobs=ctx.n_jobs, scheduler=ctx.scheduler)
-        valid = result.candidates[(result.candidates.status == "ok") & result.candidates.force_closure]
-        top = (valid.sort_values(["q_w", "epsilon"], ascending=False)
-               .drop_duplicates(["q_w", "epsilon"]).head(params["n_candidates"]).reset_index(drop=True))
+        score = CoverageScore(
+            TaskWrenchSet(required),
+            k_0,
+            params["mu"],
+            params["n_edges"],
+            tuple(tool.center_mass),
+            lam,
+        )
+        points, directions = region_placements(
+            tool.features["thumb_region"],
+            params["n_along"],
+            params["n_around"],
+            thumb=spec["thumb"],
+        )
+        result = thumb_constrained_search(
+            SimObject.from_rigid(tool),
+            spec["grasp_type"],
+            points,
+            directions,
+            grid=SearchGrid(step_deg=params["step_deg"]),
+            settings=QualitySettings(mu=params["mu"], n_edges=params["n_edges"], torque_scale=lam),
+            extra_scores={"q_w": score},
+            n_jobs=ctx.n_jobs,
+            scheduler=ctx.scheduler,
+        )
+        valid = result.candidates[
+            (result.candidates.status == "ok") & result.candidates.force_closure
+        ]
+        top = (
+            valid.sort_values(["q_w", "epsilon"], ascending=False)
+            .drop_duplicates(["q_w", "epsilon"])
+            .head(params["n_candidates"])
+            .reset_index(drop=True)
+        )
         motion = task_motion(dataset, ids.iloc[0], spec, params)
-        grasps = [tool_in_hand(r[["x_m", "y_m", "z_m"]].to_numpy(float), r[["qx", "qy", "qz", "qw"]].to_numpy(float))
-                  for _, r in top.iterrows()]
-        efforts = ctx.map(_effort, [{"motion": motion, "grasp": g, "tool": spec["tool"], "params": params} for g in grasps],
-                          desc=f"{task} effort")
-        table = top.assign(task=task, grasp=np.arange(1, len(top) + 1), k0=k_0,
-                           feasible=[e["feasible"] for e in efforts], reason=[e["reason"] for e in efforts],
-                           q_e=[e["q_e"] for e in efforts], tau_rms_nm=[e["tau_rms_nm"] for e in efforts])
+        grasps = [
+            tool_in_hand(
+                r[["x_m", "y_m", "z_m"]].to_numpy(float),
+                r[["qx", "qy", "qz", "qw"]].to_numpy(float),
+            )
+            for _, r in top.iterrows()
+        ]
+        efforts = ctx.map(
+            _effort,
+            [
+                {"motion": motion, "grasp": g, "tool": spec["tool"], "params": params}
+                for g in grasps
+            ],
+            desc=f"{task} effort",
+        )
+        table = top.assign(
+            task=task,
+            grasp=np.arange(1, len(top) + 1),
+            k0=k_0,
+            feasible=[e["feasible"] for e in efforts],
+            reason=[e["reason"] for e in efforts],
+            q_e=[e["q_e"] for e in efforts],
+            tau_rms_nm=[e["tau_rms_nm"] for e in efforts],
+        )
         tables.append(table)
         motions[task] = (motion, grasps, [e["links"] for e in efforts])
         tools[task] = tool
     grasps_table = pd.concat(tables, ignore_index=True)
-    columns = ["task", "grasp", "placement", "px_m", "py_m", "pz_m", "theta33_deg", "theta3_deg", "n_contacts",
-               "epsilon", "k0", "q_w", "feasible", "q_e", "tau_rms_nm", "reason"]
-    ctx.table("grasps", grasps_table[columns], "Candidates per task (best by Q_w): coverage, effort Q_e = ∫ τᵀτ dt "
-              "(N²·m²·s), epsilon, feasibility")
-    ctx.table("motions", pd.DataFrame([{"task": t, "recording_id": m["recording_id"], "duration_s": m["time_s"][-1],
-                                        "n_samples": len(m["time_s"]), "offset_x_m": m["offset"][0],
-                                        "offset_y_m": m["offset"][1], "offset_z_m": m["offset"][2]}
-                                       for t, (m, _, _) in motions.items()]),
-              "Executed tool motion per task and the translation that puts it in the arm's workspace")
+    columns = [
+        "task",
+        "grasp",
+        "placement",
+        "px_m",
+        "py_m",
+        "pz_m",
+        "theta33_deg",
+        "theta3_deg",
+        "n_contacts",
+        "epsilon",
+        "k0",
+        "q_w",
+        "feasible",
+        "q_e",
+        "tau_rms_nm",
+        "reason",
+    ]
+    ctx.table(
+        "grasps",
+        grasps_table[columns],
+        "Candidates per task (best by Q_w): coverage, effort Q_e = ∫ τᵀτ dt "
+        "(N²·m²·s), epsilon, feasibility",
+    )
+    ctx.table(
+        "motions",
+        pd.DataFrame(
+            [
+                {
+                    "task": t,
+                    "recording_id": m["recording_id"],
+                    "duration_s": m["time_s"][-1],
+                    "n_samples": len(m["time_s"]),
+                    "offset_x_m": m["offset"][0],
+                    "offset_y_m": m["offset"][1],
+                    "offset_z_m": m["offset"][2],
+                }
+                for t, (m, _, _) in motions.items()
+            ]
+        ),
+        "Executed tool motion per task and the translation that puts it in the arm's workspace",
+    )
 
-    two_stage = pd.concat([two_stage_selection(g, params["n_stage1"]) for _, g in grasps_table.groupby("task", sort=False)])
-    weighted = pd.concat([weighted_selection(g, params["weight"]) for _, g in grasps_table.groupby("task", sort=False)])
-    ctx.table("two_stage", two_stage[columns[:2] + ["coverage_rank", "stage1", "feasible", "q_w", "q_e", "effort_rank", "chosen"]],
-              f"Two-stage selection (Sec. II-D): the {params['n_stage1']} best by Q_w, infeasible rejected, least Q_e chosen")
-    ctx.table("weighted", weighted[["task", "grasp", "q_w", "q_e", "feasible", "score", "chosen"]],
-              f"Weighted sum {params['weight']} Q_w' + {1 - params['weight']:.2g} (1 - Q_e') over the feasible candidates")
+    two_stage = pd.concat(
+        [
+            two_stage_selection(g, params["n_stage1"])
+            for _, g in grasps_table.groupby("task", sort=False)
+        ]
+    )
+    weighted = pd.concat(
+        [
+            weighted_selection(g, params["weight"])
+            for _, g in grasps_table.groupby("task", sort=False)
+        ]
+    )
+    ctx.table(
+        "two_stage",
+        two_stage[
+            columns[:2]
+            + ["coverage_rank", "stage1", "feasible", "q_w", "q_e", "effort_rank", "chosen"]
+        ],
+        f"Two-stage selection (Sec. II-D): the {params['n_stage1']} best by Q_w, infeasible rejected, least Q_e chosen",
+    )
+    ctx.table(
+        "weighted",
+        weighted[["task", "grasp", "q_w", "q_e", "feasible", "score", "chosen"]],
+        f"Weighted sum {params['weight']} Q_w' + {1 - params['weight']:.2g} (1 - Q_e') over the feasible candidates",
+    )
     chosen = chosen_table(grasps_table, two_stage, weighted, reference)
-    ctx.table("chosen", chosen, "Chosen grasp per task and rule, beside the paper's orders (Fig. 5)")
-    corr = rank_agreement(grasps_table[grasps_table.feasible], ["q_w", "q_e", "epsilon"], by="task", lower_is_better=["q_e"])
-    ctx.table("correlation", corr, "Rank correlation per task over the feasible candidates (Q_e negated: positive means the "
-              "measures prefer the same grasps)")
-    ctx.figure("fig5_measures", figures.measures_by_grasp(grasps_table.rename(columns={"grasp": "coverage_rank"}),
-                                                           list(params["tasks"])),
-               "Fig. 5: Q_w, Q_e and epsilon of each task's candidates, in the order of their coverage")
-    ctx.figure("fig5_correlation", figures.rank_correlation_bars(corr), "Spearman correlation of the measures per task (Fig. 5-6)")
+    ctx.table(
+        "chosen", chosen, "Chosen grasp per task and rule, beside the paper's orders (Fig. 5)"
+    )
+    corr = rank_agreement(
+        grasps_table[grasps_table.feasible],
+        ["q_w", "q_e", "epsilon"],
+        by="task",
+        lower_is_better=["q_e"],
+    )
+    ctx.table(
+        "correlation",
+        corr,
+        "Rank correlation per task over the feasible candidates (Q_e negated: positive means the "
+        "measures prefer the same grasps)",
+    )
+    ctx.figure(
+        "fig5_measures",
+        figures.measures_by_grasp(
+            grasps_table.rename(columns={"grasp": "coverage_rank"}), list(params["tasks"])
+        ),
+        "Fig. 5: Q_w, Q_e and epsilon of each task's candidates, in the order of their coverage",
+    )
+    ctx.figure(
+        "fig5_correlation",
+        figures.rank_correlation_bars(corr),
+        "Spearman correlation of the measures per task (Fig. 5-6)",
+    )
     ctx.text(discussion(grasps_table, chosen, corr))
 
     with ctx.rerun() as stream:
-        log_markdown(stream, "notes", f"# Manipulator effort\n\nArm: xArm6 (pybullet_data), stand-in for the FANUC "
-                     f"LR Mate 200iC of paper 001.\n\nParameters: `{params}`")
+        log_markdown(
+            stream,
+            "notes",
+            f"# Manipulator effort\n\nArm: xArm6 (pybullet_data), stand-in for the FANUC "
+            f"LR Mate 200iC of paper 001.\n\nParameters: `{params}`",
+        )
         step = params["rerun_stride"]
-        for task, (motion, grasps, links) in motions.items():
+        for task, (motion, _grasps, links) in motions.items():
             tool = tools[task]
-            log_tool_motion(stream, f"world/{task}/tool", tool.mesh.vertices, tool.mesh.faces, motion["time_s"][::step],
-                            motion["positions"][::step], motion["quaternions"][::step], tool.center_mass,
-                            motion["disturbances"][::step], series=f"series/{task}/force")
+            log_tool_motion(
+                stream,
+                f"world/{task}/tool",
+                tool.mesh.vertices,
+                tool.mesh.faces,
+                motion["time_s"][::step],
+                motion["positions"][::step],
+                motion["quaternions"][::step],
+                tool.center_mass,
+                motion["disturbances"][::step],
+                series=f"series/{task}/force",
+            )
             picks = chosen[chosen.task == task].grasp.dropna().astype(int).unique()
             for grasp in picks:
                 if links[grasp - 1] is not None:
-                    log_arm_motion(stream, f"world/{task}/arm/grasp_{grasp}", motion["time_s"][::step],
-                                   links[grasp - 1][::step], motion["positions"][::step], motion["quaternions"][::step],
-                                   tool.mesh.vertices, tool.mesh.faces)
+                    log_arm_motion(
+                        stream,
+                        f"world/{task}/arm/grasp_{grasp}",
+                        motion["time_s"][::step],
+                        links[grasp - 1][::step],
+                        motion["positions"][::step],
+                        motion["quaternions"][::step],
+                        tool.mesh.vertices,
+                        tool.mesh.faces,
+                    )
 
 
-def chosen_table(grasps: pd.DataFrame, two_stage: pd.DataFrame, weighted: pd.DataFrame,
-                 reference: pd.DataFrame) -> pd.DataFrame:
+def chosen_table(
+    grasps: pd.DataFrame, two_stage: pd.DataFrame, weighted: pd.DataFrame, reference: pd.DataFrame
+) -> pd.DataFrame:
     """Per task: the grasp chosen by Q_w alone, by Q_e alone (feasible), by the two-stage rule and the weighted sum."""
     rows = []
     for task, group in grasps.groupby("task", sort=False):
@@ -213,10 +418,18 @@ def chosen_table(grasps: pd.DataFrame, two_stage: pd.DataFrame, weighted: pd.Dat
             "weighted": _chosen(weighted, task),
         }
         for rule, row in picks.items():
-            rows.append({"task": task, "rule": rule, "grasp": np.nan if row is None else int(row.grasp),
-                         "q_w": np.nan if row is None else row.q_w, "q_e": np.nan if row is None else row.q_e,
-                         "epsilon": np.nan if row is None else row.epsilon, "n_feasible": int(len(feasible)),
-                         "n_candidates": int(len(group))})
+            rows.append(
+                {
+                    "task": task,
+                    "rule": rule,
+                    "grasp": np.nan if row is None else int(row.grasp),
+                    "q_w": np.nan if row is None else row.q_w,
+                    "q_e": np.nan if row is None else row.q_e,
+                    "epsilon": np.nan if row is None else row.epsilon,
+                    "n_feasible": int(len(feasible)),
+                    "n_candidates": int(len(group)),
+                }
+            )
     table = pd.DataFrame(rows)
     return table.join(reference.set_index("task"), on="task")
 
@@ -236,11 +449,15 @@ def discussion(grasps: pd.DataFrame, chosen: pd.DataFrame, corr: pd.DataFrame) -
         same = rule.loc["q_w", "grasp"] == rule.loc["q_e", "grasp"]
         lines.append(
             f"- **{task}**: {int(rule.loc['q_w', 'n_feasible'])} of {int(rule.loc['q_w', 'n_candidates'])} candidates "
-            f"are executable; the best by Q_w is grasp {rule.loc['q_w', 'grasp']:.0f} (Q_w {rule.loc['q_w', 'q_w']:.2f}), "
+            f"are executable; the best by Q_w is grasp {rule.loc['q_w', 'grasp']:.0f} "
+            f"(Q_w {rule.loc['q_w', 'q_w']:.2f}), "
             f"the least effort grasp {rule.loc['q_e', 'grasp']:.0f} (Q_e {rule.loc['q_e', 'q_e']:.3g}); "
             f"{'the same grasp' if same else 'different grasps'}; the two-stage rule picks grasp "
             f"{rule.loc['two_stage', 'grasp']:.0f}, the weighted sum grasp {rule.loc['weighted', 'grasp']:.0f}. "
             f"Spearman(Q_w, -Q_e) = {rho:.2f} (paper: grasp {rule.loc['q_w', 'paper_best_by_q_e']:.0f} of 3 is the "
-            f"least effort).")
-    return ("The arm is the xArm6 of pybullet_data standing in for the paper's FANUC LR Mate 200iC, so efforts are "
-            "comparable between grasps, not with the paper's values.\n\n" + "\n".join(lines))
+            f"least effort)."
+        )
+    return (
+        "The arm is the xArm6 of pybullet_data standing in for the paper's FANUC LR Mate 200iC, so efforts are "
+        "comparable between grasps, not with the paper's values.\n\n" + "\n".join(lines)
+    )

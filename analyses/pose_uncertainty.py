@@ -24,7 +24,8 @@ Outputs (``reports/pose_uncertainty/``)
     many reach force closure, how many of those the execution preshape keeps clear of the table),
     ``grasps.csv`` (the grasp descriptors of Sec. 4 and their static epsilon),
     ``samples.csv`` (every simulated sample), ``summary.csv`` (per grasp: the
-    outcome at the nominal pose, then over the samples the probability of force closure, mean Q1, mean skewness (Eq. 10), mean pose
+    outcome at the nominal pose, then over the samples the probability of force closure, mean Q1,
+    mean skewness (Eq. 10), mean pose
     deviation scores (Eq. 11-12), lift and success rates), ``success_vs_paper.csv``,
     figures, and ``pose_uncertainty.rrd`` (the planned grasps on the ``step``
     timeline, and recorded simulations on the ``time`` timeline).
@@ -39,8 +40,17 @@ import pandas as pd
 
 from workbench.geometry import PlanarPoseDistribution, make_object
 from workbench.report import Parameter
-from workbench.sim import (BARRETT_BH8, UNCONSTRAINED, DynamicsSettings, QualitySettings, SimObject, Thresholds,
-                           pose_uncertainty, simulate_grasp, unconstrained_search)
+from workbench.sim import (
+    BARRETT_BH8,
+    UNCONSTRAINED,
+    DynamicsSettings,
+    QualitySettings,
+    SimObject,
+    Thresholds,
+    pose_uncertainty,
+    simulate_grasp,
+    unconstrained_search,
+)
 from workbench.sim.replay import planned_grasp, replay_grasps
 from workbench.sim.table_clearance import table_clearance
 from workbench.viz import planning_figures as figures
@@ -51,8 +61,10 @@ PARAMETERS = {
     # paper 002, Sec. 3.1 and Fig. 7: primitive shapes (and a superquadric, the paper's object model, Eq. 1-3);
     # dimensions of the mocap-default card where the object is one of the planning objects, m
     "objects": {
-        "sphere": {"radius": 0.04}, "box": {"extents": [0.06, 0.06, 0.10]},
-        "cylinder": {"radius": 0.035, "height": 0.12}, "cone": {"radius": 0.04, "height": 0.10},
+        "sphere": {"radius": 0.04},
+        "box": {"extents": [0.06, 0.06, 0.10]},
+        "cylinder": {"radius": 0.035, "height": 0.12},
+        "cone": {"radius": 0.04, "height": 0.10},
         "superquadric": {"semi_axes": [0.03, 0.03, 0.06], "beta1": 0.5, "beta2": 1.0},
     },
     # paper 002, Fig. 7: approach directions around the object and rolls of the hand about each
@@ -92,9 +104,14 @@ def _quality(params: dict) -> QualitySettings:
 
 
 def _plan(name: str, params: dict):
-    return unconstrained_search(_object(name, params), n_directions=params["n_directions"],
-                                n_rolls=params["n_rolls"], standoffs_m=params["standoffs_m"],
-                                min_table_clearance_m=params["min_table_clearance_m"], settings=_quality(params))
+    return unconstrained_search(
+        _object(name, params),
+        n_directions=params["n_directions"],
+        n_rolls=params["n_rolls"],
+        standoffs_m=params["standoffs_m"],
+        min_table_clearance_m=params["min_table_clearance_m"],
+        settings=_quality(params),
+    )
 
 
 def distribution(params: dict) -> PlanarPoseDistribution:
@@ -126,15 +143,26 @@ def select_grasps(name: str, candidates: pd.DataFrame, params: dict) -> tuple[pd
         start = plan.wrist.copy()
         start[:3, 3] -= behind * start[:3, 2]
         preshape = plan.preshape(BARRETT_BH8, margin)
-        clearances.append(min(record["table_clearance_m"],
-                              *(table_clearance(obj, wrist, spread=plan.spread, thetas=preshape)
-                                for wrist in (plan.wrist, start))))
+        clearances.append(
+            min(
+                record["table_clearance_m"],
+                *(
+                    table_clearance(obj, wrist, spread=plan.spread, thetas=preshape)
+                    for wrist in (plan.wrist, start)
+                ),
+            )
+        )
     closure = closure.assign(table_clearance_m=clearances)
     clear = closure[closure["table_clearance_m"] >= params["min_table_clearance_m"]]
     best = clear.sort_values("epsilon", ascending=False, kind="stable").drop_duplicates("direction")
-    counts = {"object": name, "n_candidates": len(candidates),
-              "n_below_table": int((candidates["status"] == "table").sum()), "n_force_closure": len(closure),
-              "n_clear_of_table": len(clear), "n_directions_clear": clear["direction"].nunique()}
+    counts = {
+        "object": name,
+        "n_candidates": len(candidates),
+        "n_below_table": int((candidates["status"] == "table").sum()),
+        "n_force_closure": len(closure),
+        "n_clear_of_table": len(clear),
+        "n_directions_clear": clear["direction"].nunique(),
+    }
     return best.head(params["grasps_per_object"]).assign(object=name).reset_index(drop=True), counts
 
 
@@ -144,11 +172,24 @@ def descriptors(grasps: pd.DataFrame) -> pd.DataFrame:
     for _, g in grasps.iterrows():
         plan = planned_grasp(g, UNCONSTRAINED)
         approach = plan.wrist[:3, 2]
-        rows.append({"label": g.label, "object": g.object, "grasp_type": "unconstrained (all fingers)",
-                     "spread_deg": g.spread_deg, "approach_x": approach[0], "approach_y": approach[1],
-                     "approach_z": approach[2], "roll_deg": g.roll_deg, "wrist_x_m": g.x_m, "wrist_y_m": g.y_m,
-                     "wrist_z_m": g.z_m, "standoff_m": g.standoff_m, "static_epsilon": g.epsilon,
-                     "table_clearance_m": g.table_clearance_m})
+        rows.append(
+            {
+                "label": g.label,
+                "object": g.object,
+                "grasp_type": "unconstrained (all fingers)",
+                "spread_deg": g.spread_deg,
+                "approach_x": approach[0],
+                "approach_y": approach[1],
+                "approach_z": approach[2],
+                "roll_deg": g.roll_deg,
+                "wrist_x_m": g.x_m,
+                "wrist_y_m": g.y_m,
+                "wrist_z_m": g.z_m,
+                "standoff_m": g.standoff_m,
+                "static_epsilon": g.epsilon,
+                "table_clearance_m": g.table_clearance_m,
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -156,17 +197,29 @@ def success_vs_paper(summary: pd.DataFrame, reference: pd.DataFrame) -> pd.DataF
     """Success rates of the sweep beside the real-robot rates of paper 003 Table 4."""
     overall = reference[reference["object"] == "Overall"].set_index("planner")["paper_success_rate"]
     best = summary.sort_values("success_rate", ascending=False).drop_duplicates("object")
-    return pd.DataFrame([
-        {"what": "all simulated grasps", "success_rate": summary["success_rate"].mean(),
-         "lift_rate": summary["lift_rate"].mean(), "paper_thumb_constrained_real": overall.get("thumb-constrained"),
-         "paper_graspit_real": overall.get("GraspIt!")},
-        {"what": "best grasp per object", "success_rate": best["success_rate"].mean(),
-         "lift_rate": best["lift_rate"].mean(), "paper_thumb_constrained_real": overall.get("thumb-constrained"),
-         "paper_graspit_real": overall.get("GraspIt!")},
-    ])
+    return pd.DataFrame(
+        [
+            {
+                "what": "all simulated grasps",
+                "success_rate": summary["success_rate"].mean(),
+                "lift_rate": summary["lift_rate"].mean(),
+                "paper_thumb_constrained_real": overall.get("thumb-constrained"),
+                "paper_graspit_real": overall.get("GraspIt!"),
+            },
+            {
+                "what": "best grasp per object",
+                "success_rate": best["success_rate"].mean(),
+                "lift_rate": best["lift_rate"].mean(),
+                "paper_thumb_constrained_real": overall.get("thumb-constrained"),
+                "paper_graspit_real": overall.get("GraspIt!"),
+            },
+        ]
+    )
 
 
-def discussion(summary: pd.DataFrame, comparison: pd.DataFrame, planner: pd.DataFrame, params: dict) -> str:
+def discussion(
+    summary: pd.DataFrame, comparison: pd.DataFrame, planner: pd.DataFrame, params: dict
+) -> str:
     """The study's text, every number from the results."""
     best = summary.sort_values("success_rate", ascending=False).iloc[0]
     worst = summary.sort_values("success_rate").iloc[0]
@@ -174,14 +227,21 @@ def discussion(summary: pd.DataFrame, comparison: pd.DataFrame, planner: pd.Data
     reasons = "; ".join(
         f"{row.object}: {row.n_below_table} of {row.n_candidates} candidates close below the table, and "
         f"{row.n_force_closure - row.n_clear_of_table} of the {row.n_force_closure} force-closure grasps left "
-        f"reach below it when preshaped for execution" for row in missing.itertuples())
-    left_out = (f"The planner, which plans with the table the object rests on, finds no force-closure grasp "
-                f"that keeps the hand (open on the approach, closed, and preshaped for execution) "
-                f"{1e3 * params['min_table_clearance_m']:g} mm above the table for "
-                f"{', '.join(missing['object'])} ({reasons}). " if len(missing) else "")
+        f"reach below it when preshaped for execution"
+        for row in missing.itertuples()
+    )
+    left_out = (
+        f"The planner, which plans with the table the object rests on, finds no force-closure grasp "
+        f"that keeps the hand (open on the approach, closed, and preshaped for execution) "
+        f"{1e3 * params['min_table_clearance_m']:g} mm above the table for "
+        f"{', '.join(missing['object'])} ({reasons}). "
+        if len(missing)
+        else ""
+    )
     return (
-        left_out +
-        f"{len(summary)} grasps on {summary['object'].nunique()} objects were each simulated under {params['n_samples']} "
+        left_out
+        + f"{len(summary)} grasps on {summary['object'].nunique()} objects were each simulated "
+        f"under {params['n_samples']} "
         f"planar pose errors (mean position error {1e3 * params['mean_position_error_m']:.0f} mm, rotation "
         f"σ = {params['sigma_phi_deg']:g}°). Over all grasps, {summary['p_force_closure'].mean():.0%} of the "
         f"samples end in force closure, {summary['lift_rate'].mean():.0%} lift the object and "
@@ -191,7 +251,8 @@ def discussion(summary: pd.DataFrame, comparison: pd.DataFrame, planner: pd.Data
         f"{int(summary['nominal_success'].sum())} of the {len(summary)} grasps succeed at the nominal pose. "
         f"The best grasp per object succeeds in {comparison.loc[1, 'success_rate']:.0%} of the samples; paper 002 "
         f"gives no rates, and the nearest published ones are paper 003's real-robot "
-        f"{comparison.loc[1, 'paper_thumb_constrained_real']:.0%} (GraspIt!: {comparison.loc[1, 'paper_graspit_real']:.0%}) "
+        f"{comparison.loc[1, 'paper_thumb_constrained_real']:.0%} "
+        f"(GraspIt!: {comparison.loc[1, 'paper_graspit_real']:.0%}) "
         f"at a similar position error on other objects."
     )
 
@@ -200,18 +261,33 @@ def run(ctx) -> None:
     ctx.title("Grasps under object pose uncertainty by dynamic simulation (paper 002)")
     params = ctx.parameters(PARAMETERS)
     names = list(params["objects"])
-    plans = dict(zip(names, ctx.map(partial(_plan, params=params), names, desc="approach-direction planner")))
+    plans = dict(
+        zip(names, ctx.map(partial(_plan, params=params), names, desc="approach-direction planner"))
+    )
     selected = [select_grasps(n, plans[n].candidates, params) for n in names]
     planner = pd.DataFrame([counts for _, counts in selected]).assign(
-        n_simulated=[len(g) for g, _ in selected], planner_s=[plans[n].elapsed_s for n in names])
-    ctx.table("planner", planner, "Approach-direction planner per object (paper 002 Fig. 7), planning with the "
-              "table: candidates, rejected below the table, force closure, execution clear of the table, grasps "
-              "simulated")
+        n_simulated=[len(g) for g, _ in selected], planner_s=[plans[n].elapsed_s for n in names]
+    )
+    ctx.table(
+        "planner",
+        planner,
+        "Approach-direction planner per object (paper 002 Fig. 7), planning with the "
+        "table: candidates, rejected below the table, force closure, execution clear of the table, grasps "
+        "simulated",
+    )
     grasps = pd.concat([g for g, _ in selected], ignore_index=True)
-    grasps["label"] = grasps["object"] + " #" + (grasps.groupby("object").cumcount() + 1).astype(str)
-    ctx.table("grasps", descriptors(grasps), "Grasp descriptors (paper 002 Sec. 4) of the simulated grasps, object frame")
+    grasps["label"] = (
+        grasps["object"] + " #" + (grasps.groupby("object").cumcount() + 1).astype(str)
+    )
+    ctx.table(
+        "grasps",
+        descriptors(grasps),
+        "Grasp descriptors (paper 002 Sec. 4) of the simulated grasps, object frame",
+    )
     if grasps.empty:
-        ctx.text("No planned grasp reaches force closure with the hand clear of the table: nothing to simulate.")
+        ctx.text(
+            "No planned grasp reaches force closure with the hand clear of the table: nothing to simulate."
+        )
         return
 
     errors, quality, thresholds = distribution(params), _quality(params), Thresholds()
@@ -220,27 +296,66 @@ def run(ctx) -> None:
     samples, rows = [], []
     for (_, g), seed in zip(grasps.iterrows(), seeds):
         dynamic = planned_grasp(g, UNCONSTRAINED).dynamic(BARRETT_BH8, margin)
-        result = pose_uncertainty(_object(g.object, params), dynamic, errors, params["n_samples"],
-                                  seed=np.random.default_rng(seed), quality=quality, thresholds=thresholds,
-                                  n_jobs=ctx.n_jobs, scheduler=ctx.scheduler)
+        result = pose_uncertainty(
+            _object(g.object, params),
+            dynamic,
+            errors,
+            params["n_samples"],
+            seed=np.random.default_rng(seed),
+            quality=quality,
+            thresholds=thresholds,
+            n_jobs=ctx.n_jobs,
+            scheduler=ctx.scheduler,
+        )
         samples.append(result.samples.reset_index().assign(label=g.label, object=g.object))
-        nominal = simulate_grasp((0.0, 0.0, 0.0), hand=BARRETT_BH8, obj=_object(g.object, params), grasp=dynamic,
-                                 quality=quality, thresholds=thresholds)
-        rows.append({"label": g.label, "object": g.object, "static_epsilon": g.epsilon,
-                     **{f"nominal_{k}": nominal[k] for k in ("q1", "lifted", "success")}, **result.summary()})
+        nominal = simulate_grasp(
+            (0.0, 0.0, 0.0),
+            hand=BARRETT_BH8,
+            obj=_object(g.object, params),
+            grasp=dynamic,
+            quality=quality,
+            thresholds=thresholds,
+        )
+        rows.append(
+            {
+                "label": g.label,
+                "object": g.object,
+                "static_epsilon": g.epsilon,
+                **{f"nominal_{k}": nominal[k] for k in ("q1", "lifted", "success")},
+                **result.summary(),
+            }
+        )
     samples = pd.concat(samples, ignore_index=True)
     summary = pd.DataFrame(rows)
-    ctx.table("samples", samples, "Every simulated sample: pose error, Q1, force closure, skewness, pose deviation "
-              "and its scores (Eq. 9-12), lift, success")
-    ctx.table("summary", summary, "Per grasp: the outcome at the nominal pose, then over the samples the probability "
-              "of force closure, mean Q1, skewness, pose-deviation scores, lift and success rates (all thresholds met)")
+    ctx.table(
+        "samples",
+        samples,
+        "Every simulated sample: pose error, Q1, force closure, skewness, pose deviation "
+        "and its scores (Eq. 9-12), lift, success",
+    )
+    ctx.table(
+        "summary",
+        summary,
+        "Per grasp: the outcome at the nominal pose, then over the samples the probability "
+        "of force closure, mean Q1, skewness, pose-deviation scores, lift and success rates (all thresholds met)",
+    )
     comparison = success_vs_paper(summary, ctx.reference("planning_real_success.csv"))
-    ctx.table("success_vs_paper", comparison, "Success rates of the sweep beside paper 003 Table 4 (real robot, "
-              "about 1 cm position error, other objects); paper 002 gives no rates")
-    ctx.figure("success_rates", figures.success_rates(summary), "Per grasp: share of samples in force closure, "
-               "lifted, and meeting every threshold")
-    ctx.figure("pose_errors", figures.pose_error_outcomes(samples, list(summary["label"])),
-               "Sampled pose errors of each grasp and their outcome")
+    ctx.table(
+        "success_vs_paper",
+        comparison,
+        "Success rates of the sweep beside paper 003 Table 4 (real robot, "
+        "about 1 cm position error, other objects); paper 002 gives no rates",
+    )
+    ctx.figure(
+        "success_rates",
+        figures.success_rates(summary),
+        "Per grasp: share of samples in force closure, lifted, and meeting every threshold",
+    )
+    ctx.figure(
+        "pose_errors",
+        figures.pose_error_outcomes(samples, list(summary["label"])),
+        "Sampled pose errors of each grasp and their outcome",
+    )
     ctx.text(discussion(summary, comparison, planner, params))
 
     settings = DynamicsSettings()
@@ -248,14 +363,33 @@ def run(ctx) -> None:
         log_markdown(stream, "notes", f"# Pose uncertainty\n\nParameters: `{params}`")
         for name in names:
             chosen = grasps[grasps["object"] == name]
-            log_search(stream, f"grasps/{name}", BARRETT_BH8, _object(name, params).mesh, chosen,
-                       [c.contacts for c in replay_grasps(_object(name, params), [r for _, r in chosen.iterrows()])],
-                       mu=quality.mu, n_edges=quality.n_edges)
+            log_search(
+                stream,
+                f"grasps/{name}",
+                BARRETT_BH8,
+                _object(name, params).mesh,
+                chosen,
+                [
+                    c.contacts
+                    for c in replay_grasps(_object(name, params), [r for _, r in chosen.iterrows()])
+                ],
+                mu=quality.mu,
+                n_edges=quality.n_edges,
+            )
         for _, g in grasps.iterrows():
             dynamic = planned_grasp(g, UNCONSTRAINED).dynamic(BARRETT_BH8, margin)
             logged = samples[samples["label"] == g.label].head(params["n_recorded"])
             for _, sample in logged.iterrows():
                 root = f"simulation/{g.label.replace(' #', '_')}/sample_{int(sample['sample'])}"
-                simulate_grasp((sample.x_m, sample.y_m, sample.phi_rad), hand=BARRETT_BH8, obj=_object(g.object, params),
-                               grasp=dynamic, settings=settings, quality=quality, thresholds=thresholds,
-                               recorder=SimulationRecorder(stream, root, mu=quality.mu, n_edges=quality.n_edges))
+                simulate_grasp(
+                    (sample.x_m, sample.y_m, sample.phi_rad),
+                    hand=BARRETT_BH8,
+                    obj=_object(g.object, params),
+                    grasp=dynamic,
+                    settings=settings,
+                    quality=quality,
+                    thresholds=thresholds,
+                    recorder=SimulationRecorder(
+                        stream, root, mu=quality.mu, n_edges=quality.n_edges
+                    ),
+                )

@@ -54,14 +54,18 @@ PARAMETERS = {
     "pressure_weight": Parameter(0.1, ge=0),
     "n_bootstrap": Parameter(2000, ge=1),
     # the movement of Fig. 7: the first side 5-finger recording, every frame (stride 1)
-    "evolution_grasp_type": Parameter("side_5", choices=tuple(grasp.id for grasp in IOBJECT_GRASP_TYPES)),
+    "evolution_grasp_type": Parameter(
+        "side_5", choices=tuple(grasp.id for grasp in IOBJECT_GRASP_TYPES)
+    ),
     "evolution_stride": Parameter(1, ge=1),
 }
 
 MEASURES = ("q1_region", "q1_punctual", "q2_region", "q2_punctual", "q3", "q4", "q5", "q6")
 
 
-def _pressure(dataset_path: str, recording_id: str, tactels: list[str]) -> tuple[np.ndarray, np.ndarray]:
+def _pressure(
+    dataset_path: str, recording_id: str, tactels: list[str]
+) -> tuple[np.ndarray, np.ndarray]:
     recording = Dataset.open(dataset_path).read(recording_id)
     return recording.samples[tactels].to_numpy(), recording.time_s
 
@@ -92,16 +96,22 @@ def _evaluate_hold(item: tuple[str, str, str], params: dict, seed: int) -> Movem
         n_frames=params["frames_per_hold"],
         **_frame_options(params, seed),
     )
-    return MovementQuality(result.table.assign(recording_id=recording_id, grasp_type=grasp_type), result.contacts)
+    return MovementQuality(
+        result.table.assign(recording_id=recording_id, grasp_type=grasp_type), result.contacts
+    )
 
 
-def _evaluate_frames(item: tuple[str, str, str, np.ndarray], params: dict, seed: int) -> MovementQuality:
+def _evaluate_frames(
+    item: tuple[str, str, str, np.ndarray], params: dict, seed: int
+) -> MovementQuality:
     dataset_path, recording_id, grasp_type, frames = item
     layout = load_builtin_layout("iobject")
     pressure, time_s = _pressure(dataset_path, recording_id, layout.tactels)
     n_contacts = iobject_grasp_type(grasp_type).n_contacts
     options = _frame_options(params, seed)
-    return movement_quality(pressure, time_s, frames, layout, n_contacts, shell_point, q1_only=True, **options)
+    return movement_quality(
+        pressure, time_s, frames, layout, n_contacts, shell_point, q1_only=True, **options
+    )
 
 
 def by_type(per_recording: pd.DataFrame, reference: pd.DataFrame) -> pd.DataFrame:
@@ -111,27 +121,50 @@ def by_type(per_recording: pd.DataFrame, reference: pd.DataFrame) -> pd.DataFram
     order = [g.id for g in IOBJECT_GRASP_TYPES if g.id in stats.index]
     table = stats.loc[order].reset_index()
     for q in ("q1", "q2"):
-        table[f"{q}_underestimation_pct"] = 100 * (1 - table[f"{q}_punctual_mean"] / table[f"{q}_region_mean"])
+        table[f"{q}_underestimation_pct"] = 100 * (
+            1 - table[f"{q}_punctual_mean"] / table[f"{q}_region_mean"]
+        )
     paper = reference.set_index("grasp_type").add_prefix("paper_")
     return table.join(paper, on="grasp_type")
 
 
 def correlations(
-    per_recording: pd.DataFrame, ratings: pd.DataFrame, published: pd.DataFrame, n_resamples: int, seed: int
+    per_recording: pd.DataFrame,
+    ratings: pd.DataFrame,
+    published: pd.DataFrame,
+    n_resamples: int,
+    seed: int,
 ) -> pd.DataFrame:
     """Pearson correlation of each measure's per-type mean with the ratings, valid types only (Table IV)."""
     rows = []
     rating = ratings.set_index("grasp_type")["likert_mean"]
     for measure in MEASURES:
         column = measure.split("_")[0] if measure.startswith(("q1", "q2")) else measure
-        types = [g.id for g in IOBJECT_GRASP_TYPES if g.measure_valid(column) and g.id in set(per_recording.grasp_type)]
-        samples = [per_recording.loc[per_recording.grasp_type == t, measure].dropna().to_numpy() for t in types]
+        types = [
+            g.id
+            for g in IOBJECT_GRASP_TYPES
+            if g.measure_valid(column) and g.id in set(per_recording.grasp_type)
+        ]
+        samples = [
+            per_recording.loc[per_recording.grasp_type == t, measure].dropna().to_numpy()
+            for t in types
+        ]
         r, low, high = group_mean_correlation(
             samples, rating.loc[types].to_numpy(), n_resamples=n_resamples, seed=seed
         )
-        rows.append({"measure": measure, "pearson_r": r, "ci_low": low, "ci_high": high, "n_types": len(types)})
+        rows.append(
+            {
+                "measure": measure,
+                "pearson_r": r,
+                "ci_low": low,
+                "ci_high": high,
+                "n_types": len(types),
+            }
+        )
     table = pd.DataFrame(rows)
-    return table.join(published.set_index("measure")["pearson_r"].rename("paper_pearson_r"), on="measure")
+    return table.join(
+        published.set_index("measure")["pearson_r"].rename("paper_pearson_r"), on="measure"
+    )
 
 
 def discussion(table: pd.DataFrame, corr: pd.DataFrame, rises: pd.DataFrame, movement: str) -> str:
@@ -163,17 +196,35 @@ def run(ctx) -> None:
     params = ctx.parameters(PARAMETERS)
     dataset = ctx.dataset("iobject-default")
     catalog = dataset.catalog
-    items = [(str(dataset.path), rid, g) for rid, g in zip(catalog.recording_id, catalog.grasp_type)]
+    items = [
+        (str(dataset.path), rid, g) for rid, g in zip(catalog.recording_id, catalog.grasp_type)
+    ]
 
     holds = ctx.map(partial(_evaluate_hold, params=params, seed=ctx.seed), items, desc="holds")
     frames = pd.concat([h.table for h in holds], ignore_index=True)
-    ctx.table("frames", frames, "Region and punctual measures of every evaluated frame of every hold")
-    per_recording = frames.groupby(["recording_id", "grasp_type"], as_index=False)[list(MEASURES)].mean()
+    ctx.table(
+        "frames", frames, "Region and punctual measures of every evaluated frame of every hold"
+    )
+    per_recording = frames.groupby(["recording_id", "grasp_type"], as_index=False)[
+        list(MEASURES)
+    ].mean()
 
     table = by_type(per_recording, ctx.reference("iobject_region_vs_punctual.csv"))
-    ctx.table("q1_q2_by_type", table, "Q1 and Q2 of regions (r) and punctual contacts (p) per grasp type, beside Tables II-III")
-    ctx.figure("fig6_q1_q2", figures.region_vs_punctual_bars(table), "Fig. 6: Q1 and Q2, region versus punctual (paper values as markers)")
-    ctx.figure("fig8_q3_q6", figures.measures_by_type(per_recording, ("q3", "q4", "q5", "q6")), "Fig. 8: Q3-Q6 per grasp type")
+    ctx.table(
+        "q1_q2_by_type",
+        table,
+        "Q1 and Q2 of regions (r) and punctual contacts (p) per grasp type, beside Tables II-III",
+    )
+    ctx.figure(
+        "fig6_q1_q2",
+        figures.region_vs_punctual_bars(table),
+        "Fig. 6: Q1 and Q2, region versus punctual (paper values as markers)",
+    )
+    ctx.figure(
+        "fig8_q3_q6",
+        figures.measures_by_type(per_recording, ("q3", "q4", "q5", "q6")),
+        "Fig. 8: Q3-Q6 per grasp type",
+    )
 
     corr = correlations(
         per_recording,
@@ -182,35 +233,76 @@ def run(ctx) -> None:
         params["n_bootstrap"],
         ctx.seed,
     )
-    ctx.table("correlation", corr, "Pearson correlation of per-type means with the robustness ratings (Table IV), 95 % bootstrap over recordings")
-    ctx.figure("table4_correlation", figures.correlation_bars(corr), "Table IV: correlation with the robustness ratings, reproduced and published")
+    ctx.table(
+        "correlation",
+        corr,
+        "Pearson correlation of per-type means with the robustness ratings (Table IV), 95 % bootstrap over recordings",
+    )
+    ctx.figure(
+        "table4_correlation",
+        figures.correlation_bars(corr),
+        "Table IV: correlation with the robustness ratings, reproduced and published",
+    )
 
     chosen = catalog[catalog.grasp_type == params["evolution_grasp_type"]].iloc[0]
     every = np.arange(0, int(chosen.n_samples), params["evolution_stride"])
     chunks = np.array_split(every, max(1, min(len(every), 2 * (ctx.n_jobs or 2))))
-    evolution_items = [(str(dataset.path), chosen.recording_id, chosen.grasp_type, c) for c in chunks]
-    pieces = ctx.map(partial(_evaluate_frames, params=params, seed=ctx.seed), evolution_items, desc="movement")
+    evolution_items = [
+        (str(dataset.path), chosen.recording_id, chosen.grasp_type, c) for c in chunks
+    ]
+    pieces = ctx.map(
+        partial(_evaluate_frames, params=params, seed=ctx.seed), evolution_items, desc="movement"
+    )
     movement = MovementQuality(
-        pd.concat([p.table for p in pieces], ignore_index=True), [c for p in pieces for c in p.contacts]
+        pd.concat([p.table for p in pieces], ignore_index=True),
+        [c for p in pieces for c in p.contacts],
     )
     evolution = movement.table
-    ctx.table("time_evolution", evolution[["frame", "time_s", "n_active", "n_contacts", "total_force_n", "q1_region", "q1_punctual",
-                                           "force_closure_region", "force_closure_punctual"]],
-              f"Q1 of region and punctual contacts at every frame of {chosen.recording_id}")
+    ctx.table(
+        "time_evolution",
+        evolution[
+            [
+                "frame",
+                "time_s",
+                "n_active",
+                "n_contacts",
+                "total_force_n",
+                "q1_region",
+                "q1_punctual",
+                "force_closure_region",
+                "force_closure_punctual",
+            ]
+        ],
+        f"Q1 of region and punctual contacts at every frame of {chosen.recording_id}",
+    )
     rises = pd.DataFrame(
         {
             "contacts": ["region", "punctual"],
-            "rise_time_s": [rise_time(evolution.time_s, evolution.q1_region), rise_time(evolution.time_s, evolution.q1_punctual)],
+            "rise_time_s": [
+                rise_time(evolution.time_s, evolution.q1_region),
+                rise_time(evolution.time_s, evolution.q1_punctual),
+            ],
         }
-    ).join(ctx.reference("iobject_time_evolution.csv").set_index("contacts")["rise_time_s"].rename("paper_rise_time_s"), on="contacts")
+    ).join(
+        ctx.reference("iobject_time_evolution.csv")
+        .set_index("contacts")["rise_time_s"]
+        .rename("paper_rise_time_s"),
+        on="contacts",
+    )
     ctx.table("rise_times", rises, "10-90 % rise time of Q1 after contact onset (Fig. 7)")
-    ctx.figure("fig7_q1_time", figures.q1_over_time(evolution, rises), f"Fig. 7: Q1 over time, {chosen.recording_id}")
+    ctx.figure(
+        "fig7_q1_time",
+        figures.q1_over_time(evolution, rises),
+        f"Fig. 7: Q1 over time, {chosen.recording_id}",
+    )
     ctx.text(discussion(table, corr, rises, params["evolution_grasp_type"]))
 
     layout = load_builtin_layout("iobject")
     mesh = iobject_mesh()
     with ctx.rerun() as stream:
-        log_markdown(stream, "notes", f"# Regions versus punctual contacts\n\nParameters: `{params}`")
+        log_markdown(
+            stream, "notes", f"# Regions versus punctual contacts\n\nParameters: `{params}`"
+        )
         log_mesh(stream, "world/object/shell", mesh.vertices, mesh.faces, color=[180, 180, 180, 90])
         logged = [(chosen.recording_id, movement)] + [
             (item[1], hold) for item, hold in zip(items, holds) if item[1] != chosen.recording_id

@@ -34,8 +34,16 @@ from workbench.data import Dataset
 from workbench.geometry import make_object
 from workbench.recognition.taxonomy import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
 from workbench.report import Parameter
-from workbench.sim import (BARRETT_BH8, QualitySettings, SearchGrid, SimObject, size_robustness,
-                           thumb_constrained_search, thumb_position_robustness, unconstrained_search)
+from workbench.sim import (
+    BARRETT_BH8,
+    QualitySettings,
+    SearchGrid,
+    SimObject,
+    size_robustness,
+    thumb_constrained_search,
+    thumb_position_robustness,
+    unconstrained_search,
+)
 from workbench.sim.demonstration import demonstrated_placement
 from workbench.sim.replay import planned_grasp, replay_grasps
 from workbench.sim.scoring import thumb_offset
@@ -55,9 +63,15 @@ PARAMETERS = {
     "contact_offset_m": [0.0, 0.0, -0.023],
     # mocap-default card (Content): object dimensions, m (tools: the builders' defaults, as the card says)
     "objects": {
-        "sphere": {"radius": 0.04}, "box": {"extents": [0.06, 0.06, 0.10]},
-        "cylinder": {"radius": 0.035, "height": 0.12}, "torus": {"major_radius": 0.05, "minor_radius": 0.015},
-        "cone": {"radius": 0.04, "height": 0.10}, "hammer": {}, "screwdriver": {}, "knife": {}, "light_bulb": {},
+        "sphere": {"radius": 0.04},
+        "box": {"extents": [0.06, 0.06, 0.10]},
+        "cylinder": {"radius": 0.035, "height": 0.12},
+        "torus": {"major_radius": 0.05, "minor_radius": 0.015},
+        "cone": {"radius": 0.04, "height": 0.10},
+        "hammer": {},
+        "screwdriver": {},
+        "knife": {},
+        "light_bulb": {},
     },
     # the take of each (object, grasp type) whose placement constrains the search (one, for the time budget)
     "demonstration": {"subject": "s01", "trial": 1},
@@ -75,8 +89,13 @@ PARAMETERS = {
     "baseline_rolls": Parameter(8, ge=1),
     # paper 003, Sec. 5.4: precision grasps on five objects, size errors 0-10 %, thumb errors 0-10 mm
     "robustness_grasp_type": Parameter("precision", choices=ROBOT_GRASP_TYPES),
-    "robustness_demonstrations": {"sphere": "precision_sphere", "box": "three_finger_thumb",
-                                  "cylinder": "four_finger_thumb", "torus": "lateral_pinch", "cone": "tripod"},
+    "robustness_demonstrations": {
+        "sphere": "precision_sphere",
+        "box": "three_finger_thumb",
+        "cylinder": "four_finger_thumb",
+        "torus": "lateral_pinch",
+        "cone": "tripod",
+    },
     "size_errors": np.round(np.linspace(0.0, 0.10, 11), 4).tolist(),
     "thumb_errors_m": np.round(np.linspace(0.0, 0.010, 11), 5).tolist(),
     # paper 003, Fig. 21 is a precision grasp of an ashtray (not among the objects): a precision grasp of the box
@@ -91,13 +110,17 @@ def _object(name: str, params: dict) -> SimObject:
 
 
 def _settings(params: dict) -> QualitySettings:
-    return QualitySettings(mu=params["mu"], n_edges=params["n_edges"],
-                           stable_epsilon=params["stable_epsilon"])
+    return QualitySettings(
+        mu=params["mu"], n_edges=params["n_edges"], stable_epsilon=params["stable_epsilon"]
+    )
 
 
 def _grid(params: dict) -> SearchGrid:
-    return SearchGrid(step_deg=params["step_deg"], pitch_deg=tuple(params["pitch_deg"]),
-                      n_spread_seeds=params["n_spread_seeds"])
+    return SearchGrid(
+        step_deg=params["step_deg"],
+        pitch_deg=tuple(params["pitch_deg"]),
+        n_spread_seeds=params["n_spread_seeds"],
+    )
 
 
 def _placements(item: tuple[str, list[str], str], params: dict) -> list[dict]:
@@ -106,14 +129,24 @@ def _placements(item: tuple[str, list[str], str], params: dict) -> list[dict]:
     rows = []
     for recording_id in recording_ids:
         recording = dataset.read(recording_id)
-        placement = demonstrated_placement(recording, mesh, thumb_body=params["thumb_body"],
-                                           object_body=params["object_body"],
-                                           contact_offset_m=params["contact_offset_m"],
-                                           thumb_axis=params["thumb_axis"])
-        rows.append({"recording_id": recording_id, "source_file": Path(recording.meta.source_path).name,
-                     "valid": placement.valid, **{f"measured_{a}_m": v for a, v in zip("xyz", placement.measured_m)},
-                     **{f"p{a}_m": v for a, v in zip("xyz", placement.point_m)},
-                     **{f"d{a}": v for a, v in zip("xyz", placement.direction)}})
+        placement = demonstrated_placement(
+            recording,
+            mesh,
+            thumb_body=params["thumb_body"],
+            object_body=params["object_body"],
+            contact_offset_m=params["contact_offset_m"],
+            thumb_axis=params["thumb_axis"],
+        )
+        rows.append(
+            {
+                "recording_id": recording_id,
+                "source_file": Path(recording.meta.source_path).name,
+                "valid": placement.valid,
+                **{f"measured_{a}_m": v for a, v in zip("xyz", placement.measured_m)},
+                **{f"p{a}_m": v for a, v in zip("xyz", placement.point_m)},
+                **{f"d{a}": v for a, v in zip("xyz", placement.direction)},
+            }
+        )
     return rows
 
 
@@ -127,78 +160,131 @@ def _direction(row: pd.Series) -> np.ndarray:
 
 def _search(item: tuple[str, str, np.ndarray, np.ndarray], params: dict):
     name, robot_type, point, direction = item
-    return thumb_constrained_search(_object(name, params), robot_type, point, direction, grid=_grid(params),
-                                    settings=_settings(params))
+    return thumb_constrained_search(
+        _object(name, params),
+        robot_type,
+        point,
+        direction,
+        grid=_grid(params),
+        settings=_settings(params),
+    )
 
 
 def _baseline(name: str, params: dict):
-    return unconstrained_search(_object(name, params), n_directions=params["baseline_directions"],
-                                n_rolls=params["baseline_rolls"], settings=_settings(params))
+    return unconstrained_search(
+        _object(name, params),
+        n_directions=params["baseline_directions"],
+        n_rolls=params["baseline_rolls"],
+        settings=_settings(params),
+    )
 
 
-def _robustness(item: tuple[str, dict, np.ndarray, np.ndarray], params: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+def _robustness(
+    item: tuple[str, dict, np.ndarray, np.ndarray], params: dict
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     name, record, point, direction = item
     obj, gtype = _object(name, params), params["robustness_grasp_type"]
-    size = size_robustness(obj, planned_grasp(record, gtype), params["size_errors"], settings=_settings(params))
-    thumb = thumb_position_robustness(obj, gtype, record, point, direction, params["thumb_errors_m"],
-                                      settings=_settings(params))
+    size = size_robustness(
+        obj, planned_grasp(record, gtype), params["size_errors"], settings=_settings(params)
+    )
+    thumb = thumb_position_robustness(
+        obj, gtype, record, point, direction, params["thumb_errors_m"], settings=_settings(params)
+    )
     return size.reset_index().assign(object=name), thumb.reset_index().assign(object=name)
 
 
 def recovery_table(placements: pd.DataFrame, catalog: pd.DataFrame, truth: dict) -> pd.DataFrame:
     """Recovered against true placements per take: point error (measured and on the surface) and direction error."""
-    table = catalog[["recording_id", "subject", "object", "grasp_type", "trial"]].merge(placements, on="recording_id")
-    true = pd.DataFrame([{"source_file": f, **{f"true_p{a}_m": v for a, v in zip("xyz", t["placement_point_m"])},
-                          **{f"true_d{a}": v for a, v in zip("xyz", t["thumb_direction"])}}
-                         for f, t in truth["files"].items()])
+    table = catalog[["recording_id", "subject", "object", "grasp_type", "trial"]].merge(
+        placements, on="recording_id"
+    )
+    true = pd.DataFrame(
+        [
+            {
+                "source_file": f,
+                **{f"true_p{a}_m": v for a, v in zip("xyz", t["placement_point_m"])},
+                **{f"true_d{a}": v for a, v in zip("xyz", t["thumb_direction"])},
+            }
+            for f, t in truth["files"].items()
+        ]
+    )
     table = table.merge(true, on="source_file", how="left")
     xyz = list("xyz")
     true_p = table[[f"true_p{a}_m" for a in xyz]].to_numpy()
-    table["measured_error_mm"] = 1e3 * np.linalg.norm(table[[f"measured_{a}_m" for a in xyz]].to_numpy() - true_p, axis=1)
-    table["surface_error_mm"] = 1e3 * np.linalg.norm(table[[f"p{a}_m" for a in xyz]].to_numpy() - true_p, axis=1)
-    cosine = np.sum(table[[f"d{a}" for a in xyz]].to_numpy() * table[[f"true_d{a}" for a in xyz]].to_numpy(), axis=1)
+    table["measured_error_mm"] = 1e3 * np.linalg.norm(
+        table[[f"measured_{a}_m" for a in xyz]].to_numpy() - true_p, axis=1
+    )
+    table["surface_error_mm"] = 1e3 * np.linalg.norm(
+        table[[f"p{a}_m" for a in xyz]].to_numpy() - true_p, axis=1
+    )
+    cosine = np.sum(
+        table[[f"d{a}" for a in xyz]].to_numpy() * table[[f"true_d{a}" for a in xyz]].to_numpy(),
+        axis=1,
+    )
     table["direction_error_deg"] = np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0)))
     return table
 
 
-def best_table(pairs: pd.DataFrame, results: list, baselines: dict, baseline_offsets: list[float]) -> pd.DataFrame:
+def best_table(
+    pairs: pd.DataFrame, results: list, baselines: dict, baseline_offsets: list[float]
+) -> pd.DataFrame:
     """Per object and grasp type: the thumb-constrained search beside the unconstrained baseline."""
     rows = []
     for (_, pair), result, baseline_offset in zip(pairs.iterrows(), results, baseline_offsets):
         best, base = result.best, baselines[pair.object]
         valid = result.candidates["status"] == "ok"
-        rows.append({
-            "object": pair.object, "human_grasp_type": pair.grasp_type, "robot_grasp_type": pair.robot_type,
-            "recording_id": pair.recording_id, "n_evaluated": result.n_evaluated, "n_valid": int(valid.sum()),
-            "n_stable": int(result.candidates["stable"].sum()), "search_s": result.elapsed_s,
-            "best_epsilon": np.nan if best is None else best["epsilon"],
-            "best_volume": np.nan if best is None else best["volume"],
-            "best_stable": False if best is None else bool(best["stable"]),
-            "best_theta33_deg": np.nan if best is None else best["theta33_deg"],
-            "best_theta3_deg": np.nan if best is None else best["theta3_deg"],
-            "best_spread_deg": np.nan if best is None else best["spread_deg"],
-            "thumb_offset_mm": np.nan if best is None else 1e3 * best["thumb_offset_m"],
-            "baseline_n_evaluated": base.n_evaluated, "baseline_s": base.elapsed_s,
-            "baseline_best_epsilon": np.nan if base.best is None else base.best["epsilon"],
-            "baseline_thumb_offset_mm": 1e3 * baseline_offset,
-        })
+        rows.append(
+            {
+                "object": pair.object,
+                "human_grasp_type": pair.grasp_type,
+                "robot_grasp_type": pair.robot_type,
+                "recording_id": pair.recording_id,
+                "n_evaluated": result.n_evaluated,
+                "n_valid": int(valid.sum()),
+                "n_stable": int(result.candidates["stable"].sum()),
+                "search_s": result.elapsed_s,
+                "best_epsilon": np.nan if best is None else best["epsilon"],
+                "best_volume": np.nan if best is None else best["volume"],
+                "best_stable": False if best is None else bool(best["stable"]),
+                "best_theta33_deg": np.nan if best is None else best["theta33_deg"],
+                "best_theta3_deg": np.nan if best is None else best["theta3_deg"],
+                "best_spread_deg": np.nan if best is None else best["spread_deg"],
+                "thumb_offset_mm": np.nan if best is None else 1e3 * best["thumb_offset_m"],
+                "baseline_n_evaluated": base.n_evaluated,
+                "baseline_s": base.elapsed_s,
+                "baseline_best_epsilon": np.nan if base.best is None else base.best["epsilon"],
+                "baseline_thumb_offset_mm": 1e3 * baseline_offset,
+            }
+        )
     table = pd.DataFrame(rows)
-    table["label"] = table["object"] + " / " + table["human_grasp_type"] + " → " + table["robot_grasp_type"]
+    table["label"] = (
+        table["object"] + " / " + table["human_grasp_type"] + " → " + table["robot_grasp_type"]
+    )
     return table
 
 
-def robustness_table(frames: list[pd.DataFrame], error: str, reference: pd.DataFrame, experiment: str) -> pd.DataFrame:
+def robustness_table(
+    frames: list[pd.DataFrame], error: str, reference: pd.DataFrame, experiment: str
+) -> pd.DataFrame:
     """Long robustness table beside the paper's statement for the experiment."""
     table = pd.concat(frames, ignore_index=True)
     table = table.rename(columns={error: "error"})
-    paper = reference[reference["experiment"] == experiment].set_index("object")["paper_stable_throughout"]
+    paper = reference[reference["experiment"] == experiment].set_index("object")[
+        "paper_stable_throughout"
+    ]
     stable_throughout = table.groupby("object")["stable"].transform("all")
-    return table.assign(stable_throughout=stable_throughout,
-                        paper_stable_throughout=table["object"].map(paper))
+    return table.assign(
+        stable_throughout=stable_throughout, paper_stable_throughout=table["object"].map(paper)
+    )
 
 
-def discussion(best: pd.DataFrame, recovery: pd.DataFrame, size: pd.DataFrame, thumb: pd.DataFrame,
-               params: dict) -> str:
+def discussion(
+    best: pd.DataFrame,
+    recovery: pd.DataFrame,
+    size: pd.DataFrame,
+    thumb: pd.DataFrame,
+    params: dict,
+) -> str:
     """The study's text, every number from the results."""
     stable = best["best_stable"].mean()
     baseline_wins = (best["baseline_best_epsilon"] > best["best_epsilon"]).mean()
@@ -213,7 +299,8 @@ def discussion(best: pd.DataFrame, recovery: pd.DataFrame, size: pd.DataFrame, t
         f"(median; {best['n_evaluated'].sum()} in all, {best['search_s'].sum():.0f} s of worker time) against "
         f"{best['baseline_n_evaluated'].median():.0f} for the unconstrained baseline; its best grasp is stable "
         f"(ε ≥ {params['stable_epsilon']}) for {stable:.0%} of the {len(best)} object / grasp-type pairs, "
-        f"with a median best ε of {best['best_epsilon'].median():.3f} against {best['baseline_best_epsilon'].median():.3f} "
+        f"with a median best ε of {best['best_epsilon'].median():.3f} "
+        f"against {best['baseline_best_epsilon'].median():.3f} "
         f"for the baseline, which finds the higher ε in {baseline_wins:.0%} of the pairs. The constrained best "
         f"grasp keeps its thumb {best['thumb_offset_mm'].median():.1f} mm (median) from the demonstrated "
         f"placement; the baseline's thumb lands {best['baseline_thumb_offset_mm'].median():.0f} mm away.\n\n"
@@ -229,82 +316,195 @@ def run(ctx) -> None:
     params = ctx.parameters(PARAMETERS)
     dataset = ctx.dataset("mocap-default")
     catalog = dataset.catalog
-    items = [(str(dataset.path), list(rows.recording_id), name) for name, rows in catalog.groupby("object")]
+    items = [
+        (str(dataset.path), list(rows.recording_id), name)
+        for name, rows in catalog.groupby("object")
+    ]
     per_object = ctx.map(partial(_placements, params=params), items, desc="thumb placements")
     placements = pd.DataFrame([row for rows in per_object for row in rows])
     truth = json.loads((dataset.path / "raw" / "ground_truth.json").read_text())
     recovery = recovery_table(placements, catalog, truth)
-    ctx.table("placement_recovery", recovery.drop(columns=[c for c in recovery if c.startswith("true_")]),
-              "Thumb placement of every take: measured point, point on the surface and direction, with the errors "
-              "against the generator's ground truth")
+    ctx.table(
+        "placement_recovery",
+        recovery.drop(columns=[c for c in recovery if c.startswith("true_")]),
+        "Thumb placement of every take: measured point, point on the surface and direction, with the errors "
+        "against the generator's ground truth",
+    )
 
-    chosen = recovery[(recovery.subject == params["demonstration"]["subject"])
-                      & (recovery.trial == params["demonstration"]["trial"]) & recovery.valid]
+    chosen = recovery[
+        (recovery.subject == params["demonstration"]["subject"])
+        & (recovery.trial == params["demonstration"]["trial"])
+        & recovery.valid
+    ]
     pairs = chosen.assign(robot_type=chosen.grasp_type.map(HUMAN_TO_ROBOT)).reset_index(drop=True)
-    robust = pairs[pairs.grasp_type == pairs.object.map(params["robustness_demonstrations"])].assign(
-        robot_type=params["robustness_grasp_type"])
+    robust = pairs[
+        pairs.grasp_type == pairs.object.map(params["robustness_demonstrations"])
+    ].assign(robot_type=params["robustness_grasp_type"])
     keys = ["object", "grasp_type", "robot_type"]
     searches = pd.concat([pairs, robust]).drop_duplicates(keys).reset_index(drop=True)
-    found = ctx.map(partial(_search, params=params),
-                    [(r.object, r.robot_type, _point(r), _direction(r)) for _, r in searches.iterrows()],
-                    desc="thumb-constrained searches")
+    found = ctx.map(
+        partial(_search, params=params),
+        [(r.object, r.robot_type, _point(r), _direction(r)) for _, r in searches.iterrows()],
+        desc="thumb-constrained searches",
+    )
     by_key = {tuple(r[keys]): res for (_, r), res in zip(searches.iterrows(), found)}
     names = sorted(set(pairs.object))
-    baselines = dict(zip(names, ctx.map(partial(_baseline, params=params), names, desc="unconstrained baseline")))
+    baselines = dict(
+        zip(names, ctx.map(partial(_baseline, params=params), names, desc="unconstrained baseline"))
+    )
 
     thumb = BARRETT_BH8.thumb
-    baseline_best = {n: replay_grasps(_object(n, params), [b.best])[0] for n, b in baselines.items() if b.best is not None}
-    offsets = [thumb_offset(baseline_best[r.object], thumb, _point(r)) if r.object in baseline_best else np.nan
-               for _, r in pairs.iterrows()]
+    baseline_best = {
+        n: replay_grasps(_object(n, params), [b.best])[0]
+        for n, b in baselines.items()
+        if b.best is not None
+    }
+    offsets = [
+        thumb_offset(baseline_best[r.object], thumb, _point(r))
+        if r.object in baseline_best
+        else np.nan
+        for _, r in pairs.iterrows()
+    ]
     results = [by_key[tuple(r[keys])] for _, r in pairs.iterrows()]
     best = best_table(pairs, results, baselines, offsets)
-    ctx.table("best_grasps", best.drop(columns="label"),
-              "Best grasp per object and robot grasp type (Table 2 of paper 003), thumb-constrained search beside "
-              "the unconstrained baseline: candidates evaluated, best epsilon, time, thumb distance to the demonstration")
-    ctx.table("candidates", pd.concat([result.candidates.assign(object=k[0], human_grasp_type=k[1], robot_grasp_type=k[2])
-                                       for k, result in by_key.items()], ignore_index=True),
-              "Every candidate of every thumb-constrained search, ranked within its search")
-    ctx.figure("planner_comparison", figures.planner_comparison(best),
-               "Best epsilon and thumb distance to the demonstration, thumb-constrained search against the baseline")
+    ctx.table(
+        "best_grasps",
+        best.drop(columns="label"),
+        "Best grasp per object and robot grasp type (Table 2 of paper 003), thumb-constrained search beside "
+        "the unconstrained baseline: candidates evaluated, best epsilon, time, thumb distance to the demonstration",
+    )
+    ctx.table(
+        "candidates",
+        pd.concat(
+            [
+                result.candidates.assign(object=k[0], human_grasp_type=k[1], robot_grasp_type=k[2])
+                for k, result in by_key.items()
+            ],
+            ignore_index=True,
+        ),
+        "Every candidate of every thumb-constrained search, ranked within its search",
+    )
+    ctx.figure(
+        "planner_comparison",
+        figures.planner_comparison(best),
+        "Best epsilon and thumb distance to the demonstration, thumb-constrained search against the baseline",
+    )
 
-    surface_result = next(res for k, res in by_key.items() if (k[0], k[2]) == tuple(params["surface"]))
-    surfaces = {"epsilon": surface_result.surface(0, "epsilon"), "volume": surface_result.surface(0, "volume")}
+    surface_result = next(
+        res for k, res in by_key.items() if (k[0], k[2]) == tuple(params["surface"])
+    )
+    surfaces = {
+        "epsilon": surface_result.surface(0, "epsilon"),
+        "volume": surface_result.surface(0, "volume"),
+    }
     for value, surface in surfaces.items():
-        ctx.table(f"{value}_surface", surface, f"{value} over thumb pitch (rows) and flexion (columns), "
-                  f"{' '.join(params['surface'])} grasp (Fig. 21)", index=True)
-    ctx.figure("fig21_quality_surface", figures.quality_surfaces(surfaces, " / ".join(params["surface"])),
-               "Fig. 21: epsilon and volume quality over thumb pitch and thumb flexion")
+        ctx.table(
+            f"{value}_surface",
+            surface,
+            f"{value} over thumb pitch (rows) and flexion (columns), "
+            f"{' '.join(params['surface'])} grasp (Fig. 21)",
+            index=True,
+        )
+    ctx.figure(
+        "fig21_quality_surface",
+        figures.quality_surfaces(surfaces, " / ".join(params["surface"])),
+        "Fig. 21: epsilon and volume quality over thumb pitch and thumb flexion",
+    )
 
-    plans = [(r.object, by_key[tuple(r[keys])].best, _point(r), _direction(r)) for _, r in robust.iterrows()]
+    plans = [
+        (r.object, by_key[tuple(r[keys])].best, _point(r), _direction(r))
+        for _, r in robust.iterrows()
+    ]
     reference = ctx.reference("planning_robustness.csv")
-    outcome = ctx.map(partial(_robustness, params=params),
-                      [(n, dict(b), p, d) for n, b, p, d in plans if b is not None], desc="robustness")
+    outcome = ctx.map(
+        partial(_robustness, params=params),
+        [(n, dict(b), p, d) for n, b, p, d in plans if b is not None],
+        desc="robustness",
+    )
     size = robustness_table([o[0] for o in outcome], "size_error", reference, "size")
-    thumb_errors = robustness_table([o[1] for o in outcome], "thumb_error_m", reference, "thumb_position")
-    ctx.table("robustness_size", size, "Epsilon of the planned precision grasp under object size errors (Fig. 18), "
-              "beside paper 003 Sec. 5.4")
-    ctx.table("robustness_thumb", thumb_errors, "Epsilon of the planned precision grasp under thumb position errors "
-              "(Fig. 20), beside paper 003 Sec. 5.4")
-    ctx.figure("fig18_size_robustness", figures.robustness_curves(size, "error", "object size error (%)", scale=100,
-                                                                  stable_epsilon=params["stable_epsilon"]),
-               "Fig. 18: epsilon at object size errors of 0-10 %")
-    ctx.figure("fig20_thumb_robustness", figures.robustness_curves(thumb_errors, "error", "thumb position error (mm)",
-                                                                   scale=1e3, stable_epsilon=params["stable_epsilon"]),
-               "Fig. 20: epsilon at thumb position errors of 0-10 mm")
+    thumb_errors = robustness_table(
+        [o[1] for o in outcome], "thumb_error_m", reference, "thumb_position"
+    )
+    ctx.table(
+        "robustness_size",
+        size,
+        "Epsilon of the planned precision grasp under object size errors (Fig. 18), "
+        "beside paper 003 Sec. 5.4",
+    )
+    ctx.table(
+        "robustness_thumb",
+        thumb_errors,
+        "Epsilon of the planned precision grasp under thumb position errors "
+        "(Fig. 20), beside paper 003 Sec. 5.4",
+    )
+    ctx.figure(
+        "fig18_size_robustness",
+        figures.robustness_curves(
+            size,
+            "error",
+            "object size error (%)",
+            scale=100,
+            stable_epsilon=params["stable_epsilon"],
+        ),
+        "Fig. 18: epsilon at object size errors of 0-10 %",
+    )
+    ctx.figure(
+        "fig20_thumb_robustness",
+        figures.robustness_curves(
+            thumb_errors,
+            "error",
+            "thumb position error (mm)",
+            scale=1e3,
+            stable_epsilon=params["stable_epsilon"],
+        ),
+        "Fig. 20: epsilon at thumb position errors of 0-10 mm",
+    )
     ctx.text(discussion(best, recovery, size, thumb_errors, params))
 
     with ctx.rerun() as stream:
         log_markdown(stream, "notes", f"# Thumb-constrained planning\n\nParameters: `{params}`")
         name, gtype = params["surface"]
-        sweep = surface_result.candidates[surface_result.candidates["stage"] == 1].sort_values(["theta33_deg", "theta3_deg"])
-        log_search(stream, f"search/{name}_{gtype}", BARRETT_BH8, _object(name, params).mesh, sweep,
-                   [g.contacts for g in replay_grasps(_object(name, params), [r for _, r in sweep.iterrows()])],
-                   mu=params["mu"], n_edges=params["n_edges"])
+        sweep = surface_result.candidates[surface_result.candidates["stage"] == 1].sort_values(
+            ["theta33_deg", "theta3_deg"]
+        )
+        log_search(
+            stream,
+            f"search/{name}_{gtype}",
+            BARRETT_BH8,
+            _object(name, params).mesh,
+            sweep,
+            [
+                g.contacts
+                for g in replay_grasps(_object(name, params), [r for _, r in sweep.iterrows()])
+            ],
+            mu=params["mu"],
+            n_edges=params["n_edges"],
+        )
         for (name, human, gtype), result in by_key.items():
-            top = result.candidates[result.candidates["status"] == "ok"].head(params["n_logged_best"])
-            log_search(stream, f"best/{name}_{human}_{gtype}", BARRETT_BH8, _object(name, params).mesh, top,
-                       [g.contacts for g in replay_grasps(_object(name, params), [r for _, r in top.iterrows()])],
-                       mu=params["mu"], n_edges=params["n_edges"])
+            top = result.candidates[result.candidates["status"] == "ok"].head(
+                params["n_logged_best"]
+            )
+            log_search(
+                stream,
+                f"best/{name}_{human}_{gtype}",
+                BARRETT_BH8,
+                _object(name, params).mesh,
+                top,
+                [
+                    g.contacts
+                    for g in replay_grasps(_object(name, params), [r for _, r in top.iterrows()])
+                ],
+                mu=params["mu"],
+                n_edges=params["n_edges"],
+            )
         for name, closed in baseline_best.items():
-            log_search(stream, f"baseline/{name}", BARRETT_BH8, _object(name, params).mesh,
-                       baselines[name].candidates.head(1), [closed.contacts], mu=params["mu"], n_edges=params["n_edges"])
+            log_search(
+                stream,
+                f"baseline/{name}",
+                BARRETT_BH8,
+                _object(name, params).mesh,
+                baselines[name].candidates.head(1),
+                [closed.contacts],
+                mu=params["mu"],
+                n_edges=params["n_edges"],
+            )

@@ -24,22 +24,39 @@ def main() -> None:
         p0, quat0 = arm.end_effector_pose(q0)
         t = np.arange(500) * 0.01  # 5 s at 100 Hz
         positions = p0 + np.outer(np.sin(2 * np.pi * 0.4 * t), [0.06, 0.04, 0.03])
-        rotations = Rotation.from_rotvec(np.outer(0.4 * np.sin(2 * np.pi * 0.3 * t), [0, 0, 1])) * Rotation.from_quat(quat0)
+        rotations = Rotation.from_rotvec(
+            np.outer(0.4 * np.sin(2 * np.pi * 0.3 * t), [0, 0, 1])
+        ) * Rotation.from_quat(quat0)
         payload = Payload(0.3, np.array([0.0, 0.0, 0.05]), np.diag([2e-4, 2e-4, 5e-5]))
-        task = np.column_stack([np.zeros((len(t), 2)), -2.0 * np.ones(len(t)), np.zeros((len(t), 3))])
+        task = np.column_stack(
+            [np.zeros((len(t), 2)), -2.0 * np.ones(len(t)), np.zeros((len(t), 3))]
+        )
         runs = []
         for _ in range(3):
             start = time.perf_counter()
-            effort = manipulator_effort(arm, t, positions, rotations.as_quat(), np.zeros(3), np.array([0, 0, 0, 1.0]),
-                                        payload=payload, task_wrench_tool=task, initial_q=q0)
+            effort = manipulator_effort(
+                arm,
+                t,
+                positions,
+                rotations.as_quat(),
+                np.zeros(3),
+                np.array([0, 0, 0, 1.0]),
+                payload=payload,
+                task_wrench_tool=task,
+                initial_q=q0,
+            )
             runs.append(time.perf_counter() - start)
         assert effort.feasible, effort.reason
         start = time.perf_counter()
         for i in range(len(t)):
             arm.joint_torques(effort.q[i], effort.qd[i], effort.qdd[i], positions[i], np.zeros(6))
         dynamics = time.perf_counter() - start
-    print(f"Q_e of one grasp, 5 s at 100 Hz: {min(runs):.3f} s (best of 3; target 1 s), Q_e = {effort.q_e:.1f} N^2 m^2 s")
-    print(f"  of which inverse dynamics + Jacobian alone: {dynamics:.3f} s ({dynamics / min(runs):.0%})")
+    print(
+        f"Q_e of one grasp, 5 s at 100 Hz: {min(runs):.3f} s (best of 3; target 1 s), Q_e = {effort.q_e:.1f} N^2 m^2 s"
+    )
+    print(
+        f"  of which inverse dynamics + Jacobian alone: {dynamics:.3f} s ({dynamics / min(runs):.0%})"
+    )
 
 
 if __name__ == "__main__":

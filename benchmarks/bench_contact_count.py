@@ -20,8 +20,8 @@ import os
 import time
 
 import numpy as np
-
 from bench_grasp_quality import MU, sphere_grasp
+
 from workbench.grasp import VOLUME_BUDGET, VolumeBudgetError, quality_measures
 
 
@@ -32,8 +32,10 @@ def main():
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
     quality_measures(*sphere_grasp(rng, 12), mu=MU, center_of_mass=np.zeros(3))  # kernels
-    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
-          f"VOLUME_BUDGET = {VOLUME_BUDGET} wrenches")
+    print(
+        f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
+        f"VOLUME_BUDGET = {VOLUME_BUDGET} wrenches"
+    )
     print(f"{'contacts':>9} {'Q1+FC s':>8} {'Q1':>9} {'FC':>5} {'with Q2 s':>10}  Q2 or error")
     for count in args.counts:
         p, n = sphere_grasp(rng, count)
@@ -47,8 +49,10 @@ def main():
         except VolumeBudgetError as error:
             outcome = f"{type(error).__name__}: {error}"
         full_s = time.perf_counter() - start
-        print(f"{count:>9} {fast_s:>8.3f} {fast.q1:>9.5f} {str(fast.force_closure):>5} "
-              f"{full_s:>10.3f}  {outcome}")
+        print(
+            f"{count:>9} {fast_s:>8.3f} {fast.q1:>9.5f} {str(fast.force_closure):>5} "
+            f"{full_s:>10.3f}  {outcome}"
+        )
     print(f"load average {os.getloadavg()[0]:.1f} at the end")
 
 

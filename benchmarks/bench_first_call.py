@@ -42,10 +42,14 @@ print(json.dumps({"import": imported, "call": (time.perf_counter() - wall,
 def first_call(cache: str) -> dict:
     """Import and first-call times of a new process using the numba cache folder ``cache``."""
     root = Path(__file__).resolve().parent.parent
-    env = dict(os.environ, NUMBA_CACHE_DIR=cache,
-               PYTHONPATH=os.pathsep.join([str(root), os.environ.get("PYTHONPATH", "")]))
-    run = subprocess.run([sys.executable, "-c", FIRST_CALL], env=env, capture_output=True,
-                         text=True, check=True)
+    env = dict(
+        os.environ,
+        NUMBA_CACHE_DIR=cache,
+        PYTHONPATH=os.pathsep.join([str(root), os.environ.get("PYTHONPATH", "")]),
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", FIRST_CALL], env=env, capture_output=True, text=True, check=True
+    )
     return json.loads(run.stdout.splitlines()[-1])
 
 
@@ -58,9 +62,11 @@ def main():
         with tempfile.TemporaryDirectory() as cache:
             for state in ("empty cache", "filled cache"):
                 t = first_call(cache)
-                print(f"  run {run + 1}, {state:<12}: import {t['import'][0]:5.2f} s "
-                      f"(CPU {t['import'][1]:5.2f}), first quality_measures {t['call'][0]:6.2f} s "
-                      f"(CPU {t['call'][1]:5.2f}); Q1 {t['q1']:.6f}")
+                print(
+                    f"  run {run + 1}, {state:<12}: import {t['import'][0]:5.2f} s "
+                    f"(CPU {t['import'][1]:5.2f}), first quality_measures {t['call'][0]:6.2f} s "
+                    f"(CPU {t['call'][1]:5.2f}); Q1 {t['q1']:.6f}"
+                )
     print(f"  load average {os.getloadavg()[0]:.1f} at the end (target: first call within 10 s)")
 
 

@@ -22,7 +22,13 @@ from collections.abc import Callable
 import numpy as np
 from scipy.spatial.transform import RigidTransform, Rotation
 
-from workbench.geometry import Superquadric, dq_compose, dq_from_planar, iobject_layout, relative_pose
+from workbench.geometry import (
+    Superquadric,
+    dq_compose,
+    dq_from_planar,
+    iobject_layout,
+    relative_pose,
+)
 
 
 def best_of(function: Callable[[], object], repeats: int) -> float:
@@ -58,8 +64,13 @@ def bench_relative_pose(n: int, repeats: int) -> None:
                 (tb.inv() * ta).as_components()
 
     baseline = best_of(loop, 1) * n / n_loop  # the loop runs on a tenth of the samples, scaled up
-    report("relative_pose (baseline x10 of n/10)", best_of(lambda: relative_pose(pa, qa, pb, qb), repeats), baseline,
-           n, "samples")
+    report(
+        "relative_pose (baseline x10 of n/10)",
+        best_of(lambda: relative_pose(pa, qa, pb, qb), repeats),
+        baseline,
+        n,
+        "samples",
+    )
 
 
 def bench_to_grid(n_frames: int, repeats: int) -> None:
@@ -72,8 +83,13 @@ def bench_to_grid(n_frames: int, repeats: int) -> None:
         for k in range(layout.n_tactels):
             grid[:, rows[k], cols[k]] = values[:, k]
 
-    report("TactileLayout.to_grid", best_of(lambda: layout.to_grid(values), repeats), best_of(loop, repeats),
-           n_frames, "frames")
+    report(
+        "TactileLayout.to_grid",
+        best_of(lambda: layout.to_grid(values), repeats),
+        best_of(loop, repeats),
+        n_frames,
+        "frames",
+    )
 
 
 def bench_inside_outside(n: int, repeats: int) -> None:
@@ -86,8 +102,13 @@ def bench_inside_outside(n: int, repeats: int) -> None:
         return (s[:, 0] ** (2 / b2) + s[:, 1] ** (2 / b2)) ** (b2 / b1) + s[:, 2] ** (2 / b1)
 
     np.testing.assert_allclose(shape.inside_outside(points), direct(), rtol=1e-9)
-    report("Superquadric.inside_outside", best_of(lambda: shape.inside_outside(points), repeats),
-           best_of(direct, repeats), n, "points")
+    report(
+        "Superquadric.inside_outside",
+        best_of(lambda: shape.inside_outside(points), repeats),
+        best_of(direct, repeats),
+        n,
+        "points",
+    )
 
 
 def bench_dq_compose(n: int, repeats: int) -> None:
@@ -98,18 +119,25 @@ def bench_dq_compose(n: int, repeats: int) -> None:
     def closed_form() -> np.ndarray:
         a1, a2, a3, a4 = first.T
         b1, b2, b3, b4 = second.T
-        return np.column_stack([
-            a1 * b1 - a2 * b2,
-            a1 * b2 + a2 * b1,
-            a1 * b3 - a2 * b4 + b1 * a3 + b2 * a4,
-            a1 * b4 + a2 * b3 + b1 * a4 - b2 * a3,
-        ])
+        return np.column_stack(
+            [
+                a1 * b1 - a2 * b2,
+                a1 * b2 + a2 * b1,
+                a1 * b3 - a2 * b4 + b1 * a3 + b2 * a4,
+                a1 * b4 + a2 * b3 + b1 * a4 - b2 * a3,
+            ]
+        )
 
     expected = closed_form()
     expected *= np.where(expected[:, :1] < 0, -1.0, 1.0)
     np.testing.assert_allclose(dq_compose(first, second), expected, atol=1e-12)
-    report("dq_compose", best_of(lambda: dq_compose(first, second), repeats), best_of(closed_form, repeats), n,
-           "poses")
+    report(
+        "dq_compose",
+        best_of(lambda: dq_compose(first, second), repeats),
+        best_of(closed_form, repeats),
+        n,
+        "poses",
+    )
 
 
 def main() -> None:

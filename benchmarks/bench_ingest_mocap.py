@@ -94,7 +94,10 @@ def best_times(functions, repeat: int) -> list[float]:
 
 def peak_memory(path: Path, reader: str) -> tuple[int, int]:
     output = subprocess.run(
-        [sys.executable, "-c", _MEMORY_PROBE, str(path), reader], check=True, capture_output=True, text=True
+        [sys.executable, "-c", _MEMORY_PROBE, str(path), reader],
+        check=True,
+        capture_output=True,
+        text=True,
     ).stdout.split()
     return int(output[0]), int(output[1])
 
@@ -115,8 +118,10 @@ def main() -> None:
         write_motive_csv(take, path, length_units="Millimeters", frame_rate_hz=120.0)
         written = time.perf_counter() - start
         size_mb = path.stat().st_size / 1e6
-        print(f"take: {args.frames} frames, {args.bodies} rigid bodies, {args.markers} markers, "
-              f"{take.shape[1] - 1} channels, {size_mb:.1f} MB (written in {written:.2f} s)")
+        print(
+            f"take: {args.frames} frames, {args.bodies} rigid bodies, {args.markers} markers, "
+            f"{take.shape[1] - 1} channels, {size_mb:.1f} MB (written in {written:.2f} s)"
+        )
 
         recording = read_recording(path, "mocap")
         assert recording.n_samples == args.frames
@@ -136,16 +141,25 @@ def main() -> None:
         for _ in range(args.memory_repeat):  # alternating, one fresh process per probe
             for reader, runs in probes.items():
                 runs.append(peak_memory(path, reader))
-        print(f"{'':28s}{'max peak added (MB)':>20s}{'DataFrame (MB)':>16s}{'median ratio':>14s}{'max ratio':>11s}")
+        print(
+            f"{'':28s}{'max peak added (MB)':>20s}{'DataFrame (MB)':>16s}{'median ratio':>14s}{'max ratio':>11s}"
+        )
         ratios = {}
-        for label, reader in (("pandas.read_csv(pyarrow)", "pandas"), ("read_recording motive-csv", "workbench")):
+        for label, reader in (
+            ("pandas.read_csv(pyarrow)", "pandas"),
+            ("read_recording motive-csv", "workbench"),
+        ):
             ratios[reader] = sorted(peak / size for peak, size in probes[reader])
             peak = max(peak for peak, _ in probes[reader])
             size = probes[reader][0][1]
-            print(f"{label:28s}{peak / 1e6:20.1f}{size / 1e6:16.1f}"
-                  f"{float(np.median(ratios[reader])):14.2f}{ratios[reader][-1]:11.2f}")
-        print(f"memory ratio: {float(np.median(ratios['workbench'])):.2f}x the DataFrame (median of "
-              f"{args.memory_repeat} runs), at most {ratios['workbench'][-1]:.2f}x (target <= 3x)")
+            print(
+                f"{label:28s}{peak / 1e6:20.1f}{size / 1e6:16.1f}"
+                f"{float(np.median(ratios[reader])):14.2f}{ratios[reader][-1]:11.2f}"
+            )
+        print(
+            f"memory ratio: {float(np.median(ratios['workbench'])):.2f}x the DataFrame (median of "
+            f"{args.memory_repeat} runs), at most {ratios['workbench'][-1]:.2f}x (target <= 3x)"
+        )
 
 
 if __name__ == "__main__":

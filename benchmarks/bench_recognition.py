@@ -34,7 +34,9 @@ N_OBJECTS = 18
 N_SUBJECTS = 4
 
 
-def synthetic_glove(n_trajectories: int, seed: int = 0) -> tuple[list[np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
+def synthetic_glove(
+    n_trajectories: int, seed: int = 0
+) -> tuple[list[np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
     """Glove-like grasps: prototype postures per type, minimum-jerk closing from an open hand, noise.
 
     Each object is grasped with two grasp types and shifts the final posture a little (its size);
@@ -55,8 +57,12 @@ def synthetic_glove(n_trajectories: int, seed: int = 0) -> tuple[list[np.ndarray
     for grasp, obj, subject in zip(types, objects, subjects):
         tau = np.linspace(0.0, 1.0, int(rng.integers(100, 301)))[:, None]
         closing = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
-        posture = closing * (final[grasp] + object_shift[obj]) + np.sin(np.pi * closing) * via[grasp]
-        posture = gain[subject] * posture + offset[subject] + rng.normal(0.0, 0.01, size=posture.shape)
+        posture = (
+            closing * (final[grasp] + object_shift[obj]) + np.sin(np.pi * closing) * via[grasp]
+        )
+        posture = (
+            gain[subject] * posture + offset[subject] + rng.normal(0.0, 0.01, size=posture.shape)
+        )
         trajectories.append(np.clip(posture + 0.05, 0.0, 1.0))
     return (
         trajectories,
@@ -92,13 +98,24 @@ def bench_protocols(n_trajectories: int, n_jobs: int) -> None:
     timed("Hausdorff: all pairs", pairwise_hausdorff, embedded)
     results: dict[str, list] = {"lpp_hausdorff_knn": [], "final_pose_lda_knn": []}
     total = 0.0
-    for protocol, groups in (("known_objects", None), ("unknown_objects", objects), ("unknown_users", subjects)):
+    for protocol, groups in (
+        ("known_objects", None),
+        ("unknown_objects", objects),
+        ("unknown_users", subjects),
+    ):
         for method, estimator in (
             ("lpp_hausdorff_knn", TrajectoryClassifier()),
             ("final_pose_lda_knn", FinalPoseLDAClassifier()),
         ):
             result, elapsed, _ = timed(
-                f"{protocol:<16s} {method}", evaluate_protocol, estimator, X, y, groups, protocol, n_jobs=n_jobs
+                f"{protocol:<16s} {method}",
+                evaluate_protocol,
+                estimator,
+                X,
+                y,
+                groups,
+                protocol,
+                n_jobs=n_jobs,
             )
             results[method].append(result)
             total += elapsed
@@ -118,21 +135,30 @@ def bench_hausdorff(n_sets: int, n_points: int, n_jobs: int) -> None:
             bends[grasp] + rng.normal(0, 0.2, 3)
         )
         sets.append(curve + rng.normal(0.0, 0.01, size=curve.shape))
-    print(f"all-pairs Hausdorff: {n_sets} sets of {n_points} points in 3-D ({n_sets * (n_sets - 1) // 2} pairs)")
+    print(
+        f"all-pairs Hausdorff: {n_sets} sets of {n_points} points in 3-D ({n_sets * (n_sets - 1) // 2} pairs)"
+    )
     ours, ours_time, ours_cpu = timed("pairwise_hausdorff (n_jobs=1)", pairwise_hausdorff, sets)
-    _, threaded_time, _ = timed(f"pairwise_hausdorff (n_jobs={n_jobs})", pairwise_hausdorff, sets, n_jobs=n_jobs)
+    _, threaded_time, _ = timed(
+        f"pairwise_hausdorff (n_jobs={n_jobs})", pairwise_hausdorff, sets, n_jobs=n_jobs
+    )
 
     def scipy_loop() -> np.ndarray:
         out = np.zeros((n_sets, n_sets))
         for i in range(n_sets):
             for j in range(i + 1, n_sets):
                 out[i, j] = out[j, i] = max(
-                    scipy_directed_hausdorff(sets[i], sets[j])[0], scipy_directed_hausdorff(sets[j], sets[i])[0]
+                    scipy_directed_hausdorff(sets[i], sets[j])[0],
+                    scipy_directed_hausdorff(sets[j], sets[i])[0],
                 )
         return out
 
-    reference, scipy_time, scipy_cpu = timed("loop of scipy directed_hausdorff (both ways)", scipy_loop)
-    print(f"  identical values: {np.array_equal(ours, reference)} (max |diff| {np.abs(ours - reference).max():.3g})")
+    reference, scipy_time, scipy_cpu = timed(
+        "loop of scipy directed_hausdorff (both ways)", scipy_loop
+    )
+    print(
+        f"  identical values: {np.array_equal(ours, reference)} (max |diff| {np.abs(ours - reference).max():.3g})"
+    )
     print(
         f"  speed-up: {scipy_time / ours_time:.1f}x wall, {scipy_cpu / ours_cpu:.1f}x cpu (n_jobs=1); "
         f"{scipy_time / threaded_time:.1f}x wall (n_jobs={n_jobs})"

@@ -33,7 +33,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _study():
-    spec = importlib.util.spec_from_file_location("region_vs_punctual", ROOT / "analyses" / "region_vs_punctual.py")
+    spec = importlib.util.spec_from_file_location(
+        "region_vs_punctual", ROOT / "analyses" / "region_vs_punctual.py"
+    )
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -47,7 +49,10 @@ def _circular_error(found: np.ndarray, truth: np.ndarray, period: float) -> floa
 def extraction_errors(dataset: Dataset) -> pd.DataFrame:
     """Largest centroid-to-pad distance per precision recording, two observation choices."""
     layout = load_builtin_layout("iobject")
-    truth = {r["file"]: r for r in json.loads((dataset.path / "raw" / "ground_truth.json").read_text())["recordings"]}
+    truth = {
+        r["file"]: r
+        for r in json.loads((dataset.path / "raw" / "ground_truth.json").read_text())["recordings"]
+    }
     rows = []
     for row in dataset.catalog.itertuples():
         grasp = iobject_grasp_type(row.grasp_type)
@@ -56,11 +61,22 @@ def extraction_errors(dataset: Dataset) -> pd.DataFrame:
         entry = truth[Path(row.source_path).name]
         pads = np.array([[c["u_m"], c["v_m"]] for c in entry["contacts"]])
         first, last = entry["held_frames"]
-        pressure = dataset.read(row.recording_id).samples[layout.tactels].to_numpy()[(first + last) // 2]
-        for name, options in (("workbench", {}), ("paper literal", dict(pressure_weight=1.0, spatial="separate"))):
+        pressure = (
+            dataset.read(row.recording_id).samples[layout.tactels].to_numpy()[(first + last) // 2]
+        )
+        for name, options in (
+            ("workbench", {}),
+            ("paper literal", dict(pressure_weight=1.0, spatial="separate")),
+        ):
             contacts = extract_contacts(pressure, layout, grasp.n_contacts, shell_point, **options)
-            rows.append({"grasp_type": row.grasp_type, "observation": name,
-                         "error_mm": 1e3 * _circular_error(contacts.sheet_centroids, pads, layout.wrap_u_m)})
+            rows.append(
+                {
+                    "grasp_type": row.grasp_type,
+                    "observation": name,
+                    "error_mm": 1e3
+                    * _circular_error(contacts.sheet_centroids, pads, layout.wrap_u_m),
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -72,28 +88,47 @@ def main() -> None:
     params = parameter_defaults(study.PARAMETERS)
     dataset = Dataset.open(ROOT / "datasets" / "iobject-default")
     catalog = dataset.catalog
-    items = [(str(dataset.path), rid, g) for rid, g in zip(catalog.recording_id, catalog.grasp_type)]
+    items = [
+        (str(dataset.path), rid, g) for rid, g in zip(catalog.recording_id, catalog.grasp_type)
+    ]
 
     start = time.perf_counter()
-    holds = parallel_map(partial(study._evaluate_hold, params=params, seed=0), items, n_jobs=args.jobs)
+    holds = parallel_map(
+        partial(study._evaluate_hold, params=params, seed=0), items, n_jobs=args.jobs
+    )
     hold_s = time.perf_counter() - start
     n_frames = sum(len(h.table) for h in holds)
-    print(f"holds: {len(items)} recordings, {n_frames} frames, {hold_s:.1f} s ({hold_s / n_frames * 1e3:.0f} ms per frame "
-          f"wall, {args.jobs} workers)")
+    print(
+        f"holds: {len(items)} recordings, {n_frames} frames, {hold_s:.1f} s "
+        f"({hold_s / n_frames * 1e3:.0f} ms per frame "
+        f"wall, {args.jobs} workers)"
+    )
 
     chosen = catalog[catalog.grasp_type == params["evolution_grasp_type"]].iloc[0]
     every = np.arange(0, int(chosen.n_samples), params["evolution_stride"])
     chunks = np.array_split(every, 2 * args.jobs)
     start = time.perf_counter()
-    parallel_map(partial(study._evaluate_frames, params=params, seed=0),
-                 [(str(dataset.path), chosen.recording_id, chosen.grasp_type, c) for c in chunks], n_jobs=args.jobs)
+    parallel_map(
+        partial(study._evaluate_frames, params=params, seed=0),
+        [(str(dataset.path), chosen.recording_id, chosen.grasp_type, c) for c in chunks],
+        n_jobs=args.jobs,
+    )
     movement_s = time.perf_counter() - start
-    print(f"time evolution: {len(every)} frames of {chosen.recording_id}, {movement_s:.1f} s (target 60 s)")
+    print(
+        f"time evolution: {len(every)} frames of {chosen.recording_id}, {movement_s:.1f} s (target 60 s)"
+    )
     print(f"study compute: {hold_s + movement_s:.1f} s (target 5 min for the whole study)")
 
     errors = extraction_errors(dataset)
-    summary = errors.groupby("observation")["error_mm"].describe(percentiles=[0.5, 0.9])[["count", "50%", "90%", "max"]]
-    within = errors.assign(within=errors.error_mm < 10).groupby("observation")["within"].mean().rename("share < 10 mm")
+    summary = errors.groupby("observation")["error_mm"].describe(percentiles=[0.5, 0.9])[
+        ["count", "50%", "90%", "max"]
+    ]
+    within = (
+        errors.assign(within=errors.error_mm < 10)
+        .groupby("observation")["within"]
+        .mean()
+        .rename("share < 10 mm")
+    )
     print("\ncontact extraction: largest centroid-to-pad distance on the middle held frame (mm)")
     print(summary.join(within).round(2).to_string())
 

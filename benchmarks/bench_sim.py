@@ -26,9 +26,20 @@ import time
 import numpy as np
 
 from workbench.geometry import PlanarPoseDistribution, make_object
-from workbench.sim import (BARRETT_BH8, DynamicGrasp, DynamicsSettings, GraspWorld, SearchGrid, SimObject,
-                           close_hand, dynamic_close, grasp_quality, pose_uncertainty, thumb_constrained_search,
-                           wrist_from_thumb)
+from workbench.sim import (
+    BARRETT_BH8,
+    DynamicGrasp,
+    DynamicsSettings,
+    GraspWorld,
+    SearchGrid,
+    SimObject,
+    close_hand,
+    dynamic_close,
+    grasp_quality,
+    pose_uncertainty,
+    thumb_constrained_search,
+    wrist_from_thumb,
+)
 from workbench.sim.scoring import QualitySettings
 
 H = BARRETT_BH8
@@ -45,7 +56,9 @@ def placements(n: int, radius: float) -> tuple[np.ndarray, np.ndarray]:
 def warm_up_workers(obj: SimObject, radius: float) -> None:
     """Start the two local worker processes (and their imports) outside the timed runs."""
     points, directions = placements(2, radius)
-    thumb_constrained_search(obj, "precision", points, directions, grid=SearchGrid(step_deg=90.0), n_jobs=2)
+    thumb_constrained_search(
+        obj, "precision", points, directions, grid=SearchGrid(step_deg=90.0), n_jobs=2
+    )
 
 
 def bench_search(objects: dict[str, SimObject], n_placements: int, radius: float) -> float:
@@ -59,15 +72,19 @@ def bench_search(objects: dict[str, SimObject], n_placements: int, radius: float
             elapsed = time.perf_counter() - start
             rates[label, jobs] = result.n_evaluated / elapsed
             valid = (result.candidates["status"] == "ok").mean()
-            print(f"thumb-constrained search, {label:<22} {jobs} worker(s): {result.n_evaluated} candidates in "
-                  f"{elapsed:6.2f} s = {rates[label, jobs]:7.1f}/s ({valid:.0%} valid, "
-                  f"best epsilon {result.best['epsilon']:.3f})")
+            print(
+                f"thumb-constrained search, {label:<22} {jobs} worker(s): {result.n_evaluated} candidates in "
+                f"{elapsed:6.2f} s = {rates[label, jobs]:7.1f}/s ({valid:.0%} valid, "
+                f"best epsilon {result.best['epsilon']:.3f})"
+            )
         print(f"  {label}: speed-up 1 -> 2 workers x{rates[label, 2] / rates[label, 1]:.2f}")
     exact, reduced = objects
     best = max(rates.values())
-    print(f"  thinned hull vs exact (1 worker) x{rates[reduced, 1] / rates[exact, 1]:.2f}; target 150/s "
-          f"{'met' if best >= 150 else 'NOT met'} (best {best:.1f}/s); tote search (40,250 candidates) "
-          f"{TOTE_CANDIDATES / best / 60:.1f} min")
+    print(
+        f"  thinned hull vs exact (1 worker) x{rates[reduced, 1] / rates[exact, 1]:.2f}; target 150/s "
+        f"{'met' if best >= 150 else 'NOT met'} (best {best:.1f}/s); tote search (40,250 candidates) "
+        f"{TOTE_CANDIDATES / best / 60:.1f} min"
+    )
     return rates[exact, 1]
 
 
@@ -78,10 +95,14 @@ def bench_closing(obj: SimObject, radius: float, n: int, kinematic_rate: float) 
     with GraspWorld(H, obj) as world:
         grasps = []
         for pitch, flexion in pairs:
-            wrist = wrist_from_thumb(H, [radius, 0, 0], [1, 0, 0], [0, 0, 1], theta33=pitch, theta3=flexion)
+            wrist = wrist_from_thumb(
+                H, [radius, 0, 0], [1, 0, 0], [0, 0, 1], theta33=pitch, theta3=flexion
+            )
             grasps.append((wrist, {"F3": flexion}))
         start = time.perf_counter()
-        closed = [close_hand(world, w, spread=0.0, preshape=s, closing=("F1", "F2")) for w, s in grasps]
+        closed = [
+            close_hand(world, w, spread=0.0, preshape=s, closing=("F1", "F2")) for w, s in grasps
+        ]
         kinematic = time.perf_counter() - start
         start = time.perf_counter()
         for c in closed:
@@ -91,11 +112,15 @@ def bench_closing(obj: SimObject, radius: float, n: int, kinematic_rate: float) 
         for w, s in grasps:
             dynamic_close(world, w, spread=0.0, preshape=s, closing=("F1", "F2"))
         dynamic = time.perf_counter() - start
-    print(f"closing {n} candidates: kinematic {kinematic / n * 1e3:7.2f} ms each, dynamic {dynamic / n * 1e3:7.2f} ms "
-          f"each, speed-up x{dynamic / kinematic:.1f}")
-    print(f"  epsilon {quality / n * 1e3:.2f} ms per candidate = {quality / (quality + kinematic):.0%} of "
-          f"closing + epsilon; search with dynamic closing would run at "
-          f"{n / (dynamic + quality):.1f} candidates/s against {kinematic_rate:.1f}/s")
+    print(
+        f"closing {n} candidates: kinematic {kinematic / n * 1e3:7.2f} ms each, dynamic {dynamic / n * 1e3:7.2f} ms "
+        f"each, speed-up x{dynamic / kinematic:.1f}"
+    )
+    print(
+        f"  epsilon {quality / n * 1e3:.2f} ms per candidate = {quality / (quality + kinematic):.0%} of "
+        f"closing + epsilon; search with dynamic closing would run at "
+        f"{n / (dynamic + quality):.1f} candidates/s against {kinematic_rate:.1f}/s"
+    )
 
 
 def bench_dynamics(n_samples: int) -> None:
@@ -108,11 +133,15 @@ def bench_dynamics(n_samples: int) -> None:
     rates = {}
     for jobs in (1, 2):
         start = time.perf_counter()
-        result = pose_uncertainty(obj, grasp, errors, n_samples, seed=0, n_jobs=jobs, settings=DynamicsSettings())
+        result = pose_uncertainty(
+            obj, grasp, errors, n_samples, seed=0, n_jobs=jobs, settings=DynamicsSettings()
+        )
         elapsed = time.perf_counter() - start
         rates[jobs] = n_samples / elapsed
-        print(f"pose uncertainty, {jobs} worker(s): {n_samples} dynamic simulations in {elapsed:6.2f} s = "
-              f"{rates[jobs]:5.2f} /s (success rate {result.summary()['success_rate']:.2f})")
+        print(
+            f"pose uncertainty, {jobs} worker(s): {n_samples} dynamic simulations in {elapsed:6.2f} s = "
+            f"{rates[jobs]:5.2f} /s (success rate {result.summary()['success_rate']:.2f})"
+        )
     print(f"  speed-up 1 -> 2 workers x{rates[2] / rates[1]:.2f}")
 
 
@@ -124,9 +153,13 @@ def main() -> None:
     radius = 0.04
     rigid = make_object("sphere", radius=radius)
     sphere = SimObject.from_rigid(rigid)
-    objects = {"exact hull (2562 v)": sphere,
-               "thinned hull (400 v)": SimObject.from_rigid(rigid, max_hull_vertices=400)}
-    print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}; grid {SearchGrid()}")
+    objects = {
+        "exact hull (2562 v)": sphere,
+        "thinned hull (400 v)": SimObject.from_rigid(rigid, max_hull_vertices=400),
+    }
+    print(
+        f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}; grid {SearchGrid()}"
+    )
     rate = bench_search(objects, 2 if args.quick else 6, radius)
     bench_closing(sphere, radius, 10 if args.quick else 30, rate)
     bench_dynamics(4 if args.quick else 12)

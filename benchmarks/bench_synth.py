@@ -46,23 +46,31 @@ def _report(label: str, figures: dict[str, tuple[float, int, int]]) -> tuple[flo
     print(f"\n{label}")
     print(f"{'dataset':<18}{'time s':>9}{'raw MB':>10}{'store MB':>10}{'total MB':>10}")
     for name, (seconds, raw, store) in figures.items():
-        print(f"{name:<18}{seconds:>9.1f}{raw / 1e6:>10.1f}{store / 1e6:>10.1f}{(raw + store) / 1e6:>10.1f}")
+        print(
+            f"{name:<18}{seconds:>9.1f}{raw / 1e6:>10.1f}{store / 1e6:>10.1f}{(raw + store) / 1e6:>10.1f}"
+        )
     seconds = sum(f[0] for f in figures.values())
     size = sum(f[1] + f[2] for f in figures.values())
     print(f"{'all':<18}{seconds:>9.1f}{'':>10}{'':>10}{size / 1e6:>10.1f}")
-    print(f"budget: time {seconds / BUDGET_S:.2f} x of {BUDGET_S:.0f} s, disk {size / BUDGET_BYTES:.2f} x of 1 GB")
+    print(
+        f"budget: time {seconds / BUDGET_S:.2f} x of {BUDGET_S:.0f} s, disk {size / BUDGET_BYTES:.2f} x of 1 GB"
+    )
     return seconds, size
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--jobs", type=int, default=None, help="workers of the parallel build (default: all CPUs)")
+    parser.add_argument(
+        "--jobs", type=int, default=None, help="workers of the parallel build (default: all CPUs)"
+    )
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--only", nargs="*", default=None, help="datasets to build (default: all)")
     parser.add_argument("--no-baseline", action="store_true", help="skip the one-worker baseline")
     args = parser.parse_args()
     names = args.only or list(generators())
-    parallel, _ = _report(f"parallel build (n_jobs={args.jobs or 'all CPUs'})", _build(names, args.seed, args.jobs))
+    parallel, _ = _report(
+        f"parallel build (n_jobs={args.jobs or 'all CPUs'})", _build(names, args.seed, args.jobs)
+    )
     if not args.no_baseline:
         serial, _ = _report("baseline: one worker (n_jobs=1)", _build(names, args.seed, 1))
         print(f"\nspeed-up of the parallel build over one worker: {serial / parallel:.2f} x")

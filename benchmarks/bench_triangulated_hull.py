@@ -49,8 +49,9 @@ def region_sets(rng, count):
         p, n = shell_region(rng, int(rng.integers(50, 201)) if i else 150)
         for reduce in (True, False):
             keep = hull_contacts(p, n) if reduce else np.arange(len(p))
-            w = np.unique(primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3)),
-                          axis=0)
+            w = np.unique(
+                primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3)), axis=0
+            )
             sets.append((f"{len(p)} tactels{' reduced' if reduce else ''}", w))
     return sets
 
@@ -64,8 +65,10 @@ def main():
     start = time.perf_counter()
     quickhull(sets[0][1] - sets[0][1].mean(axis=0))
     print(f"compilation (or loading the cached compilation) {time.perf_counter() - start:.1f} s")
-    print(f"{'set':>22} {'wrenches':>8} {'simplices':>9} {'facets':>13} {'ours ms':>8} "
-          f"{'Qhull ms':>9} {'ratio':>6} {'|dV|/V':>8} {'|dQ1|/Q1':>9}")
+    print(
+        f"{'set':>22} {'wrenches':>8} {'simplices':>9} {'facets':>13} {'ours ms':>8} "
+        f"{'Qhull ms':>9} {'ratio':>6} {'|dV|/V':>8} {'|dQ1|/Q1':>9}"
+    )
     refused = 0
     for label, w in sets:
         centred = w - w.mean(axis=0)
@@ -77,12 +80,16 @@ def main():
             continue
         q1 = np.min(ours.offsets + ours.normals @ w.mean(axis=0))
         q1_ref = np.min(-reference.equations[:, -1] + reference.equations[:, :-1] @ w.mean(axis=0))
-        facets = (f"{distinct_planes(ours.normals, ours.offsets)}/"
-                  f"{distinct_planes(reference.equations[:, :-1], reference.equations[:, -1])}")
-        print(f"{label:>22} {len(w):>8} {len(ours.simplices):>9} {facets:>13} {1e3 * ours_t:>8.1f} "
-              f"{1e3 * qhull_t:>9.1f} {qhull_t / ours_t:>6.1f} "
-              f"{abs(ours.volume - reference.volume) / reference.volume:>8.1e} "
-              f"{abs(q1 - q1_ref) / abs(q1_ref):>9.1e}")
+        facets = (
+            f"{distinct_planes(ours.normals, ours.offsets)}/"
+            f"{distinct_planes(reference.equations[:, :-1], reference.equations[:, -1])}"
+        )
+        print(
+            f"{label:>22} {len(w):>8} {len(ours.simplices):>9} {facets:>13} {1e3 * ours_t:>8.1f} "
+            f"{1e3 * qhull_t:>9.1f} {qhull_t / ours_t:>6.1f} "
+            f"{abs(ours.volume - reference.volume) / reference.volume:>8.1e} "
+            f"{abs(q1 - q1_ref) / abs(q1_ref):>9.1e}"
+        )
     print(f"refused: {refused} of {len(sets)} (facets: ours/Qhull's)")
 
 

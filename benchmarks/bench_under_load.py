@@ -26,8 +26,8 @@ import sys
 import time
 
 import numpy as np
-
 from bench_grasp_quality import MU, shell_region, sphere_grasp, timed
+
 from workbench.grasp import quality_measures
 
 BUSY = "while True: pass"
@@ -35,23 +35,32 @@ BUSY = "while True: pass"
 
 def grasp_mix(rng, per_group: int):
     """``per_group`` random sphere grasps each of 2-4, 5-7 and 8-11 contacts."""
-    return [sphere_grasp(rng, int(rng.integers(lo, hi)))
-            for lo, hi in ((2, 5), (5, 8), (8, 12)) for _ in range(per_group)]
+    return [
+        sphere_grasp(rng, int(rng.integers(lo, hi)))
+        for lo, hi in ((2, 5), (5, 8), (8, 12))
+        for _ in range(per_group)
+    ]
 
 
 def time_all(grasps, repeat: int) -> np.ndarray:
     """Best-of-``repeat`` time of Q1-Q6 of each grasp, in seconds."""
-    return np.array([timed(quality_measures, p, n, mu=MU, center_of_mass=np.zeros(3),
-                           repeat=repeat)[0] for p, n in grasps])
+    return np.array(
+        [
+            timed(quality_measures, p, n, mu=MU, center_of_mass=np.zeros(3), repeat=repeat)[0]
+            for p, n in grasps
+        ]
+    )
 
 
 def report(label: str, idle: np.ndarray, busy: np.ndarray) -> float:
     """Print the medians and totals of both conditions; returns the ratio of the totals."""
     ratio = busy.sum() / idle.sum()
-    print(f"  {label:<28} idle: median {1e3 * np.median(idle):7.2f} ms, total "
-          f"{1e3 * idle.sum():8.1f} ms | busy: median {1e3 * np.median(busy):7.2f} ms, total "
-          f"{1e3 * busy.sum():8.1f} ms | ratio {ratio:5.2f} (worst grasp "
-          f"{np.max(busy / idle):5.2f})")
+    print(
+        f"  {label:<28} idle: median {1e3 * np.median(idle):7.2f} ms, total "
+        f"{1e3 * idle.sum():8.1f} ms | busy: median {1e3 * np.median(busy):7.2f} ms, total "
+        f"{1e3 * busy.sum():8.1f} ms | ratio {ratio:5.2f} (worst grasp "
+        f"{np.max(busy / idle):5.2f})"
+    )
     return ratio
 
 
@@ -63,9 +72,11 @@ def main():
     rng = np.random.default_rng(args.seed)
     mix = grasp_mix(rng, 4 if args.quick else 12)
     regions = [shell_region(rng, 150) for _ in range(3 if args.quick else 8)]
-    time_all(mix[:3] + regions[:1], 1)                       # compile or load the kernels
-    print(f"{len(mix)} sphere grasps of 2-11 contacts, {len(regions)} 150-tactel regions, "
-          f"best of 3; {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")
+    time_all(mix[:3] + regions[:1], 1)  # compile or load the kernels
+    print(
+        f"{len(mix)} sphere grasps of 2-11 contacts, {len(regions)} 150-tactel regions, "
+        f"best of 3; {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}"
+    )
     idle = time_all(mix, 3), time_all(regions, 3)
     busy = [subprocess.Popen([sys.executable, "-c", BUSY]) for _ in range(2)]
     try:
@@ -77,8 +88,10 @@ def main():
             process.kill()
             process.wait()
     print(f"with two busy processes (load average {load:.1f} at the end):")
-    ratios = [report("36-grasp mix" if not args.quick else "grasp mix", idle[0], loaded[0]),
-              report("150-tactel regions", idle[1], loaded[1])]
+    ratios = [
+        report("36-grasp mix" if not args.quick else "grasp mix", idle[0], loaded[0]),
+        report("150-tactel regions", idle[1], loaded[1]),
+    ]
     print(f"largest ratio {max(ratios):.2f} (target: at most 3)")
 
 

@@ -9,10 +9,14 @@ import pytest
 from workbench.data import Recording, RecordingMeta
 
 
-def make_glove_recording(trial: int = 1, n: int = 50, subject: str = "s01", sha256: str | None = None) -> Recording:
+def make_glove_recording(
+    trial: int = 1, n: int = 50, subject: str = "s01", sha256: str | None = None
+) -> Recording:
     """A small valid glove recording with two sensors."""
     t = np.arange(n) / 100.0
-    samples = pd.DataFrame({"time_s": t, "thumb_mcp": np.linspace(0.0, 0.8, n), "index_mcp": np.linspace(0.0, 0.9, n)})
+    samples = pd.DataFrame(
+        {"time_s": t, "thumb_mcp": np.linspace(0.0, 0.8, n), "index_mcp": np.linspace(0.0, 0.9, n)}
+    )
     meta = RecordingMeta(
         modality="glove",
         units={"time_s": "s", "thumb_mcp": "1", "index_mcp": "1"},

@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from workbench.sim.arm_effort import GRAVITY, Arm, Payload, end_effector_trajectory, manipulator_effort, payload_wrench
+from workbench.sim.arm_effort import (
+    GRAVITY,
+    Arm,
+    Payload,
+    end_effector_trajectory,
+    manipulator_effort,
+    payload_wrench,
+)
 
 
 @pytest.fixture(scope="module")
@@ -43,11 +50,17 @@ def test_static_pose_effort_is_gravity_torque_squared_times_duration(arm):
 def test_a_static_payload_adds_its_weight_through_the_jacobian(arm):
     q = np.array([0.0, -0.3, -0.6, 0.0, 0.8, 0.0])
     t, p, quat = _static_tool(arm, q)
-    payload = Payload(mass_kg=0.5, center_of_mass_m=np.array([0.0, 0.0, 0.1]), inertia_kgm2=np.eye(3) * 1e-3)
+    payload = Payload(
+        mass_kg=0.5, center_of_mass_m=np.array([0.0, 0.0, 0.1]), inertia_kgm2=np.eye(3) * 1e-3
+    )
     com, wrench = payload_wrench(t, p, quat, payload)
-    np.testing.assert_allclose(wrench[:, :3], np.tile(-payload.mass_kg * GRAVITY, (len(t), 1)), atol=1e-9)
+    np.testing.assert_allclose(
+        wrench[:, :3], np.tile(-payload.mass_kg * GRAVITY, (len(t), 1)), atol=1e-9
+    )
     np.testing.assert_allclose(wrench[:, 3:], 0.0, atol=1e-9)
-    loaded = manipulator_effort(arm, t, p, quat, np.zeros(3), np.array([0, 0, 0, 1.0]), payload=payload, initial_q=q)
+    loaded = manipulator_effort(
+        arm, t, p, quat, np.zeros(3), np.array([0, 0, 0, 1.0]), payload=payload, initial_q=q
+    )
     bare = manipulator_effort(arm, t, p, quat, np.zeros(3), np.array([0, 0, 0, 1.0]), initial_q=q)
     assert loaded.q_e > bare.q_e
 
@@ -76,7 +89,9 @@ def test_payload_wrench_of_a_spinning_tool():
 def test_unreachable_motion_is_rejected(arm):
     t = np.arange(20) * 0.01
     far = np.tile([3.0, 0.0, 0.5], (len(t), 1))
-    effort = manipulator_effort(arm, t, far, np.tile([0, 0, 0, 1.0], (len(t), 1)), np.zeros(3), np.array([0, 0, 0, 1.0]))
+    effort = manipulator_effort(
+        arm, t, far, np.tile([0, 0, 0, 1.0], (len(t), 1)), np.zeros(3), np.array([0, 0, 0, 1.0])
+    )
     assert not effort.feasible and "sample 0" in effort.reason and "unreachable" in effort.reason
     assert np.isnan(effort.q_e)
 
@@ -87,5 +102,9 @@ def test_end_effector_trajectory_inverts_the_grasp():
     ee_p, ee_q = end_effector_trajectory(np.array([[0.4, 0.1, 0.2]]), tool_q, grasp_p, grasp_q)
     # composing the end effector with the grasp gives the tool back
     tool_again = Rotation.from_quat(ee_q) * Rotation.from_quat(grasp_q)
-    np.testing.assert_allclose((tool_again * Rotation.from_quat(tool_q).inv()).magnitude(), 0.0, atol=1e-12)
-    np.testing.assert_allclose(ee_p + Rotation.from_quat(ee_q).apply(grasp_p), [[0.4, 0.1, 0.2]], atol=1e-12)
+    np.testing.assert_allclose(
+        (tool_again * Rotation.from_quat(tool_q).inv()).magnitude(), 0.0, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        ee_p + Rotation.from_quat(ee_q).apply(grasp_p), [[0.4, 0.1, 0.2]], atol=1e-12
+    )

@@ -6,15 +6,17 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import make_glove_recording
+
 from workbench import __version__
 from workbench.cli import main
 from workbench.data import Dataset
 
 
 def run_cli(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "workbench", *args], capture_output=True, text=True, env=env)
+    return subprocess.run(
+        [sys.executable, "-m", "workbench", *args], capture_output=True, text=True, env=env
+    )
 
 
 def invoke(capsys, *args: str) -> tuple[int, str, str]:
@@ -38,7 +40,12 @@ def test_help_and_version(capsys):
 
 
 def test_usage_errors_are_one_line_with_status_2(capsys):
-    for args in (("datasets", "show"), ("nonsense",), ("ingest", "eeg", "x.csv", "--dataset", "d"), ("run",)):
+    for args in (
+        ("datasets", "show"),
+        ("nonsense",),
+        ("ingest", "eeg", "x.csv", "--dataset", "d"),
+        ("run",),
+    ):
         code, out, err = invoke(capsys, *args)
         assert code == 2, args
         assert err.count("\n") == 1 and err.startswith("workbench: error: "), err
@@ -58,7 +65,9 @@ def test_bad_data_is_one_line_with_status_1_and_debug_shows_the_traceback(tmp_pa
 def test_datasets_show_and_list(tmp_path, capsys):
     ds = Dataset.create(tmp_path / "demo", description="two trials")
     ds.add([make_glove_recording(trial=1), make_glove_recording(trial=2)])
-    code, out, _ = invoke(capsys, "datasets", "show", str(tmp_path / "demo"), "--quiet", "-q", "trial == 2")
+    code, out, _ = invoke(
+        capsys, "datasets", "show", str(tmp_path / "demo"), "--quiet", "-q", "trial == 2"
+    )
     assert code == 0
     assert "glove-s01-mug-medium_wrap-t02" in out and "t01" not in out and "1 of 2" in out
     code, out, _ = invoke(capsys, "datasets", "list", str(tmp_path))

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from test_cli import invoke
 from test_dataset import snapshot
+
 from workbench.data import Dataset
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
@@ -14,7 +15,9 @@ SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 
 def test_ingest_detects_formats_and_applies_labels(tmp_path, capsys):
     files = sorted(str(p) for p in (SAMPLES / "glove").glob("*5dt*.csv"))
-    code, out, err = invoke(capsys, "ingest", "glove", *files, "--dataset", str(tmp_path / "ds"), "--quiet")
+    code, out, err = invoke(
+        capsys, "ingest", "glove", *files, "--dataset", str(tmp_path / "ds"), "--quiet"
+    )
     assert code == 0, err
     assert f"added {len(files)} recording(s)" in out
     catalog = Dataset.open(tmp_path / "ds").catalog
@@ -22,11 +25,31 @@ def test_ingest_detects_formats_and_applies_labels(tmp_path, capsys):
     assert sorted(catalog.recording_id) == sorted(f"glove-{Path(f).stem}" for f in files)
     code, out, _ = invoke(capsys, "ingest", "glove", *files, "--dataset", str(tmp_path / "ds"))
     assert code == 0 and f"{len(files)} already present" in out
-    code, _, err = invoke(capsys, "ingest", "glove", files[0], "--dataset", str(tmp_path / "labelled"), "--meta", "subject=s07", "--meta", "trial=4")
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        files[0],
+        "--dataset",
+        str(tmp_path / "labelled"),
+        "--meta",
+        "subject=s07",
+        "--meta",
+        "trial=4",
+    )
     assert code == 0, err
     row = Dataset.open(tmp_path / "labelled").catalog.iloc[0]
     assert (row.recording_id, row.subject, row.trial) == ("glove-s07-t04", "s07", 4)
-    code, _, err = invoke(capsys, "ingest", "glove", *files[:2], "--dataset", str(tmp_path / "clash"), "--meta", "subject=s07")
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        *files[:2],
+        "--dataset",
+        str(tmp_path / "clash"),
+        "--meta",
+        "subject=s07",
+    )
     assert code == 1 and "both be named 'glove-s07'" in err
     assert not (tmp_path / "clash").exists()
 
@@ -34,13 +57,35 @@ def test_ingest_detects_formats_and_applies_labels(tmp_path, capsys):
 def test_name_pattern_and_manifest(tmp_path, capsys):
     source = tmp_path / "s03_mug_medium_wrap_t2.csv"
     shutil.copy(SAMPLES / "glove" / "s01_medium_wrap_5dt_scaled.csv", source)
-    code, _, err = invoke(capsys, "ingest", "glove", str(source), "--dataset", str(tmp_path / "a"), "--name-pattern", "{subject}_{object}_{grasp_type}_t{trial}")
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        str(source),
+        "--dataset",
+        str(tmp_path / "a"),
+        "--name-pattern",
+        "{subject}_{object}_{grasp_type}_t{trial}",
+    )
     assert code == 0, err
     row = Dataset.open(tmp_path / "a").catalog.iloc[0]
     assert (row.subject, row.object, row.grasp_type, row.trial) == ("s03", "mug", "medium_wrap", 2)
     manifest = tmp_path / "manifest.csv"
-    manifest.write_text(f"file,subject,object,grasp_type,trial\n{source.name},s09,jar,power_sphere,5\n")
-    code, _, err = invoke(capsys, "ingest", "glove", str(source), "--dataset", str(tmp_path / "b"), "--manifest", str(manifest), "--meta", "trial=6")
+    manifest.write_text(
+        f"file,subject,object,grasp_type,trial\n{source.name},s09,jar,power_sphere,5\n"
+    )
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        str(source),
+        "--dataset",
+        str(tmp_path / "b"),
+        "--manifest",
+        str(manifest),
+        "--meta",
+        "trial=6",
+    )
     assert code == 0, err
     row = Dataset.open(tmp_path / "b").catalog.iloc[0]
     assert (row.subject, row.object, row.grasp_type, row.trial) == ("s09", "jar", "power_sphere", 6)
@@ -51,22 +96,46 @@ def test_a_bad_file_among_good_ones_leaves_the_dataset_unchanged(tmp_path, capsy
     invoke(capsys, "ingest", "glove", good[0], "--dataset", str(tmp_path / "ds"))
     before = snapshot(tmp_path / "ds")
     bad = Path(__file__).parent / "data" / "bad" / "glove" / "glove_non_numeric_cell.csv"
-    code, out, err = invoke(capsys, "ingest", "glove", *good[1:], str(bad), "--dataset", str(tmp_path / "ds"))
+    code, out, err = invoke(
+        capsys, "ingest", "glove", *good[1:], str(bad), "--dataset", str(tmp_path / "ds")
+    )
     assert code == 1
     assert err.count("\n") == 1 and "glove_non_numeric_cell.csv" in err and "line" in err
     assert snapshot(tmp_path / "ds") == before
 
 
 def test_reader_options_need_a_format(tmp_path, capsys):
-    code, _, err = invoke(capsys, "ingest", "glove", str(SAMPLES / "glove" / "cyberglove18.tsv"), "--dataset", str(tmp_path / "ds"), "-o", "x=1")
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        str(SAMPLES / "glove" / "cyberglove18.tsv"),
+        "--dataset",
+        str(tmp_path / "ds"),
+        "-o",
+        "x=1",
+    )
     assert code == 2 and "need --format" in err
-    code, _, err = invoke(capsys, "ingest", "glove", str(SAMPLES / "glove" / "cyberglove18.tsv"), "--dataset", str(tmp_path / "ds"), "--format", "5dt-csv", "-o", "nonsense=1")
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        str(SAMPLES / "glove" / "cyberglove18.tsv"),
+        "--dataset",
+        str(tmp_path / "ds"),
+        "--format",
+        "5dt-csv",
+        "-o",
+        "nonsense=1",
+    )
     assert code == 2 and "no option 'nonsense'" in err
 
 
 def test_datasets_show_a_dataset_ingested_without_trials(tmp_path, capsys):
     files = sorted(str(p) for p in (SAMPLES / "glove").glob("*5dt*.csv"))
-    code, _, err = invoke(capsys, "ingest", "glove", *files, "--dataset", str(tmp_path / "ds"), "--quiet")
+    code, _, err = invoke(
+        capsys, "ingest", "glove", *files, "--dataset", str(tmp_path / "ds"), "--quiet"
+    )
     assert code == 0, err
     code, out, err = invoke(capsys, "datasets", "show", str(tmp_path / "ds"))
     assert code == 0, err
@@ -91,18 +160,45 @@ def test_ingest_refuses_an_ambiguous_name_and_settles_one_by_the_taxonomy(tmp_pa
     pattern = "{subject}_{object}_{grasp_type}_t{trial}"
     ambiguous = tmp_path / "s01_bottle_cap_tripod_t1.csv"
     shutil.copy(SAMPLES / "glove" / "s01_medium_wrap_5dt_scaled.csv", ambiguous)
-    code, _, err = invoke(capsys, "ingest", "glove", str(ambiguous), "--dataset", str(tmp_path / "a"), "--name-pattern", pattern)
-    assert code == 1 and err.count("\n") == 1 and "more than one way" in err and "s01_bottle_cap_tripod_t1" in err
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        str(ambiguous),
+        "--dataset",
+        str(tmp_path / "a"),
+        "--name-pattern",
+        pattern,
+    )
+    assert (
+        code == 1
+        and err.count("\n") == 1
+        and "more than one way" in err
+        and "s01_bottle_cap_tripod_t1" in err
+    )
     assert not (tmp_path / "a").exists()
-    settled = tmp_path / "s01_bottle-cap_medium_wrap_t1.csv"  # medium_wrap is a grasp type, wrap is not
+    settled = (
+        tmp_path / "s01_bottle-cap_medium_wrap_t1.csv"
+    )  # medium_wrap is a grasp type, wrap is not
     ambiguous.rename(settled)
-    code, _, err = invoke(capsys, "ingest", "glove", str(settled), "--dataset", str(tmp_path / "a"), "--name-pattern", pattern)
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        str(settled),
+        "--dataset",
+        str(tmp_path / "a"),
+        "--name-pattern",
+        pattern,
+    )
     assert code == 0, err
     row = Dataset.open(tmp_path / "a").catalog.iloc[0]
     assert (row.subject, row.object, row.grasp_type) == ("s01", "bottle-cap", "medium_wrap")
 
 
-def test_a_manifest_keyed_by_relative_paths_labels_files_and_reports_the_rest(tmp_path, capsys, monkeypatch):
+def test_a_manifest_keyed_by_relative_paths_labels_files_and_reports_the_rest(
+    tmp_path, capsys, monkeypatch
+):
     (tmp_path / "raw").mkdir()
     files = [tmp_path / "raw" / name for name in ("a.csv", "b.csv")]
     for file, sample in zip(files, sorted((SAMPLES / "glove").glob("*5dt*.csv"))):
@@ -110,14 +206,37 @@ def test_a_manifest_keyed_by_relative_paths_labels_files_and_reports_the_rest(tm
     manifest = tmp_path / "manifest.csv"
     manifest.write_text("file,subject,trial\nraw/a.csv,s01,1\nraw/b.csv,s02,2\nraw/c.csv,s03,3\n")
     monkeypatch.chdir(tmp_path / "raw")
-    code, out, err = invoke(capsys, "ingest", "glove", "a.csv", "b.csv", "--dataset", str(tmp_path / "ds"), "--manifest", str(manifest))
+    code, out, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        "a.csv",
+        "b.csv",
+        "--dataset",
+        str(tmp_path / "ds"),
+        "--manifest",
+        str(manifest),
+    )
     assert code == 0, err
     assert "added 2 recording(s)" in out
-    assert err.strip() == f"workbench: warning: {manifest}: 1 row(s) matched no file given: 'raw/c.csv' (line 4)"
+    assert (
+        err.strip()
+        == f"workbench: warning: {manifest}: 1 row(s) matched no file given: 'raw/c.csv' (line 4)"
+    )
     catalog = Dataset.open(tmp_path / "ds").catalog
     assert sorted(zip(catalog.subject, catalog.trial)) == [("s01", 1), ("s02", 2)]
     manifest.write_text("file,subject,trial\nraw/a.csv,s01,1\n")
-    code, _, err = invoke(capsys, "ingest", "glove", "a.csv", "b.csv", "--dataset", str(tmp_path / "ds2"), "--manifest", str(manifest))
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        "a.csv",
+        "b.csv",
+        "--dataset",
+        str(tmp_path / "ds2"),
+        "--manifest",
+        str(manifest),
+    )
     assert code == 1 and err.count("\n") == 1 and "no row names 1 of the files given: b.csv" in err
     assert not (tmp_path / "ds2").exists()
 
@@ -125,10 +244,30 @@ def test_a_manifest_keyed_by_relative_paths_labels_files_and_reports_the_rest(tm
 def test_labels_that_cannot_be_ids_as_they_are(tmp_path, capsys):
     files = sorted(str(p) for p in (SAMPLES / "glove").glob("*5dt*.csv"))[:2]
     for index, (subject, file) in enumerate(zip(("日本", "中国"), files)):
-        code, _, err = invoke(capsys, "ingest", "glove", file, "--dataset", str(tmp_path / "ds"), "--meta", f"subject={subject}", "--meta", f"object={'x' * 300}")
+        code, _, err = invoke(
+            capsys,
+            "ingest",
+            "glove",
+            file,
+            "--dataset",
+            str(tmp_path / "ds"),
+            "--meta",
+            f"subject={subject}",
+            "--meta",
+            f"object={'x' * 300}",
+        )
         assert code == 0, err
         assert len(Dataset.open(tmp_path / "ds")) == index + 1
-    code, _, err = invoke(capsys, "ingest", "glove", files[0], "--dataset", str(tmp_path / "big"), "--meta", "trial=99999999999999999999")
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        files[0],
+        "--dataset",
+        str(tmp_path / "big"),
+        "--meta",
+        "trial=99999999999999999999",
+    )
     assert code == 2 and err.count("\n") == 1 and "field 'trial'" in err
     assert not (tmp_path / "big").exists()
 
@@ -141,11 +280,15 @@ def test_ingest_waits_a_bounded_time_for_another_writer(tmp_path, capsys):
     invoke(capsys, "ingest", "glove", files[0], "--dataset", str(tmp_path / "ds"))
     before = snapshot(tmp_path / "ds")
     with writer_lock(tmp_path / "ds", 0):
-        code, out, err = invoke(capsys, "ingest", "glove", files[1], "--dataset", str(tmp_path / "ds"), "--wait", "0.2")
+        code, out, err = invoke(
+            capsys, "ingest", "glove", files[1], "--dataset", str(tmp_path / "ds"), "--wait", "0.2"
+        )
     assert code == 1 and out == "" and err.count("\n") == 1
     assert "another process is writing to this dataset; gave up after waiting 0.2 s" in err
     assert snapshot(tmp_path / "ds") == before
-    code, _, err = invoke(capsys, "ingest", "glove", files[1], "--dataset", str(tmp_path / "ds"), "--wait", "-1")
+    code, _, err = invoke(
+        capsys, "ingest", "glove", files[1], "--dataset", str(tmp_path / "ds"), "--wait", "-1"
+    )
     assert code == 2
     code, out, _ = invoke(capsys, "ingest", "--help")
     assert f"[default: {DEFAULT_WAIT_S:g}]" in out

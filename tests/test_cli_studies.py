@@ -5,16 +5,16 @@ from __future__ import annotations
 import json
 import os
 import socket
-import subprocess
 import stat
+import subprocess
 import sys
 import textwrap
 import time
 from pathlib import Path
 
 import pytest
-
 from test_cli import invoke, run_cli
+
 from workbench.data import Dataset
 from workbench.synth import generators
 
@@ -81,7 +81,9 @@ def cli(monkeypatch, capsys):
 
 
 def one_line(result) -> str:
-    assert result.stderr.count("\n") == 1 and result.stderr.startswith("workbench: error: "), result.stderr
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("workbench: error: "), (
+        result.stderr
+    )
     return result.stderr
 
 
@@ -100,14 +102,20 @@ def test_reproduce_runs_every_study_and_reports_the_failed_one(tmp_path, cli):
     assert "1 of 3 studies failed (b_broken)" in one_line(result)
     assert "b_broken: failed: RuntimeError: the solver diverged" in result.stdout
     for study in ("a_first", "c_last"):  # the study after the failed one ran too
-        assert (root / "reports" / study / "values.csv").read_text().splitlines() == ["n,mu", "3,0.5"]
+        assert (root / "reports" / study / "values.csv").read_text().splitlines() == [
+            "n,mu",
+            "3,0.5",
+        ]
     assert not (root / "reports" / "b_broken").exists()
     page = (root / "reports" / "index.html").read_text()
-    section = page[page.index('<section id="b_broken">'):]
+    section = page[page.index('<section id="b_broken">') :]
     section = section[: section.index("</section>")]
     assert "Study b_broken" in section and "The last run failed" in section
     assert "RuntimeError: the solver diverged" in section and "iteration 3" not in section
-    assert '<a href="#b_broken">Study b_broken (failed)</a>' in page and '<section id="c_last">' in page
+    assert (
+        '<a href="#b_broken">Study b_broken (failed)</a>' in page
+        and '<section id="c_last">' in page
+    )
     record = json.loads((root / "reports" / "b_broken.failed.json").read_text())
     assert record["error"] == "RuntimeError: the solver diverged"
 
@@ -130,7 +138,11 @@ def test_a_failed_rerun_keeps_its_previous_results_under_the_mark(tmp_path, cli)
     assert (root / "reports" / "demo" / "values.csv").is_file()
     assert cli(root, "report").returncode == 0
     page = (root / "reports" / "index.html").read_text()
-    assert "The last run failed" in page and "last run that went through" in page and "values.csv" in page
+    assert (
+        "The last run failed" in page
+        and "last run that went through" in page
+        and "values.csv" in page
+    )
 
 
 def test_report_names_a_broken_manifest(tmp_path, cli):
@@ -139,7 +151,9 @@ def test_report_names_a_broken_manifest(tmp_path, cli):
     (root / "reports" / "demo" / "manifest.json").write_text("{not json")
     result = cli(root, "report")
     assert result.returncode == 1
-    assert f"{root / 'reports' / 'demo' / 'manifest.json'}, line 1: invalid JSON" in one_line(result)
+    assert f"{root / 'reports' / 'demo' / 'manifest.json'}, line 1: invalid JSON" in one_line(
+        result
+    )
 
 
 # -- exit codes and checks before any work ----------------------------------------
@@ -167,14 +181,23 @@ def test_a_bad_metric_for_grasp_recognition_is_refused_at_once(tmp_path, cli):
     (tmp_path / "analyses").symlink_to(ROOT / "analyses")  # the real studies, no datasets at all
     result = cli(tmp_path, "run", "grasp_recognition", "--set", "metric=euclid")
     assert result.returncode == 2
-    assert "parameter metric of study grasp_recognition must be a str, one of 'hausdorff'" in one_line(result)
+    assert (
+        "parameter metric of study grasp_recognition must be a str, one of 'hausdorff'"
+        in one_line(result)
+    )
     result = cli(tmp_path, "run", "region_vs_punctual", "--set", "held_fraction=1.5")
     assert result.returncode == 2 and "must be a float > 0 and <= 1, got 1.5" in one_line(result)
 
 
 @pytest.mark.parametrize("jobs", ["0", "-2"])
 @pytest.mark.parametrize(
-    "command", [("run", "demo"), ("reproduce",), ("datasets", "make"), ("ingest", "glove", "x.csv", "--dataset", "d")]
+    "command",
+    [
+        ("run", "demo"),
+        ("reproduce",),
+        ("datasets", "make"),
+        ("ingest", "glove", "x.csv", "--dataset", "d"),
+    ],
 )
 def test_jobs_below_one_is_bad_usage(tmp_path, command, jobs, cli):
     root = make_root(tmp_path, {"demo": STUDY})
@@ -186,7 +209,13 @@ def test_jobs_below_one_is_bad_usage(tmp_path, command, jobs, cli):
 
 # -- the scheduler --------------------------------------------------------------------
 @pytest.mark.parametrize(
-    "command", [("run", "demo"), ("reproduce",), ("datasets", "make"), ("ingest", "glove", "x.csv", "--dataset", "d")]
+    "command",
+    [
+        ("run", "demo"),
+        ("reproduce",),
+        ("datasets", "make"),
+        ("ingest", "glove", "x.csv", "--dataset", "d"),
+    ],
 )
 def test_a_scheduler_that_does_not_answer_is_one_line_at_once(tmp_path, command):
     root = make_root(tmp_path, {"demo": STUDY})
@@ -204,7 +233,9 @@ def test_a_scheduler_that_does_not_answer_is_one_line_at_once(tmp_path, command)
 def test_the_scheduler_option_is_checked_even_for_a_study_that_never_maps(tmp_path, cli):
     root = make_root(tmp_path, {"demo": STUDY})  # the demo study does no parallel work
     result = cli(root, "run", "demo", "--scheduler", "nonsense")
-    assert result.returncode == 2 and "cannot use 'nonsense' as a Dask scheduler" in one_line(result)
+    assert result.returncode == 2 and "cannot use 'nonsense' as a Dask scheduler" in one_line(
+        result
+    )
     assert not (root / "started_demo").exists()
 
 
@@ -215,7 +246,7 @@ def test_a_peer_that_never_answers_is_not_a_scheduler(tmp_path):
     with socket.socket() as silent:
         silent.bind(("127.0.0.1", 0))
         silent.listen()
-        address = "tcp://127.0.0.1:%d" % silent.getsockname()[1]
+        address = f"tcp://127.0.0.1:{silent.getsockname()[1]}"
         start = time.perf_counter()
         with pytest.raises(SchedulerError, match="no Dask scheduler answers"):
             check_scheduler(address, timeout=0.5)
@@ -228,7 +259,12 @@ def test_a_live_scheduler_passes_the_check_and_runs_the_study(tmp_path, cli):
 
     root = make_root(tmp_path, {"demo": STUDY})
     with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+        n_workers=1,
+        threads_per_worker=1,
+        processes=False,
+        protocol="tcp",
+        host="127.0.0.1",
+        dashboard_address=None,
     ) as cluster:
         assert check_scheduler(cluster.scheduler_address) == cluster.scheduler_address
         result = cli(root, "run", "demo", "--quiet", "--scheduler", cluster.scheduler_address)
@@ -262,18 +298,31 @@ def test_run_never_replaces_or_deletes_a_folder_it_did_not_write(tmp_path, cli):
     result = cli(root, "run", "demo", "--quiet")
     assert result.returncode == 1
     assert f"{mine}: not replacing it" in one_line(result) and "no manifest.json" in result.stderr
-    assert (mine / "notes.txt").read_text() == "keep me" and (lookalike / "draft.txt").read_text() == "keep me too"
+    assert (mine / "notes.txt").read_text() == "keep me" and (
+        lookalike / "draft.txt"
+    ).read_text() == "keep me too"
     assert not (root / "started_demo").exists()
-    assert sorted(p.name for p in (root / "reports").iterdir()) == [".demo.partial", "demo", "demo.failed.json"]
-    assert "not replacing it" in json.loads((root / "reports" / "demo.failed.json").read_text())["error"]
+    assert sorted(p.name for p in (root / "reports").iterdir()) == [
+        ".demo.partial",
+        "demo",
+        "demo.failed.json",
+    ]
+    assert (
+        "not replacing it"
+        in json.loads((root / "reports" / "demo.failed.json").read_text())["error"]
+    )
 
-    (mine / "manifest.json").write_text(json.dumps({"study": "other"}))  # the results of another study
+    (mine / "manifest.json").write_text(
+        json.dumps({"study": "other"})
+    )  # the results of another study
     assert cli(root, "run", "demo", "--quiet").returncode == 1 and (mine / "notes.txt").exists()
 
     (mine / "notes.txt").unlink()
     (mine / "manifest.json").unlink()
     mine.rmdir()
-    assert cli(root, "run", "demo", "--quiet").returncode == 0  # its own folder is replaced, run after run
+    assert (
+        cli(root, "run", "demo", "--quiet").returncode == 0
+    )  # its own folder is replaced, run after run
     assert cli(root, "run", "demo", "--quiet", "--set", "n=4").returncode == 0
     assert (mine / "values.csv").read_text().splitlines()[1] == "4,0.5"
     assert sorted(p.name for p in (root / "reports").iterdir()) == [".demo.partial", "demo"]

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
 from conftest import make_glove_recording
+
 from workbench.data import CATALOG_COLUMNS, Dataset, make_recording_id, read_recording_file
 from workbench.errors import DatasetError
 
@@ -27,7 +27,11 @@ def test_round_trip(tmp_path):
     ds = Dataset.create(tmp_path / "ds", description="test")
     recs = [make_glove_recording(trial=t) for t in (1, 2, 3)]
     result = ds.add(recs)
-    assert result.added == ["glove-s01-mug-medium_wrap-t01", "glove-s01-mug-medium_wrap-t02", "glove-s01-mug-medium_wrap-t03"]
+    assert result.added == [
+        "glove-s01-mug-medium_wrap-t01",
+        "glove-s01-mug-medium_wrap-t02",
+        "glove-s01-mug-medium_wrap-t03",
+    ]
     reopened = Dataset.open(tmp_path / "ds")
     assert list(reopened.catalog.columns) == list(CATALOG_COLUMNS)
     assert len(reopened) == 3
@@ -72,13 +76,20 @@ def test_conflicting_ids_and_relabelled_sources_are_refused(tmp_path):
     with pytest.raises(DatasetError, match="already in the dataset"):
         ds.add([same_file_other_labels])
     with pytest.raises(DatasetError, match="both be named"):
-        ds.add([make_glove_recording(trial=7, sha256="a" * 64), make_glove_recording(trial=7, sha256="b" * 64)])
+        ds.add(
+            [
+                make_glove_recording(trial=7, sha256="a" * 64),
+                make_glove_recording(trial=7, sha256="b" * 64),
+            ]
+        )
 
 
 def test_ids_are_readable_and_fall_back_to_the_file_stem():
     rec = make_glove_recording(trial=3)
     assert make_recording_id(rec.meta) == "glove-s01-mug-medium_wrap-t03"
-    bare = rec.meta.replace(subject=None, object=None, grasp_type=None, trial=None, source_path="/x/Take 12.csv")
+    bare = rec.meta.replace(
+        subject=None, object=None, grasp_type=None, trial=None, source_path="/x/Take 12.csv"
+    )
     assert make_recording_id(bare) == "glove-take_12"
 
 
@@ -144,14 +155,18 @@ def test_open_errors(tmp_path):
 
 def test_writes_are_deterministic(tmp_path):
     for name in ("a", "b"):
-        Dataset.create(tmp_path / name, name="same").add([make_glove_recording(trial=t) for t in (1, 2)])
+        Dataset.create(tmp_path / name, name="same").add(
+            [make_glove_recording(trial=t) for t in (1, 2)]
+        )
     assert snapshot(tmp_path / "a") == snapshot(tmp_path / "b")
     assert isinstance(pd.read_parquet(tmp_path / "a" / "catalog.parquet"), pd.DataFrame)
 
 
 def test_sources_inside_the_dataset_are_recorded_relative_to_it(tmp_path):
     ds = Dataset.create(tmp_path / "ds")
-    inside = make_glove_recording(trial=1).with_meta(source_path=str(tmp_path / "ds" / "raw" / "a.csv"))
+    inside = make_glove_recording(trial=1).with_meta(
+        source_path=str(tmp_path / "ds" / "raw" / "a.csv")
+    )
     outside = make_glove_recording(trial=2).with_meta(source_path=str(tmp_path / "elsewhere.csv"))
     ds.add([inside, outside])
     reopened = Dataset.open(tmp_path / "ds")
@@ -172,15 +187,23 @@ def tampered_catalog(folder: Path, **columns) -> Path:
     return file
 
 
-@pytest.mark.parametrize("rid", ["../../secret", "glove-s01/../../x", "/etc/passwd", "", "Glove-S01", "a" * 201])
+@pytest.mark.parametrize(
+    "rid", ["../../secret", "glove-s01/../../x", "/etc/passwd", "", "Glove-S01", "a" * 201]
+)
 def test_ids_read_from_a_catalog_are_checked_like_new_ones(tmp_path, rid):
     folder = tmp_path / "ds"
     Dataset.create(folder).add([make_glove_recording()])
-    (tmp_path / "secret.parquet").write_bytes((folder / "recordings" / "glove-s01-mug-medium_wrap-t01.parquet").read_bytes())
+    (tmp_path / "secret.parquet").write_bytes(
+        (folder / "recordings" / "glove-s01-mug-medium_wrap-t01.parquet").read_bytes()
+    )
     file = tampered_catalog(folder, recording_id=[rid])
     with pytest.raises(DatasetError) as caught:
         Dataset.open(folder).read(rid)
-    assert caught.value.path == file and caught.value.field == "recording_id" and repr(rid) in str(caught.value)
+    assert (
+        caught.value.path == file
+        and caught.value.field == "recording_id"
+        and repr(rid) in str(caught.value)
+    )
 
 
 def test_a_catalog_listing_an_id_twice_is_refused(tmp_path):
@@ -212,7 +235,12 @@ def test_damaged_dataset_files_give_one_typed_error_naming_the_file(tmp_path):
         Dataset.open(folder)
     assert caught.value.field == "n_samples"
     (folder / "catalog.parquet").write_bytes(good_catalog)
-    for text, kind in (("[1, 2]", "an array"), ('"name"', "a string"), ("null", "null"), ("3", "a number")):
+    for text, kind in (
+        ("[1, 2]", "an array"),
+        ('"name"', "a string"),
+        ("null", "null"),
+        ("3", "a number"),
+    ):
         (folder / "dataset.json").write_text(text)
         with pytest.raises(DatasetError, match=f"must hold a JSON object, not {kind}") as caught:
             Dataset.open(folder)
@@ -241,7 +269,10 @@ def test_a_failed_first_ingest_leaves_a_folder_that_was_not_a_dataset_as_it_was(
     assert not (tmp_path / "new").exists()
     ds = Dataset.open_or_new(folder)
     ds.add([make_glove_recording(trial=1)])
-    assert Dataset.open(folder).ids() == ["glove-s01-mug-medium_wrap-t01"] and (folder / "notes.txt").is_file()
+    assert (
+        Dataset.open(folder).ids() == ["glove-s01-mug-medium_wrap-t01"]
+        and (folder / "notes.txt").is_file()
+    )
 
 
 @pytest.mark.parametrize("leftover", ["catalog.parquet", "recordings/x.parquet"])
@@ -259,16 +290,21 @@ def test_non_ascii_labels_give_distinct_readable_ids():
     a = make_recording_id(make_glove_recording().meta.replace(subject="日本"))
     b = make_recording_id(make_glove_recording().meta.replace(subject="中国"))
     assert a != b and a.startswith("glove-") and a.endswith("-mug-medium_wrap-t01")
-    assert make_recording_id(make_glove_recording().meta.replace(subject="José", object="Crème brûlée")) == (
-        "glove-jose-creme_brulee-medium_wrap-t01"
-    )
+    assert make_recording_id(
+        make_glove_recording().meta.replace(subject="José", object="Crème brûlée")
+    ) == ("glove-jose-creme_brulee-medium_wrap-t01")
     mixed = make_recording_id(make_glove_recording().meta.replace(subject="s01_日本"))
     assert mixed.split("-")[1].startswith("s01_") and len(mixed.split("-")[1]) == len("s01_") + 8
 
 
 def test_non_ascii_labels_can_be_stored_side_by_side(tmp_path):
     ds = Dataset.create(tmp_path / "ds")
-    ds.add([make_glove_recording(sha256="a" * 64).with_meta(subject="日本"), make_glove_recording(sha256="b" * 64).with_meta(subject="中国")])
+    ds.add(
+        [
+            make_glove_recording(sha256="a" * 64).with_meta(subject="日本"),
+            make_glove_recording(sha256="b" * 64).with_meta(subject="中国"),
+        ]
+    )
     reopened = Dataset.open(tmp_path / "ds")
     assert sorted(reopened.catalog.subject) == sorted(["日本", "中国"])
     assert all(reopened.read(rid).meta.subject in ("日本", "中国") for rid in reopened.ids())
@@ -277,11 +313,24 @@ def test_non_ascii_labels_can_be_stored_side_by_side(tmp_path):
 def test_long_labels_are_cut_and_stay_unique(tmp_path):
     long_a, long_b = "x" * 299 + "a", "x" * 299 + "b"
     ds = Dataset.create(tmp_path / "ds")
-    ds.add([make_glove_recording(sha256="a" * 64).with_meta(object=long_a), make_glove_recording(sha256="b" * 64).with_meta(object=long_b)])
+    ds.add(
+        [
+            make_glove_recording(sha256="a" * 64).with_meta(object=long_a),
+            make_glove_recording(sha256="b" * 64).with_meta(object=long_b),
+        ]
+    )
     ids = Dataset.open(tmp_path / "ds").ids()
-    assert len(set(ids)) == 2 and all(len(rid) <= 200 and rid.startswith("glove-s01-xxxx") for rid in ids)
+    assert len(set(ids)) == 2 and all(
+        len(rid) <= 200 and rid.startswith("glove-s01-xxxx") for rid in ids
+    )
     assert sorted(Dataset.open(tmp_path / "ds").catalog.object) == [long_a, long_b]
-    bare = make_glove_recording().meta.replace(subject=None, object=None, grasp_type=None, trial=None, source_path="/x/" + "y" * 250 + ".csv")
+    bare = make_glove_recording().meta.replace(
+        subject=None,
+        object=None,
+        grasp_type=None,
+        trial=None,
+        source_path="/x/" + "y" * 250 + ".csv",
+    )
     assert len(make_recording_id(bare)) <= 200
 
 

@@ -11,15 +11,21 @@ import time
 from pathlib import Path
 
 import pytest
-
 from conftest import make_glove_recording
 from test_dataset import snapshot
+
 from workbench.data import Dataset
 from workbench.data.writer_lock import writer_lock
 from workbench.errors import DatasetBusyError, DatasetError
 from workbench.io import ingest_files
 
-SAMPLE = Path(__file__).resolve().parents[1] / "datasets" / "samples" / "glove" / "s01_medium_wrap_5dt_scaled.csv"
+SAMPLE = (
+    Path(__file__).resolve().parents[1]
+    / "datasets"
+    / "samples"
+    / "glove"
+    / "s01_medium_wrap_5dt_scaled.csv"
+)
 ROOT = Path(__file__).resolve().parents[1]
 N_FILES = 10
 
@@ -52,7 +58,9 @@ def start_datasets(tmp_path: Path, repetitions: int) -> list[tuple[Path, dict[st
     rounds = []
     for rep in range(repetitions):
         folder = tmp_path / f"ds{rep}"
-        groups = {w: glove_files(tmp_path / "raw" / f"r{rep}", f"{w}{rep}") for w in ("base", "a", "b")}
+        groups = {
+            w: glove_files(tmp_path / "raw" / f"r{rep}", f"{w}{rep}") for w in ("base", "a", "b")
+        }
         ingest_files(groups["base"], "glove", Dataset.create(folder))
         rounds.append((folder, groups))
     return rounds
@@ -76,7 +84,11 @@ def test_two_processes_adding_to_one_dataset_lose_nothing(tmp_path):
     writers = [
         context.Process(
             target=_writer,
-            args=(barrier, results, [(str(folder), [str(p) for p in groups[w]]) for folder, groups in rounds]),
+            args=(
+                barrier,
+                results,
+                [(str(folder), [str(p) for p in groups[w]]) for folder, groups in rounds],
+            ),
         )
         for w in ("a", "b")
     ]
@@ -97,10 +109,23 @@ def test_two_ingest_commands_on_one_dataset_lose_nothing(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     for folder, groups in rounds:
         commands = [
-            [sys.executable, "-m", "workbench", "ingest", "glove", *map(str, groups[w]), "--dataset", str(folder), "--quiet"]
+            [
+                sys.executable,
+                "-m",
+                "workbench",
+                "ingest",
+                "glove",
+                *map(str, groups[w]),
+                "--dataset",
+                str(folder),
+                "--quiet",
+            ]
             for w in ("a", "b")
         ]
-        runs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env) for c in commands]
+        runs = [
+            subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+            for c in commands
+        ]
         outputs = [run.communicate(timeout=300) for run in runs]
         for run, (out, err) in zip(runs, outputs):
             assert run.returncode == 0, err
@@ -123,7 +148,11 @@ def test_a_second_writer_waits_then_adds_on_top_of_the_new_catalog(tmp_path):
     first.start()
     assert holding.wait(timeout=60)
     second_result = []
-    second = threading.Thread(target=lambda: second_result.append(Dataset.open(folder).add([make_glove_recording(trial=2)], wait_s=60)))
+    second = threading.Thread(
+        target=lambda: second_result.append(
+            Dataset.open(folder).add([make_glove_recording(trial=2)], wait_s=60)
+        )
+    )
     second.start()
     second.join(timeout=0.5)
     assert second.is_alive(), "the second writer must wait for the first"
@@ -131,7 +160,10 @@ def test_a_second_writer_waits_then_adds_on_top_of_the_new_catalog(tmp_path):
     first.join(timeout=60)
     second.join(timeout=60)
     assert second_result[0].added == ["glove-s01-mug-medium_wrap-t02"]
-    assert Dataset.open(folder).ids() == ["glove-s01-mug-medium_wrap-t01", "glove-s01-mug-medium_wrap-t02"]
+    assert Dataset.open(folder).ids() == [
+        "glove-s01-mug-medium_wrap-t01",
+        "glove-s01-mug-medium_wrap-t02",
+    ]
 
 
 def test_the_wait_is_bounded_and_the_waiting_writer_leaves_the_dataset_alone(tmp_path):
@@ -141,12 +173,19 @@ def test_the_wait_is_bounded_and_the_waiting_writer_leaves_the_dataset_alone(tmp
         tx.add(make_glove_recording(trial=2))
         staging = tx.staging
         started = time.monotonic()
-        with pytest.raises(DatasetBusyError, match="another process is writing to this dataset") as caught:
+        with pytest.raises(
+            DatasetBusyError, match="another process is writing to this dataset"
+        ) as caught:
             Dataset.open(folder).add([make_glove_recording(trial=3)], wait_s=0.3)
         assert 0.3 <= time.monotonic() - started < 10
         assert caught.value.path == folder
-        assert staging.is_dir() and len(list(staging.glob("*.parquet"))) == 1  # not removed as stale
-    assert Dataset.open(folder).ids() == ["glove-s01-mug-medium_wrap-t01", "glove-s01-mug-medium_wrap-t02"]
+        assert (
+            staging.is_dir() and len(list(staging.glob("*.parquet"))) == 1
+        )  # not removed as stale
+    assert Dataset.open(folder).ids() == [
+        "glove-s01-mug-medium_wrap-t01",
+        "glove-s01-mug-medium_wrap-t02",
+    ]
 
 
 def test_cleanup_removes_only_what_an_ended_writer_left(tmp_path):
@@ -168,10 +207,15 @@ def test_cleanup_removes_only_what_an_ended_writer_left(tmp_path):
     (folder / "recordings" / "glove-link.parquet").symlink_to(outside / "glove-precious.parquet")
     (folder / ".staging-link").symlink_to(outside, target_is_directory=True)
     Dataset.open(folder).add([make_glove_recording(trial=2)])
-    assert not (folder / ".staging-ended").exists() and not (folder / ".catalog.parquet.tmp123").exists()
+    assert (
+        not (folder / ".staging-ended").exists()
+        and not (folder / ".catalog.parquet.tmp123").exists()
+    )
     assert not (folder / "recordings" / "glove-orphan.parquet").exists()
     assert all(path.read_bytes() == data for path, data in kept.items())
-    assert (folder / "recordings" / "glove-link.parquet").is_symlink() and (folder / ".staging-link").is_symlink()
+    assert (folder / "recordings" / "glove-link.parquet").is_symlink() and (
+        folder / ".staging-link"
+    ).is_symlink()
     assert (outside / "glove-precious.parquet").read_bytes() == b"outside the dataset"
     assert len(Dataset.open(folder)) == 2
 
@@ -218,7 +262,10 @@ def test_a_killed_writer_leaves_the_dataset_unlocked_and_its_staging_is_removed(
     Dataset.create(folder).add([make_glove_recording(trial=1)])
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     writer = subprocess.Popen(
-        [sys.executable, "-c", _KILLED_WRITER, str(folder), str(Path(__file__).parent)], stdout=subprocess.PIPE, text=True, env=env
+        [sys.executable, "-c", _KILLED_WRITER, str(folder), str(Path(__file__).parent)],
+        stdout=subprocess.PIPE,
+        text=True,
+        env=env,
     )
     try:
         assert writer.stdout.readline().strip() == "staged"
@@ -229,5 +276,8 @@ def test_a_killed_writer_leaves_the_dataset_unlocked_and_its_staging_is_removed(
         writer.kill()
         writer.wait(timeout=60)
     Dataset.open(folder).add([make_glove_recording(trial=3)], wait_s=10)
-    assert Dataset.open(folder).ids() == ["glove-s01-mug-medium_wrap-t01", "glove-s01-mug-medium_wrap-t03"]
+    assert Dataset.open(folder).ids() == [
+        "glove-s01-mug-medium_wrap-t01",
+        "glove-s01-mug-medium_wrap-t03",
+    ]
     assert not list(folder.glob(".staging-*"))

@@ -32,7 +32,9 @@ def matrix(x, y, phi):
 def test_paper_form_of_the_four_values():
     x, y, phi = 0.3, -0.2, 0.8
     c, s = np.cos(phi / 2), np.sin(phi / 2)
-    np.testing.assert_allclose(dq_from_planar(x, y, phi), [c, s, (c * x + s * y) / 2, (-s * x + c * y) / 2])
+    np.testing.assert_allclose(
+        dq_from_planar(x, y, phi), [c, s, (c * x + s * y) / 2, (-s * x + c * y) / 2]
+    )
     np.testing.assert_array_equal(dq_identity(), [1.0, 0.0, 0.0, 0.0])
     assert dq_identity((2, 3)).shape == (2, 3, 4)
 
@@ -54,7 +56,9 @@ def test_composition_matches_se2_matrices(a, b):
     composed = dq_compose(dq_from_planar(*a), dq_from_planar(*b))
     np.testing.assert_allclose(matrix(*dq_to_planar(composed)), matrix(*a) @ matrix(*b), atol=1e-12)
     inverse = dq_inverse(dq_from_planar(*a))
-    np.testing.assert_allclose(matrix(*dq_to_planar(inverse)), np.linalg.inv(matrix(*a)), atol=1e-12)
+    np.testing.assert_allclose(
+        matrix(*dq_to_planar(inverse)), np.linalg.inv(matrix(*a)), atol=1e-12
+    )
     np.testing.assert_allclose(dq_compose(dq_from_planar(*a), inverse), dq_identity(), atol=1e-12)
 
 
@@ -65,15 +69,23 @@ def test_vectorised_apply_compose_and_3d_pose():
     assert dq.shape == (2, 5, 4)
     points = rng.normal(size=(2, 5, 2))
     moved = dq_apply(dq, points)
-    expected = np.einsum("...ij,...j->...i", np.array([[matrix(*p) for p in zip(*row)] for row in zip(x, y, phi)]),
-                         np.concatenate([points, np.ones((2, 5, 1))], axis=-1))[..., :2]
+    expected = np.einsum(
+        "...ij,...j->...i",
+        np.array([[matrix(*p) for p in zip(*row)] for row in zip(x, y, phi)]),
+        np.concatenate([points, np.ones((2, 5, 1))], axis=-1),
+    )[..., :2]
     np.testing.assert_allclose(moved, expected, atol=1e-12)
     assert dq_compose(dq, dq_identity()).shape == (2, 5, 4)
     position, quaternion = dq_to_pose3d(dq, z=0.7)
-    np.testing.assert_allclose(position, np.stack([x, y, np.full_like(x, 0.7)], axis=-1), atol=1e-12)
+    np.testing.assert_allclose(
+        position, np.stack([x, y, np.full_like(x, 0.7)], axis=-1), atol=1e-12
+    )
     rotation = Rotation.from_quat(quaternion.reshape(-1, 4))
-    np.testing.assert_allclose(rotation.as_rotvec(), np.column_stack([0 * phi.ravel(), 0 * phi.ravel(), phi.ravel()]),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        rotation.as_rotvec(),
+        np.column_stack([0 * phi.ravel(), 0 * phi.ravel(), phi.ravel()]),
+        atol=1e-12,
+    )
     with pytest.raises(ValueError):
         dq_to_planar(np.zeros(3))
     with pytest.raises(ValueError):

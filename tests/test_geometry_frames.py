@@ -50,7 +50,9 @@ def test_relative_pose_matches_matrices_and_round_trips(seed):
     same_rotation(back_q, qa)
     # Invariance: moving the whole world by the same rigid motion leaves relative poses unchanged.
     gp, gq = random_poses(1, seed + 2)
-    moved = relative_pose(*compose_poses(gp[0], gq[0], pa, qa), *compose_poses(gp[0], gq[0], pb, qb))
+    moved = relative_pose(
+        *compose_poses(gp[0], gq[0], pa, qa), *compose_poses(gp[0], gq[0], pb, qb)
+    )
     np.testing.assert_allclose(moved[0], position, atol=1e-12)
     same_rotation(moved[1], quaternion)
 
@@ -93,16 +95,24 @@ def test_point_and_direction_transforms_round_trip_and_preserve_geometry():
     body_points = np.random.default_rng(6).normal(size=(7, 3))
     world = transform_points(pa, qa, body_points)
     assert world.shape == (4, 7, 3)
-    np.testing.assert_allclose(transform_points(pa, qa, world, inverse=True), np.broadcast_to(body_points, (4, 7, 3)),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        transform_points(pa, qa, world, inverse=True),
+        np.broadcast_to(body_points, (4, 7, 3)),
+        atol=1e-12,
+    )
     # Rigid: pairwise distances are preserved.
     distances = np.linalg.norm(body_points[:, None] - body_points[None], axis=-1)
-    np.testing.assert_allclose(np.linalg.norm(world[2][:, None] - world[2][None], axis=-1), distances, atol=1e-12)
+    np.testing.assert_allclose(
+        np.linalg.norm(world[2][:, None] - world[2][None], axis=-1), distances, atol=1e-12
+    )
     # Directions rotate without translating, and agree with differences of points.
     directions = transform_directions(pa, qa, body_points[1] - body_points[0])
     np.testing.assert_allclose(directions, world[:, 1] - world[:, 0], atol=1e-12)
-    np.testing.assert_allclose(transform_directions(pa, qa, directions[:, None, :], inverse=True)[:, 0],
-                               np.broadcast_to(body_points[1] - body_points[0], (4, 3)), atol=1e-12)
+    np.testing.assert_allclose(
+        transform_directions(pa, qa, directions[:, None, :], inverse=True)[:, 0],
+        np.broadcast_to(body_points[1] - body_points[0], (4, 3)),
+        atol=1e-12,
+    )
     # Paired per-sample points (T, N, 3).
     paired = transform_points(pa, qa, world[:, :1, :], inverse=True)
     np.testing.assert_allclose(paired[:, 0], np.broadcast_to(body_points[0], (4, 3)), atol=1e-12)

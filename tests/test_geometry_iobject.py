@@ -49,7 +49,9 @@ def test_tactels_lie_on_their_faces_with_unit_inward_normals():
 def test_rows_are_centred_on_the_sheet_and_the_origin_is_the_centre_of_mass():
     layout = io.iobject_layout()
     z = layout.positions()[:, 2]
-    np.testing.assert_allclose(np.unique(np.round(z, 12)), np.round(np.linspace(-0.05, 0.05, 11), 12))
+    np.testing.assert_allclose(
+        np.unique(np.round(z, 12)), np.round(np.linspace(-0.05, 0.05, 11), 12)
+    )
     v = layout.table["v_m"].to_numpy()
     assert v.min() == pytest.approx(0.0075) and v.max() == pytest.approx(io.HEIGHT_M - 0.0075)
     np.testing.assert_allclose(layout.positions().mean(axis=0), io.CENTER_OF_MASS_M, atol=1e-15)
@@ -118,7 +120,9 @@ def test_shell_point_is_continuous_across_the_seam_and_arc_length_preserving():
     assert np.linalg.norm(before - after) == pytest.approx(2 * eps * np.cos(np.pi / 10), rel=1e-5)
     u = np.linspace(0, io.CIRCUMFERENCE_M, 2001)
     path, _ = io.shell_point(u, 0.0)
-    assert np.linalg.norm(np.diff(path, axis=0), axis=1).sum() == pytest.approx(io.CIRCUMFERENCE_M, rel=1e-12)
+    assert np.linalg.norm(np.diff(path, axis=0), axis=1).sum() == pytest.approx(
+        io.CIRCUMFERENCE_M, rel=1e-12
+    )
     vertex, _ = io.shell_point(0.0, 0.0)
     np.testing.assert_allclose(vertex, [io.CIRCUMRADIUS_M, 0.0, -io.HEIGHT_M / 2], atol=1e-15)
 
@@ -133,7 +137,9 @@ def test_shell_point_outside_the_sheet_is_nan_and_broadcasts():
 def test_mesh_is_the_closed_decagonal_prism():
     mesh = io.iobject_mesh()
     assert mesh.is_watertight and mesh.is_winding_consistent
-    assert mesh.volume == pytest.approx(io.CIRCUMFERENCE_M * io.APOTHEM_M / 2 * io.HEIGHT_M, rel=1e-12)
+    assert mesh.volume == pytest.approx(
+        io.CIRCUMFERENCE_M * io.APOTHEM_M / 2 * io.HEIGHT_M, rel=1e-12
+    )
     np.testing.assert_allclose(mesh.center_mass, io.CENTER_OF_MASS_M, atol=1e-15)
     layout = io.iobject_layout()
     distance = np.abs(mesh.nearest.signed_distance(layout.positions()))

@@ -43,7 +43,9 @@ def test_prism_cone_and_tube_volumes_are_exact(r, h, sections):
         assert mesh.is_watertight and mesh.is_winding_consistent
     assert cylinder.volume == pytest.approx(polygon_area(r, sections) * h, rel=1e-9)
     assert cone.volume == pytest.approx(polygon_area(r, sections) * h / 3, rel=1e-9)
-    assert tube.volume == pytest.approx((polygon_area(r, sections) - polygon_area(r / 2, sections)) * h, rel=1e-9)
+    assert tube.volume == pytest.approx(
+        (polygon_area(r, sections) - polygon_area(r / 2, sections)) * h, rel=1e-9
+    )
     np.testing.assert_allclose(cylinder.center_mass, 0.0, atol=1e-12)
     np.testing.assert_allclose(cone.center_mass, [0.0, 0.0, h / 4], atol=1e-12)
 
@@ -57,7 +59,9 @@ def test_round_primitives_approach_the_analytic_volumes():
     assert shell.is_watertight
     assert shell.volume == pytest.approx(4 / 3 * np.pi * (0.03**3 - 0.029**3), rel=5e-3)
     assert box_mesh([0.01, 0.02, 0.03]).volume == pytest.approx(6e-6, rel=1e-12)
-    cup = revolved_mesh(np.array([[0, 0], [0.04, 0], [0.04, 0.1], [0.035, 0.1], [0.035, 0.01], [0, 0.01]]), 128)
+    cup = revolved_mesh(
+        np.array([[0, 0], [0.04, 0], [0.04, 0.1], [0.035, 0.1], [0.035, 0.01], [0, 0.01]]), 128
+    )
     expected = np.pi * 0.04**2 * 0.01 + np.pi * (0.04**2 - 0.035**2) * 0.09
     assert cup.is_watertight and cup.volume == pytest.approx(expected, rel=2e-3)
 
@@ -72,7 +76,9 @@ def test_round_primitives_approach_the_analytic_volumes():
         lambda: tube_mesh(0.02, 0.01, 0.1),
         lambda: hollow_sphere_mesh(0.01, 0.02),
         lambda: revolved_mesh(np.array([[0.01, 0], [0.02, 0], [0, 1]])),
-        lambda: revolved_mesh(np.array([[0, 0.01], [0.035, 0.01], [0.035, 0.1], [0.04, 0.1], [0.04, 0], [0, 0]])),
+        lambda: revolved_mesh(
+            np.array([[0, 0.01], [0.035, 0.01], [0.035, 0.1], [0.04, 0.1], [0.04, 0], [0, 0]])
+        ),
     ],
 )
 def test_bad_primitive_dimensions_raise_value_error(call):
@@ -84,7 +90,9 @@ def test_two_part_mass_properties_follow_the_parallel_axis_theorem():
     a, b = 0.02, 0.04
     lower = box_mesh([a, a, a]).apply_translation([0, 0, a / 2])
     upper = box_mesh([a, a, b]).apply_translation([0, 0, a + b / 2])
-    obj = RigidObject.from_parts("stack", [Part("lower", lower, 1000.0), Part("upper", upper, 3000.0)])
+    obj = RigidObject.from_parts(
+        "stack", [Part("lower", lower, 1000.0), Part("upper", upper, 3000.0)]
+    )
     m1, m2 = 1000.0 * a**3, 3000.0 * a * a * b
     z1, z2 = a / 2, a + b / 2
     zc = (m1 * z1 + m2 * z2) / (m1 + m2)
@@ -104,9 +112,15 @@ def test_two_part_mass_properties_follow_the_parallel_axis_theorem():
 def test_inertia_rotates_with_the_object():
     base = make_object("box", extents=(0.02, 0.04, 0.08))
     rotation = trimesh.transformations.rotation_matrix(0.7, [1, 2, 3])
-    turned = RigidObject.from_parts("box", [Part("box", base.mesh.copy().apply_transform(rotation), 1000.0)])
-    np.testing.assert_allclose(turned.inertia, rotation[:3, :3] @ base.inertia @ rotation[:3, :3].T, atol=1e-15)
-    np.testing.assert_allclose(np.sort(turned.principal_inertia), np.sort(base.principal_inertia), rtol=1e-9)
+    turned = RigidObject.from_parts(
+        "box", [Part("box", base.mesh.copy().apply_transform(rotation), 1000.0)]
+    )
+    np.testing.assert_allclose(
+        turned.inertia, rotation[:3, :3] @ base.inertia @ rotation[:3, :3].T, atol=1e-15
+    )
+    np.testing.assert_allclose(
+        np.sort(turned.principal_inertia), np.sort(base.principal_inertia), rtol=1e-9
+    )
     # The smallest principal axis of a long box is its long edge, turned.
     smallest = turned.principal_axes[np.argmin(turned.principal_inertia)]
     assert abs(smallest @ (rotation[:3, :3] @ [0, 0, 1])) == pytest.approx(1.0)
@@ -116,7 +130,9 @@ def test_primitive_objects_match_analytic_mass_properties():
     sphere = make_object("sphere", radius=0.05, density=500.0)
     mass = 500.0 * 4 / 3 * np.pi * 0.05**3
     assert sphere.mass == pytest.approx(mass, rel=5e-3)
-    np.testing.assert_allclose(sphere.inertia, np.eye(3) * 0.4 * mass * 0.05**2, rtol=1.5e-2, atol=1e-12)
+    np.testing.assert_allclose(
+        sphere.inertia, np.eye(3) * 0.4 * mass * 0.05**2, rtol=1.5e-2, atol=1e-12
+    )
     cone = make_object("cone", radius=0.04, height=0.1)
     np.testing.assert_allclose(cone.center_mass, [0, 0, 0.025], atol=1e-12)
     np.testing.assert_allclose(cone.features["apex"], [0, 0, 0.1])
@@ -173,11 +189,17 @@ def test_scaling_every_dimension_scales_mass_and_inertia(name, scale):
     scaled = make_object(name, **{k: scale * v for k, v in defaults.items()})
     assert scaled.mass == pytest.approx(base.mass * scale**3, rel=1e-9)
     np.testing.assert_allclose(scaled.center_mass, base.center_mass * scale, atol=1e-12)
-    np.testing.assert_allclose(scaled.inertia, base.inertia * scale**5, rtol=1e-7, atol=1e-15 * scale**5)
+    np.testing.assert_allclose(
+        scaled.inertia, base.inertia * scale**5, rtol=1e-7, atol=1e-15 * scale**5
+    )
     for key, value in base.features.items():
         if key.endswith("_region"):
             continue  # hand-sized bands (e.g. 15-45 mm from a pencil's tip) do not scale with the tool
-        expected = value if key.endswith(("_normal", "_axis", "_direction")) or key == "axis" else value * scale
+        expected = (
+            value
+            if key.endswith(("_normal", "_axis", "_direction")) or key == "axis"
+            else value * scale
+        )
         np.testing.assert_allclose(scaled.features[key], expected, atol=1e-12)
 
 
@@ -187,18 +209,25 @@ def test_tool_features_are_where_the_tasks_need_them():
     knife = make_object("knife")
     edge = knife.features["edge"]
     # The edge lies on the blade's surface, and the blade normal is orthogonal to it.
-    assert np.abs(knife.mesh.nearest.signed_distance(np.linspace(edge[0], edge[1], 5))).max() < 1e-12
+    assert (
+        np.abs(knife.mesh.nearest.signed_distance(np.linspace(edge[0], edge[1], 5))).max() < 1e-12
+    )
     assert abs(knife.features["blade_normal"] @ (edge[1] - edge[0])) < 1e-15
     hammer = make_object("hammer")
     face = hammer.features["head_face_center"]
     assert abs(hammer.mesh.nearest.signed_distance([face])[0]) < 1e-12
-    assert hammer.mesh.nearest.signed_distance([face + 1e-3 * hammer.features["head_face_normal"]])[0] < 0
+    assert (
+        hammer.mesh.nearest.signed_distance([face + 1e-3 * hammer.features["head_face_normal"]])[0]
+        < 0
+    )
     # Most of a hammer's mass is in its head: the centre of mass is near the head.
     assert hammer.center_mass[2] > 0.8 * hammer.mesh.bounds[1, 2]
     screwdriver = make_object("screwdriver")
     np.testing.assert_allclose(screwdriver.features["tip"][2], screwdriver.mesh.bounds[1, 2])
     bulb = make_object("light_bulb")
-    np.testing.assert_allclose(np.cross(bulb.features["thread_axis"], bulb.principal_axes[0]), 0.0, atol=1e-6)
+    np.testing.assert_allclose(
+        np.cross(bulb.features["thread_axis"], bulb.principal_axes[0]), 0.0, atol=1e-6
+    )
     mug = make_object("mug")
     assert mug.center_mass[0] > 0  # the handle on +x pulls the centre of mass off the axis
     assert mug.in_region("thumb_region", [mug.features["handle_center"] + [0, 0, 0.03]]).all()
@@ -215,7 +244,15 @@ def test_densities_are_physical():
 
 
 def test_registry_builds_every_name_and_rejects_bad_arguments():
-    assert set(TOOLS) | {"sphere", "box", "cylinder", "cone", "torus", "iobject", "superquadric"} == set(object_names())
+    assert set(TOOLS) | {
+        "sphere",
+        "box",
+        "cylinder",
+        "cone",
+        "torus",
+        "iobject",
+        "superquadric",
+    } == set(object_names())
     longer = make_object("pencil", length=0.19)
     assert longer.mesh.bounds[1, 2] == pytest.approx(0.19)
     with pytest.raises(ValueError, match="unknown object"):

@@ -11,7 +11,9 @@ from scipy.spatial.transform import Rotation
 from workbench.geometry.superquadric import Superquadric
 
 SHAPES = [(1.0, 1.0), (0.1, 1.0), (0.1, 0.1), (2.0, 2.0), (0.5, 1.5), (1.5, 0.3)]
-POSE = dict(position=[0.1, -0.2, 0.3], quaternion=Rotation.from_euler("xyz", [0.3, -0.5, 1.1]).as_quat())
+POSE = dict(
+    position=[0.1, -0.2, 0.3], quaternion=Rotation.from_euler("xyz", [0.3, -0.5, 1.1]).as_quat()
+)
 
 exponents = st.floats(0.1, 2.0)
 axes = st.tuples(*[st.floats(0.005, 0.2)] * 3)
@@ -61,7 +63,10 @@ def test_normals_are_the_normalised_gradient(beta1, beta2):
     points, normals = shape.sample_surface(300, seed=1)
     h = 1e-7
     gradient = np.stack(
-        [(shape.inside_outside(points + h * e) - shape.inside_outside(points - h * e)) / (2 * h) for e in np.eye(3)],
+        [
+            (shape.inside_outside(points + h * e) - shape.inside_outside(points - h * e)) / (2 * h)
+            for e in np.eye(3)
+        ],
         axis=-1,
     )
     gradient /= np.linalg.norm(gradient, axis=1, keepdims=True)
@@ -70,7 +75,9 @@ def test_normals_are_the_normalised_gradient(beta1, beta2):
     # Outward: a small step along the normal leaves the solid.
     assert np.all(shape.inside_outside(points + 1e-4 * normals) > 1)
     # Constant along rays from the centre.
-    np.testing.assert_allclose(shape.normals(shape.position + 3 * (points - shape.position)), normals, atol=1e-12)
+    np.testing.assert_allclose(
+        shape.normals(shape.position + 3 * (points - shape.position)), normals, atol=1e-12
+    )
     assert np.isnan(shape.normals(shape.position)).all()
 
 
@@ -112,8 +119,12 @@ def test_pose_round_trip_and_rotation_invariance():
     local = np.random.default_rng(0).normal(scale=0.04, size=(50, 3))
     world = shape.to_world(local)
     np.testing.assert_allclose(shape.to_model(world), local, atol=1e-15)
-    np.testing.assert_allclose(shape.inside_outside(world), at_origin.inside_outside(local), rtol=1e-12)
-    np.testing.assert_allclose(shape.normals(world), shape.rotation.apply(at_origin.normals(local)), atol=1e-12)
+    np.testing.assert_allclose(
+        shape.inside_outside(world), at_origin.inside_outside(local), rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        shape.normals(world), shape.rotation.apply(at_origin.normals(local)), atol=1e-12
+    )
     np.testing.assert_allclose(shape.inside_outside(shape.project(world)), 1.0, atol=1e-12)
 
 

@@ -6,8 +6,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from workbench.grasp import (default_torque_scale, friction_cone_edges, grasp_matrix,
-                             primitive_wrenches, scale_torques, tangent_basis)
+from workbench.grasp import (
+    default_torque_scale,
+    friction_cone_edges,
+    grasp_matrix,
+    primitive_wrenches,
+    scale_torques,
+    tangent_basis,
+)
 
 
 def random_unit(rng, n):
@@ -57,8 +63,9 @@ def test_tangent_basis_follows_given_tangents():
         tangent_basis(n, tangents=[[0.0, 0.0, 2.0]])
 
 
-@pytest.mark.parametrize("kwargs", [dict(mu=-0.1), dict(mu=0.5, n_edges=0),
-                                    dict(mu=0.5, n_edges=2.5)])
+@pytest.mark.parametrize(
+    "kwargs", [dict(mu=-0.1), dict(mu=0.5, n_edges=0), dict(mu=0.5, n_edges=2.5)]
+)
 def test_bad_cone_arguments(kwargs):
     with pytest.raises(ValueError):
         friction_cone_edges([[0, 0, 1.0]], **kwargs)
@@ -82,19 +89,32 @@ def test_default_torque_scale_prefers_surface_and_handles_degenerate():
     assert default_torque_scale(c, points=[[0.0, 0, 0]]) == 1.0
     with pytest.raises(ValueError):
         default_torque_scale(c)
-    w = primitive_wrenches([[0.1, 0, 0], [0, -0.2, 0]], [[-1.0, 0, 0], [0, 1.0, 0]], mu=0.5,
-                           center_of_mass=c)
-    expected = primitive_wrenches([[0.1, 0, 0], [0, -0.2, 0]], [[-1.0, 0, 0], [0, 1.0, 0]],
-                                  mu=0.5, center_of_mass=c, torque_scale=5.0)
+    w = primitive_wrenches(
+        [[0.1, 0, 0], [0, -0.2, 0]], [[-1.0, 0, 0], [0, 1.0, 0]], mu=0.5, center_of_mass=c
+    )
+    expected = primitive_wrenches(
+        [[0.1, 0, 0], [0, -0.2, 0]],
+        [[-1.0, 0, 0], [0, 1.0, 0]],
+        mu=0.5,
+        center_of_mass=c,
+        torque_scale=5.0,
+    )
     np.testing.assert_allclose(w, expected)
 
 
 def test_soft_finger_adds_torsion_about_the_normal():
     p, n = np.array([[0.0, 0.0, 0.0]]), np.array([[0.0, 0.0, 1.0]])
-    hard = primitive_wrenches(p, n, mu=0.5, n_edges=4, center_of_mass=np.zeros(3),
-                              torque_scale=1.0)
-    soft = primitive_wrenches(p, n, mu=0.5, n_edges=4, center_of_mass=np.zeros(3),
-                              torque_scale=1.0, soft_finger=True, torsional_friction=0.01)
+    hard = primitive_wrenches(p, n, mu=0.5, n_edges=4, center_of_mass=np.zeros(3), torque_scale=1.0)
+    soft = primitive_wrenches(
+        p,
+        n,
+        mu=0.5,
+        n_edges=4,
+        center_of_mass=np.zeros(3),
+        torque_scale=1.0,
+        soft_finger=True,
+        torsional_friction=0.01,
+    )
     assert soft.shape == (8, 6)
     np.testing.assert_allclose(soft[:4, :3], hard[:, :3])
     np.testing.assert_allclose(soft[:4, 5], 0.01)
@@ -116,10 +136,15 @@ def test_wrenches_rotate_with_the_grasp_when_tangents_do():
     rng = np.random.default_rng(4)
     p, n, t = rng.normal(size=(3, 3)), random_unit(rng, 3), rng.normal(size=(3, 3))
     r = Rotation.random(random_state=5)
-    w = primitive_wrenches(p, n, mu=0.4, center_of_mass=np.zeros(3), torque_scale=1.0,
-                           tangents=t)
-    wr = primitive_wrenches(r.apply(p), r.apply(n), mu=0.4, center_of_mass=np.zeros(3),
-                            torque_scale=1.0, tangents=r.apply(t))
+    w = primitive_wrenches(p, n, mu=0.4, center_of_mass=np.zeros(3), torque_scale=1.0, tangents=t)
+    wr = primitive_wrenches(
+        r.apply(p),
+        r.apply(n),
+        mu=0.4,
+        center_of_mass=np.zeros(3),
+        torque_scale=1.0,
+        tangents=r.apply(t),
+    )
     np.testing.assert_allclose(wr[:, :3], r.apply(w[:, :3]), atol=1e-12)
     np.testing.assert_allclose(wr[:, 3:], r.apply(w[:, 3:]), atol=1e-12)
 

@@ -8,8 +8,14 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.stats import ortho_group
 
-from workbench.grasp import (WrenchHull, epsilon_quality, grasp_epsilon_quality,
-                             grasp_wrench_space, grasp_wrenches, primitive_wrenches)
+from workbench.grasp import (
+    WrenchHull,
+    epsilon_quality,
+    grasp_epsilon_quality,
+    grasp_wrench_space,
+    grasp_wrenches,
+    primitive_wrenches,
+)
 
 
 def cube(d, half=1.0, centre=0.0):
@@ -34,8 +40,9 @@ def shell_region(rng, n_faces, rows=11):
         first = rng.integers(0, rows - 2)
         for row in range(first, rng.integers(first + 2, rows + 1)):
             for col in range(2):
-                points.append(apothem * out + (col - 0.5) * 0.01 * along
-                              + [0.0, 0.0, 0.01 * (row - 5)])
+                points.append(
+                    apothem * out + (col - 0.5) * 0.01 * along + [0.0, 0.0, 0.01 * (row - 5)]
+                )
                 normals.append(-out)
     return np.array(points), np.array(normals)
 
@@ -68,8 +75,12 @@ def test_cube_is_analytic(d):
 
 
 @settings(deadline=None, max_examples=30)
-@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 9), mu=st.floats(0.1, 1.2),
-       tilt=st.floats(0.0, 1.0))
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(2, 9),
+    mu=st.floats(0.1, 1.2),
+    tilt=st.floats(0.0, 1.0),
+)
 def test_random_grasps_match_the_full_hull(seed, n, mu, tilt):
     p, normals = sphere_contacts(np.random.default_rng(seed), n, tilt)
     w = primitive_wrenches(p, normals, mu=mu, center_of_mass=np.zeros(3))
@@ -125,8 +136,12 @@ def test_invariant_under_rotation_permutation_and_scale(seed, scale):
 
 def test_degenerate_sets_follow_the_full_hull():
     empty = epsilon_quality(np.empty((0, 6)))
-    assert (empty.q1, empty.force_closure, empty.offset, len(empty.subset)) == (0.0, False,
-                                                                                -np.inf, 0)
+    assert (empty.q1, empty.force_closure, empty.offset, len(empty.subset)) == (
+        0.0,
+        False,
+        -np.inf,
+        0,
+    )
     # two hard contacts: rank 5
     p = np.array([[0.05, 0, 0], [-0.05, 0, 0]])
     pair = primitive_wrenches(p, -p / 0.05, mu=0.8, center_of_mass=np.zeros(3))
@@ -158,8 +173,9 @@ def test_tolerance_decides_an_origin_near_a_facet():
 
 def test_qhull_failure_falls_back_to_the_full_hull(monkeypatch):
     """Subset hulls that neither the compiled Quickhull nor Qhull can build."""
-    import workbench.grasp.epsilon as epsilon_module
     from scipy.spatial import QhullError
+
+    import workbench.grasp.epsilon as epsilon_module
 
     def failing(points, qhull_options=None):
         raise QhullError("QH6271 precision error")
@@ -185,8 +201,9 @@ def test_bad_arguments():
     with pytest.raises(ValueError):
         epsilon_quality(cube(2), tol=-1.0)
     with pytest.raises(ValueError):
-        grasp_epsilon_quality(np.zeros((2, 3)), np.ones((2, 3)), mu=0.4,
-                              center_of_mass=np.zeros(3), model="l2")
+        grasp_epsilon_quality(
+            np.zeros((2, 3)), np.ones((2, 3)), mu=0.4, center_of_mass=np.zeros(3), model="l2"
+        )
 
 
 def test_subset_hulls_refused_by_quickhull_are_built_by_qhull(monkeypatch):

@@ -26,7 +26,7 @@ def cross_polytope(dim=6):
 def test_cross_polytope_fan_has_one_simplex_per_orthant_and_exact_answers():
     h = cross_polytope()
     fan = h.central_fan
-    assert len(fan.vertices) == 2 ** 6 and not fan.degenerate.any()
+    assert len(fan.vertices) == 2**6 and not fan.degenerate.any()
     # the gauge of the cross-polytope is the L1 norm
     rng = np.random.default_rng(0)
     x = rng.normal(size=(4000, 6))
@@ -42,9 +42,12 @@ def test_no_fan_without_force_closure_or_full_dimension():
     assert WrenchHull(np.vstack([np.eye(6), -np.eye(6)]) + 3.0).central_fan is None
     assert WrenchHull(np.vstack([np.eye(6)[:5], -np.eye(6)[:5]])).central_fan is None
     rng = np.random.default_rng(1)
-    pair = grasp_wrench_space(np.array([[0.04, 0, 0], [-0.04, 0, 0]]),
-                              np.array([[-1.0, 0, 0], [1.0, 0, 0]]), mu=0.5,
-                              center_of_mass=np.zeros(3))
+    pair = grasp_wrench_space(
+        np.array([[0.04, 0, 0], [-0.04, 0, 0]]),
+        np.array([[-1.0, 0, 0], [1.0, 0, 0]]),
+        mu=0.5,
+        center_of_mass=np.zeros(3),
+    )
     assert pair.central_fan is None
     assert force_closure_grasp(rng).central_fan is not None
 
@@ -54,13 +57,20 @@ def test_inverses_agree_with_numpy_and_singular_simplices_are_degenerate():
     vertices = rng.normal(size=(50, 6, 6))
     vertices[7, :, 5] = vertices[7, :, 0] + vertices[7, :, 1]  # dependent columns
     vertices[9, :, 3] = 0.0
-    fan = CentralFan(vertices, np.zeros((50, 6), dtype=int), np.ones((50, 6)) / np.sqrt(6),
-                     np.ones(50), eps=1.0, tol=0.0)
+    fan = CentralFan(
+        vertices,
+        np.zeros((50, 6), dtype=int),
+        np.ones((50, 6)) / np.sqrt(6),
+        np.ones(50),
+        eps=1.0,
+        tol=0.0,
+    )
     singular = np.zeros(50, dtype=bool)
     singular[[7, 9]] = True
     np.testing.assert_array_equal(fan.degenerate, singular)
-    np.testing.assert_allclose(fan.inverses[~singular], np.linalg.inv(vertices[~singular]),
-                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(
+        fan.inverses[~singular], np.linalg.inv(vertices[~singular]), rtol=1e-9, atol=1e-9
+    )
     assert np.all(np.isinf(fan.residual[singular]))
     assert np.all(fan.residual[~singular] < 1e-10)
 

@@ -19,8 +19,13 @@ def lp_force_closure(w):
     """Origin strictly inside conv(w): rank 6 and a combination with all weights >= 1 is 0."""
     if np.linalg.matrix_rank(w, tol=1e-9) < w.shape[1]:
         return False
-    res = linprog(np.zeros(len(w)), A_eq=w.T, b_eq=np.zeros(w.shape[1]),
-                  bounds=[(1.0, None)] * len(w), method="highs")
+    res = linprog(
+        np.zeros(len(w)),
+        A_eq=w.T,
+        b_eq=np.zeros(w.shape[1]),
+        bounds=[(1.0, None)] * len(w),
+        method="highs",
+    )
     return res.status == 0
 
 
@@ -33,8 +38,7 @@ def lp_ray_exit(w, u):
     a_eq[:-1, :n], a_eq[:-1, -1], a_eq[-1, :n] = w.T, -u, 1.0
     b_eq = np.zeros(w.shape[1] + 1)
     b_eq[-1] = 1.0
-    res = linprog(c, A_eq=a_eq, b_eq=b_eq, bounds=[(0, None)] * n + [(None, None)],
-                  method="highs")
+    res = linprog(c, A_eq=a_eq, b_eq=b_eq, bounds=[(0, None)] * n + [(None, None)], method="highs")
     return res.x[-1]
 
 
@@ -77,8 +81,9 @@ def test_flat_square_in_space_is_described_exactly():
     assert not h.contains([[0.0, 0.0, 0.31], [1.2, 0.0, 0.3]]).any()
     # k W is the square of half-width k at height 0.3 k
     assert h.contains([[1.0, 1.0, 0.6]], 2.0)[0]
-    np.testing.assert_allclose(h.gauge([[0.0, 0.0, 0.6], [0.5, 0.0, 0.3], [0, 0, 0.0]]),
-                               [2.0, 1.0, 0.0])
+    np.testing.assert_allclose(
+        h.gauge([[0.0, 0.0, 0.6], [0.5, 0.0, 0.3], [0, 0, 0.0]]), [2.0, 1.0, 0.0]
+    )
     assert np.isinf(h.gauge([[0.0, 0.0, -0.3], [0.1, 0.0, 0.0]])).all()
 
 
@@ -200,13 +205,13 @@ def test_qhull_precision_errors_are_retried_with_joggle_then_treated_as_flat(mon
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.integers(0, 40), st.integers(1, 4), st.integers(0, 2 ** 32 - 1))
+@given(st.integers(0, 40), st.integers(1, 4), st.integers(0, 2**32 - 1))
 def test_distinct_rows_is_numpy_unique_by_rows(n, d, seed):
     from workbench.grasp.hull import distinct_rows
 
     rng = np.random.default_rng(seed)
     x = rng.integers(-2, 3, size=(n, d)) * 0.5
-    x[rng.random(n) < 0.2] *= -0.0                       # -0.0 and 0.0 are the same number
+    x[rng.random(n) < 0.2] *= -0.0  # -0.0 and 0.0 are the same number
     first, inverse = distinct_rows(x)
     if n == 0:
         assert len(first) == 0 and len(inverse) == 0
@@ -218,7 +223,7 @@ def test_distinct_rows_is_numpy_unique_by_rows(n, d, seed):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.integers(1, 4), st.integers(0, 4), st.integers(1, 30), st.integers(0, 2 ** 32 - 1))
+@given(st.integers(1, 4), st.integers(0, 4), st.integers(1, 30), st.integers(0, 2**32 - 1))
 def test_hull_vertices_are_the_wrench_hull_vertices_for_every_rank(d, rank, n, seed):
     from workbench.grasp.hull import hull_vertices
 
@@ -226,5 +231,5 @@ def test_hull_vertices_are_the_wrench_hull_vertices_for_every_rank(d, rank, n, s
     rank = min(rank, d)
     basis = np.linalg.qr(rng.normal(size=(d, d)))[0][:rank]
     x = rng.normal(size=(n, rank)) @ basis + rng.normal(size=d)
-    x = np.vstack([x, x[: n // 3]])                      # duplicates change nothing
+    x = np.vstack([x, x[: n // 3]])  # duplicates change nothing
     assert list(hull_vertices(x)) == list(WrenchHull(x).vertices)

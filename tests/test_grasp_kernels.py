@@ -53,14 +53,23 @@ def test_alarms_during_the_first_compilation_leave_the_kernels_working(tmp_path)
     interrupted half-way (an overload without object code, a registry half
     imported) and no call ever succeeds, or every later call fails.
     """
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"),
-               PYTHONPATH=os.getcwd() + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    run = subprocess.run([sys.executable, "-c", INTERRUPTED], capture_output=True, text=True,
-                         env=env, timeout=600)
+    env = dict(
+        os.environ,
+        NUMBA_CACHE_DIR=str(tmp_path / "cache"),
+        PYTHONPATH=os.getcwd() + os.pathsep + os.environ.get("PYTHONPATH", ""),
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", INTERRUPTED], capture_output=True, text=True, env=env, timeout=600
+    )
     assert run.returncode == 0, run.stderr[-2000:]
     interrupted = json.loads(run.stdout.splitlines()[-1])
-    quiet = subprocess.run([sys.executable, "-c", INTERRUPTED.replace("0.05, 0.05", "0.0, 0.0")],
-                           capture_output=True, text=True, env=env, timeout=600)
+    quiet = subprocess.run(
+        [sys.executable, "-c", INTERRUPTED.replace("0.05, 0.05", "0.0, 0.0")],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
     reference = json.loads(quiet.stdout.splitlines()[-1])
     assert interrupted["interrupted"] >= 1 and interrupted["done"]
     assert reference["interrupted"] == 0

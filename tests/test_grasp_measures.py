@@ -7,8 +7,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from workbench.grasp import (contact_volume, grasp_wrench_space, hull_contacts,
-                             primitive_wrenches, quality_measures, quality_measures_batch)
+from workbench.grasp import (
+    contact_volume,
+    grasp_wrench_space,
+    hull_contacts,
+    primitive_wrenches,
+    quality_measures,
+    quality_measures_batch,
+)
 
 R = 0.05
 AXES = np.eye(3)
@@ -16,8 +22,9 @@ OCTAHEDRON = np.array([AXES[0], -AXES[0], AXES[1], -AXES[1], AXES[2], -AXES[2]])
 # tangent t1 per octahedral contact: cyclic, so that (u x t1, u x t2) are axes too
 OCTAHEDRON_T = np.array([AXES[1], AXES[1], AXES[2], AXES[2], AXES[0], AXES[0]])
 TETRAHEDRON = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / np.sqrt(3)
-EQUATOR = np.column_stack([np.cos(2 * np.pi * np.arange(3) / 3),
-                           np.sin(2 * np.pi * np.arange(3) / 3), np.zeros(3)])
+EQUATOR = np.column_stack(
+    [np.cos(2 * np.pi * np.arange(3) / 3), np.sin(2 * np.pi * np.arange(3) / 3), np.zeros(3)]
+)
 
 
 def on_sphere(u, **kwargs):
@@ -51,8 +58,14 @@ def test_octahedral_grasp(mu, n_edges, factor):
     q = on_sphere(OCTAHEDRON, mu=mu, n_edges=n_edges, tangents=OCTAHEDRON_T)
     assert q.force_closure
     assert q.q1 == pytest.approx(mu * factor, rel=1e-9)
-    w = primitive_wrenches(R * OCTAHEDRON, -OCTAHEDRON, mu=mu, n_edges=n_edges,
-                           center_of_mass=np.zeros(3), tangents=OCTAHEDRON_T)
+    w = primitive_wrenches(
+        R * OCTAHEDRON,
+        -OCTAHEDRON,
+        mu=mu,
+        n_edges=n_edges,
+        center_of_mass=np.zeros(3),
+        tangents=OCTAHEDRON_T,
+    )
     d = np.array([0, 0, 0, 1, 1, 1]) / np.sqrt(3)
     assert np.max(w @ d) == pytest.approx(mu * factor, rel=1e-12)
     # G G^T = diag(6 I, lambda^2 sum(R^2 I - r r^T)) = diag(6 I, 4 I)
@@ -91,8 +104,13 @@ def test_rigid_motion_invariance(seed, n):
     c, t = rng.normal(size=3) * 0.01, rng.normal(size=(n, 3))
     rot, shift = Rotation.random(random_state=rng.integers(2**31)), rng.normal(size=3)
     a = quality_measures(p + c, normals, mu=0.5, center_of_mass=c, tangents=t)
-    b = quality_measures(rot.apply(p + c) + shift, rot.apply(normals), mu=0.5,
-                         center_of_mass=rot.apply(c) + shift, tangents=rot.apply(t))
+    b = quality_measures(
+        rot.apply(p + c) + shift,
+        rot.apply(normals),
+        mu=0.5,
+        center_of_mass=rot.apply(c) + shift,
+        tangents=rot.apply(t),
+    )
     for name in ["q1", "q2", "q3", "q4", "q5", "q6", "torque_scale"]:
         assert getattr(b, name) == pytest.approx(getattr(a, name), rel=1e-7, abs=1e-12), name
     assert a.force_closure == b.force_closure
@@ -114,8 +132,7 @@ def test_unit_edge_scaling_laws(seed, n, mu):
 def test_adding_a_contact_never_lowers_q1_or_q2(seed, n):
     rng = np.random.default_rng(seed)
     p, normals = random_contacts(rng, n + 1)
-    a = quality_measures(p[:n], normals[:n], mu=0.6, center_of_mass=np.zeros(3),
-                         torque_scale=1 / R)
+    a = quality_measures(p[:n], normals[:n], mu=0.6, center_of_mass=np.zeros(3), torque_scale=1 / R)
     b = quality_measures(p, normals, mu=0.6, center_of_mass=np.zeros(3), torque_scale=1 / R)
     assert b.q1 >= a.q1 * (1 - 1e-9)
     assert b.q2 >= a.q2 * (1 - 1e-9)
@@ -126,8 +143,7 @@ def test_degenerate_contact_sets_give_defined_values():
     single = on_sphere(AXES[:1])
     assert (single.q1, single.q2, single.q4, single.q5, single.q6) == (0, 0, 0, 0, 0)
     assert not single.force_closure and single.q3 == pytest.approx(R)
-    empty = quality_measures(np.empty((0, 3)), np.empty((0, 3)), mu=0.5,
-                             center_of_mass=np.zeros(3))
+    empty = quality_measures(np.empty((0, 3)), np.empty((0, 3)), mu=0.5, center_of_mass=np.zeros(3))
     assert not empty.force_closure and empty.q1 == 0 and empty.q2 == 0 and empty.q5 == 0
     assert np.isnan(empty.q3) and np.isnan(empty.q6) and empty.n_contacts == 0
     # duplicated contacts change nothing
@@ -174,8 +190,9 @@ def test_shared_normal_reduction_is_exact():
     keep = hull_contacts(p, n)
     assert len(keep) <= 16 < len(p)
     for model_kwargs in [dict(), dict(soft_finger=True, torsional_friction=0.002)]:
-        full = grasp_wrench_space(p, n, mu=0.4, center_of_mass=np.zeros(3), reduce=False,
-                                  **model_kwargs)
+        full = grasp_wrench_space(
+            p, n, mu=0.4, center_of_mass=np.zeros(3), reduce=False, **model_kwargs
+        )
         reduced = grasp_wrench_space(p, n, mu=0.4, center_of_mass=np.zeros(3), **model_kwargs)
         assert reduced.volume == pytest.approx(full.volume, rel=1e-9)
         assert reduced.q1 == pytest.approx(full.q1, rel=1e-9, abs=1e-12)
@@ -199,8 +216,9 @@ def test_max_force_model_contains_the_sum_model():
 def test_batch_matches_single_calls():
     rng = np.random.default_rng(5)
     grasps = [random_contacts(rng, n) for n in (1, 2, 4, 5)]
-    frame = quality_measures_batch([g[0] for g in grasps], [g[1] for g in grasps], mu=0.5,
-                                   center_of_mass=np.zeros(3))
+    frame = quality_measures_batch(
+        [g[0] for g in grasps], [g[1] for g in grasps], mu=0.5, center_of_mass=np.zeros(3)
+    )
     assert isinstance(frame, pd.DataFrame) and len(frame) == 4
     assert list(frame.columns[:7]) == ["q1", "q2", "q3", "q4", "q5", "q6", "force_closure"]
     for i, (p, n) in enumerate(grasps):
@@ -211,8 +229,9 @@ def test_batch_matches_single_calls():
         quality_measures_batch([grasps[0][0]], [], mu=0.5, center_of_mass=np.zeros(3))
     # repeated frames are computed once and give identical rows
     p, n = grasps[2]
-    repeated = quality_measures_batch([p, p, p + 0.001, p], [n, n, n, n], mu=0.5,
-                                      center_of_mass=np.zeros(3))
+    repeated = quality_measures_batch(
+        [p, p, p + 0.001, p], [n, n, n, n], mu=0.5, center_of_mass=np.zeros(3)
+    )
     assert repeated.iloc[0].equals(repeated.iloc[3])
     assert repeated.loc[0, "q3"] != repeated.loc[2, "q3"]
 
@@ -230,8 +249,9 @@ def test_q1_without_the_volume_equals_the_whole_hull(seed, n):
 
 def test_q1_without_the_volume_of_analytic_and_degenerate_grasps():
     octahedral = on_sphere(OCTAHEDRON, tangents=OCTAHEDRON_T, volume=False)
-    assert octahedral.q1 == pytest.approx(on_sphere(OCTAHEDRON, tangents=OCTAHEDRON_T).q1,
-                                          rel=1e-12)
+    assert octahedral.q1 == pytest.approx(
+        on_sphere(OCTAHEDRON, tangents=OCTAHEDRON_T).q1, rel=1e-12
+    )
     for u in [AXES[:1], np.array([AXES[0], -AXES[0]]), np.empty((0, 3))]:
         flat = quality_measures(R * u, -u, mu=0.5, center_of_mass=np.zeros(3), volume=False)
         assert flat.q1 == 0.0 and not flat.force_closure
@@ -249,9 +269,11 @@ def test_the_volume_of_too_many_wrenches_is_refused_at_once():
         quality_measures(p, normals, mu=0.4, center_of_mass=np.zeros(3))
     assert time.perf_counter() - start < 1.0
     assert isinstance(error.value, WorkbenchError) and error.value.field == "volume_budget"
-    small = quality_measures(p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3),
-                             volume_budget=160)
+    small = quality_measures(
+        p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3), volume_budget=160
+    )
     assert small.q2 > 0.0
     with pytest.raises(VolumeBudgetError):
-        quality_measures(p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3),
-                         volume_budget=159)
+        quality_measures(
+            p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3), volume_budget=159
+        )

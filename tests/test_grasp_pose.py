@@ -6,14 +6,28 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from workbench.grasp import (deviation_score, pose_deviation, pose_deviation_score,
-                             principal_axis, skewness)
+from workbench.grasp import (
+    deviation_score,
+    pose_deviation,
+    pose_deviation_score,
+    principal_axis,
+    skewness,
+)
 
 
-@pytest.mark.parametrize("gamma, expected", [(0.0, 0.0), (0.3, 0.3), (np.pi / 4, np.pi / 4),
-                                             (1.2, np.pi / 2 - 1.2), (np.pi / 2, 0.0),
-                                             (2.0, 2.0 - np.pi / 2), (2.5, np.pi - 2.5),
-                                             (np.pi, 0.0)])
+@pytest.mark.parametrize(
+    "gamma, expected",
+    [
+        (0.0, 0.0),
+        (0.3, 0.3),
+        (np.pi / 4, np.pi / 4),
+        (1.2, np.pi / 2 - 1.2),
+        (np.pi / 2, 0.0),
+        (2.0, 2.0 - np.pi / 2),
+        (2.5, np.pi - 2.5),
+        (np.pi, 0.0),
+    ],
+)
 def test_skewness_piecewise(gamma, expected):
     axis = [0.0, 0.0, 1.0]
     normal = [np.sin(gamma), 0.0, np.cos(gamma)]
@@ -61,15 +75,25 @@ def test_orientation_deviation_is_arccos_of_quaternion_dot(seed):
     # q and -q are the same rotation; the measure does not depend on the frame
     assert pose_deviation(p, -q, p_ref, q_ref)[1][0] == pytest.approx(do[0], abs=1e-9)
     frame = Rotation.random(random_state=1)
-    moved = pose_deviation(p, (frame * Rotation.from_quat(q)).as_quat(), p_ref,
-                           (frame * Rotation.from_quat(q_ref)).as_quat())[1]
+    moved = pose_deviation(
+        p,
+        (frame * Rotation.from_quat(q)).as_quat(),
+        p_ref,
+        (frame * Rotation.from_quat(q_ref)).as_quat(),
+    )[1]
     assert moved[0] == pytest.approx(do[0], abs=1e-9)
 
 
 def test_scores():
     half_turn = Rotation.from_rotvec([0.0, 0.0, 0.4]).as_quat()
-    sp, so = pose_deviation_score([[0.01, 0, 0], [0.05, 0, 0]], half_turn, [0, 0, 0],
-                                  [0, 0, 0, 1.0], position_limit=0.02, orientation_limit=0.4)
+    sp, so = pose_deviation_score(
+        [[0.01, 0, 0], [0.05, 0, 0]],
+        half_turn,
+        [0, 0, 0],
+        [0, 0, 0, 1.0],
+        position_limit=0.02,
+        orientation_limit=0.4,
+    )
     np.testing.assert_allclose(sp, [0.5, 0.0])
     np.testing.assert_allclose(so, [0.5, 0.5])
     np.testing.assert_allclose(deviation_score([0.0, 1.0, 3.0], 2.0), [1.0, 0.5, 0.0])

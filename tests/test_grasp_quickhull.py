@@ -44,8 +44,8 @@ def assert_consistent(t, points):
 @pytest.mark.parametrize("d", [2, 3, 4, 5, 6])
 def test_cube_has_its_volume_corners_and_2d_facets(d):
     t = quickhull(cube(d))
-    assert t.volume == pytest.approx(2.0 ** d, rel=1e-13)
-    assert list(t.vertices) == list(range(2 ** d))
+    assert t.volume == pytest.approx(2.0**d, rel=1e-13)
+    assert list(t.vertices) == list(range(2**d))
     planes = distinct_planes(t.normals, t.offsets)
     assert len(planes) == 2 * d
     np.testing.assert_allclose(planes[:, -1], 1.0, rtol=1e-14)
@@ -56,8 +56,8 @@ def test_cube_has_its_volume_corners_and_2d_facets(d):
 def test_cross_polytope_volume_and_inradius(d):
     x = cross_polytope(d)
     t = quickhull(x)
-    assert t.volume == pytest.approx(2.0 ** d / factorial(d), rel=1e-13)
-    assert len(t.simplices) == 2 ** d and len(distinct_planes(t.normals, t.offsets)) == 2 ** d
+    assert t.volume == pytest.approx(2.0**d / factorial(d), rel=1e-13)
+    assert len(t.simplices) == 2**d and len(distinct_planes(t.normals, t.offsets)) == 2**d
     np.testing.assert_allclose(t.offsets, 1.0 / np.sqrt(d), rtol=1e-14)
     assert_consistent(t, x)
 
@@ -81,7 +81,7 @@ def test_a_set_without_interior_or_too_small_is_refused():
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.integers(2, 6), st.integers(0, 40), st.integers(0, 2 ** 32 - 1))
+@given(st.integers(2, 6), st.integers(0, 40), st.integers(0, 2**32 - 1))
 def test_random_sets_agree_with_qhull(d, extra, seed):
     rng = np.random.default_rng(seed)
     x = rng.normal(size=(d + 2 + extra, d))
@@ -97,7 +97,7 @@ def test_random_sets_agree_with_qhull(d, extra, seed):
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.integers(3, 9), st.sampled_from([4, 6, 8]), st.integers(0, 2 ** 32 - 1))
+@given(st.integers(3, 9), st.sampled_from([4, 6, 8]), st.integers(0, 2**32 - 1))
 def test_friction_cone_wrench_sets_agree_with_qhull(contacts, edges, seed):
     """Each contact's edges lie in a 2-plane: many coplanar points, the case Qhull merges."""
     rng = np.random.default_rng(seed)
@@ -135,8 +135,11 @@ def test_wrench_hull_uses_it_and_falls_back_on_qhull(monkeypatch):
     fallback = WrenchHull(cube(6))
     assert fallback.qhull_options == "default"
     assert fallback.volume == pytest.approx(built.volume, rel=1e-12)
-    np.testing.assert_allclose(distinct_planes(fallback.normals, fallback.offsets),
-                               distinct_planes(built.normals, built.offsets), atol=1e-12)
+    np.testing.assert_allclose(
+        distinct_planes(fallback.normals, fallback.offsets),
+        distinct_planes(built.normals, built.offsets),
+        atol=1e-12,
+    )
 
 
 def test_a_hull_that_outgrows_its_facet_budget_is_refused(monkeypatch):
@@ -157,7 +160,7 @@ def test_sub_ridge_keys_that_collide_are_refused_not_mismatched():
     start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
     assert ok
     equal = np.zeros(len(x), np.uint64)
-    equal.setflags(write=False)             # typed like vertex_keys: no second compilation
+    equal.setflags(write=False)  # typed like vertex_keys: no second compilation
     for keys, expected in [(q.vertex_keys(len(x)), q._OK), (equal, q._BROKEN)]:
         status, *_ = q._build(x, start, normals, offsets, interior, tol, keys, 128 * len(x) + 1024)
         assert status == expected
@@ -170,8 +173,9 @@ def build_cube(d):
     x = cube(d)
     tol = q.PLANE_RTOL * np.sqrt(d)
     start, normals, offsets, interior, ok = q._initial_simplex(x, tol)
-    status, topo, geo, alive, count = q._build(x, start, normals, offsets, interior, tol,
-                                               q.vertex_keys(len(x)), 128 * len(x) + 1024)
+    status, topo, geo, alive, count = q._build(
+        x, start, normals, offsets, interior, tol, q.vertex_keys(len(x)), 128 * len(x) + 1024
+    )
     assert ok and status == q._OK
     return x, topo, geo, alive, count, interior, q.CHECK_FACTOR * tol
 
@@ -183,17 +187,17 @@ def test_the_finished_hull_checks_refuse_a_tampered_triangulation(tamper):
     d = 4
     x, topo, geo, alive, count, interior, check_tol = build_cube(d)
     f = int(np.flatnonzero(alive[:count])[0])
-    if tamper == "shift":           # its neighbours in the same cube facet now 1e-6 above it
+    if tamper == "shift":  # its neighbours in the same cube facet now 1e-6 above it
         geo[f, d] -= 1e-6
-    elif tamper == "flip":          # the interior point outside
-        geo[f, :d + 1] *= -1.0
-    elif tamper == "link":          # a neighbour that does not list the simplex back
+    elif tamper == "flip":  # the interior point outside
+        geo[f, : d + 1] *= -1.0
+    elif tamper == "link":  # a neighbour that does not list the simplex back
         g = topo[f, d]
         topo[f, d] = next(h for h in np.flatnonzero(alive[:count]) if h not in (f, g))
     *_, volume, ok = _finish(x, topo, geo, alive, count, interior, check_tol)
     assert ok == (tamper == "none")
     if ok:
-        assert volume == pytest.approx(2.0 ** d, rel=1e-13)
+        assert volume == pytest.approx(2.0**d, rel=1e-13)
 
 
 def test_a_build_that_runs_out_of_slots_starts_again_with_more(monkeypatch):

@@ -5,9 +5,18 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from workbench.grasp import (TaskWrenchSet, WrenchHull, coverage_curve, grasp_wrench_space, k0,
-                             k_max, task_ball_quality, task_coverage, task_coverage_batch,
-                             task_ellipsoid_quality)
+from workbench.grasp import (
+    TaskWrenchSet,
+    WrenchHull,
+    coverage_curve,
+    grasp_wrench_space,
+    k0,
+    k_max,
+    task_ball_quality,
+    task_coverage,
+    task_coverage_batch,
+    task_ellipsoid_quality,
+)
 
 
 def grasp(rng, n=4, mu=1.0):
@@ -57,8 +66,7 @@ def test_fast_coverage_equals_testing_every_facet(seed, k):
     weights = rng.uniform(0.0, 2.0, size=3000)
     expected = np.sum(weights * h.contains(tasks, k)) / weights.sum()
     assert task_coverage(h, tasks, k, weights=weights) == pytest.approx(expected, abs=1e-12)
-    assert task_coverage(h.points, tasks, k, weights=weights) == pytest.approx(expected,
-                                                                               abs=1e-12)
+    assert task_coverage(h.points, tasks, k, weights=weights) == pytest.approx(expected, abs=1e-12)
 
 
 @settings(deadline=None, max_examples=10)
@@ -121,14 +129,14 @@ def test_batch_and_shared_task_set():
     assert len(shared) == 2000
     single = [task_coverage(h, tasks, 4.0) for h in hulls]
     np.testing.assert_allclose(task_coverage_batch(hulls, shared, 4.0), single)
-    np.testing.assert_allclose(task_coverage_batch([h.points for h in hulls], tasks,
-                                                   [4.0, 4.0, 4.0, 4.0]), single)
+    np.testing.assert_allclose(
+        task_coverage_batch([h.points for h in hulls], tasks, [4.0, 4.0, 4.0, 4.0]), single
+    )
     assert task_coverage(hulls[0], np.empty((0, 6)), 1.0) == 0.0
     with pytest.raises(ValueError):
         task_coverage(hulls[0], tasks, -1.0)
     with pytest.raises(ValueError):
         TaskWrenchSet(tasks, weights=-np.ones(2000))
-
 
 
 @settings(deadline=None, max_examples=8)

@@ -25,8 +25,16 @@ from workbench.io import tactile as tactile_io
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 _HAPTIC_COLUMNS = {
-    "columns": {"time_s": "t", "fx_n": "Force X", "fy_n": "Force Y", "fz_n": "Force Z",
-                "tx_nm": "Torque X", "ty_nm": "Torque Y", "tz_nm": "Torque Z", "contact": "touch"},
+    "columns": {
+        "time_s": "t",
+        "fx_n": "Force X",
+        "fy_n": "Force Y",
+        "fz_n": "Force Z",
+        "tx_nm": "Torque X",
+        "ty_nm": "Torque Y",
+        "tz_nm": "Torque Z",
+        "contact": "touch",
+    },
     "units": {"time_s": "ms"},
     "skip_lines": 1,
     "delimiter": ";",
@@ -34,11 +42,26 @@ _HAPTIC_COLUMNS = {
 #: (modality, sample, format to name, reader options)
 CASES = [
     ("glove", "s01_medium_wrap_5dt_scaled.csv", "5dt-csv", {}),
-    ("glove", "s01_medium_wrap_5dt_raw.csv", "5dt-csv", {"calibration": str(SAMPLES / "glove" / "s01_calibration.json")}),
+    (
+        "glove",
+        "s01_medium_wrap_5dt_raw.csv",
+        "5dt-csv",
+        {"calibration": str(SAMPLES / "glove" / "s01_calibration.json")},
+    ),
     ("glove", "s02_tip_pinch_5dt_raw_rate_only.csv", "5dt-csv", {}),
-    ("glove", "cyberglove18.tsv", "glove-csv", {"spec": str(SAMPLES / "glove" / "cyberglove18.toml")}),
+    (
+        "glove",
+        "cyberglove18.tsv",
+        "glove-csv",
+        {"spec": str(SAMPLES / "glove" / "cyberglove18.toml")},
+    ),
     ("tactile", "s01_power_iobject.csv", "iobject-csv", {}),
-    ("tactile", "s01_pinch_iobject.npz", "iobject-npz", {"calibration": str(SAMPLES / "tactile" / "iobject_calibration.json")}),
+    (
+        "tactile",
+        "s01_pinch_iobject.npz",
+        "iobject-npz",
+        {"calibration": str(SAMPLES / "tactile" / "iobject_calibration.json")},
+    ),
     ("tactile", "s02_tripod_iobject.npy", "iobject-npy", {}),
     ("haptic", "phantom_hammer_strike.csv", "haptic-csv", {}),
     ("haptic", "ati_pencil_lbf.csv", "ft-csv", {}),
@@ -50,7 +73,21 @@ CASES = [
 ]
 
 #: Insertions likely to keep a text file almost valid.
-_TOKENS = [b",", b";", b"\n", b"\r\n", b"-", b"e", b"nan", b'"', b"e308", b"e300", b"9e307", b" \t\n", b"\n  "]
+_TOKENS = [
+    b",",
+    b";",
+    b"\n",
+    b"\r\n",
+    b"-",
+    b"e",
+    b"nan",
+    b'"',
+    b"e308",
+    b"e300",
+    b"9e307",
+    b" \t\n",
+    b"\n  ",
+]
 
 pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
@@ -73,12 +110,18 @@ def mutations(draw, data: bytes) -> bytes:
     return bytes(data)
 
 
-@pytest.mark.parametrize(("modality", "name", "format_id", "options"), CASES, ids=[f"{c[0]}/{c[1]}" for c in CASES])
-def test_mutations_give_a_recording_or_an_ingest_error(tmp_path, modality, name, format_id, options):
+@pytest.mark.parametrize(
+    ("modality", "name", "format_id", "options"), CASES, ids=[f"{c[0]}/{c[1]}" for c in CASES]
+)
+def test_mutations_give_a_recording_or_an_ingest_error(
+    tmp_path, modality, name, format_id, options
+):
     original = (SAMPLES / modality / name).read_bytes()
     attempts = [(format_id, options)] + ([(None, {})] if get_format(format_id).detectable else [])
 
-    @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+    @settings(
+        max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    )
     @given(content=mutations(original))
     def check(content):
         path = tmp_path / name
@@ -94,14 +137,18 @@ def test_mutations_give_a_recording_or_an_ingest_error(tmp_path, modality, name,
     check()
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(
     frames=st.integers(1, 40),
     dtype=st.sampled_from(["u1", "<u2", "<i4", "<f8"]),
     max_bytes=st.integers(1, 100_000),
     archive=st.booleans(),
 )
-def test_arrays_above_max_bytes_are_refused_and_the_others_read(tmp_path, frames, dtype, max_bytes, archive):
+def test_arrays_above_max_bytes_are_refused_and_the_others_read(
+    tmp_path, frames, dtype, max_bytes, archive
+):
     grid = np.zeros((frames, 11, 20), dtype=dtype)
     if archive:
         path = tmp_path / "frames.npz"
@@ -120,10 +167,24 @@ def test_arrays_above_max_bytes_are_refused_and_the_others_read(tmp_path, frames
         assert needed <= max_bytes and recording.n_samples == frames
 
 
-_SEGMENTS = ["..", ".", "sub", "mine.csv", "link_out.csv", "link_in.csv", "etc", "passwd", "outside.csv", "~", ""]
+_SEGMENTS = [
+    "..",
+    ".",
+    "sub",
+    "mine.csv",
+    "link_out.csv",
+    "link_in.csv",
+    "etc",
+    "passwd",
+    "outside.csv",
+    "~",
+    "",
+]
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(
     segments=st.lists(st.sampled_from(_SEGMENTS), min_size=1, max_size=5),
     absolute=st.booleans(),

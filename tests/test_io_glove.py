@@ -39,19 +39,29 @@ def _scaled(n: int = 40, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
 
 def test_scaled_round_trip_is_exact_and_deterministic(tmp_path):
     time_s, values = _scaled()
-    first = write_glove_5dt(values, tmp_path / "a.csv", time_s=time_s, sample_rate_hz=100.0, hand="left")
-    recording = read_recording(first, "glove", meta={"subject": "s01", "grasp_type": "small_wrap", "trial": 2})
+    first = write_glove_5dt(
+        values, tmp_path / "a.csv", time_s=time_s, sample_rate_hz=100.0, hand="left"
+    )
+    recording = read_recording(
+        first, "glove", meta={"subject": "s01", "grasp_type": "small_wrap", "trial": 2}
+    )
     assert recording.meta.format == "5dt-csv"
     assert list(recording.samples.columns) == ["time_s", *GLOVE_14_SENSORS]
     assert set(recording.meta.units.values()) == {"s", "1"}
     np.testing.assert_array_equal(recording.values(list(GLOVE_14_SENSORS)), values)
     np.testing.assert_array_equal(recording.time_s, time_s)
     assert (recording.meta.sample_rate_hz, recording.meta.extra["hand"]) == (100.0, "left")
-    assert (recording.meta.subject, recording.meta.grasp_type, recording.meta.trial) == ("s01", "small_wrap", 2)
+    assert (recording.meta.subject, recording.meta.grasp_type, recording.meta.trial) == (
+        "s01",
+        "small_wrap",
+        2,
+    )
 
     second = write_glove_5dt(recording, tmp_path / "b.csv")
     assert first.read_bytes() == second.read_bytes()
-    again = read_recording(second, "glove", meta={"subject": "s01", "grasp_type": "small_wrap", "trial": 2})
+    again = read_recording(
+        second, "glove", meta={"subject": "s01", "grasp_type": "small_wrap", "trial": 2}
+    )
     assert again.samples.equals(recording.samples)
     assert again.meta == recording.meta.replace(source_path=str(second))
 
@@ -60,15 +70,26 @@ def test_raw_with_calibration_file_is_the_analytic_scaling(tmp_path):
     rng = np.random.default_rng(1)
     low, high = rng.uniform(500, 1000, 14), rng.uniform(3000, 3600, 14)
     raw = np.rint(rng.uniform(0, 4095, (30, 14)))
-    calibration = GloveCalibration(dict(zip(GLOVE_14_SENSORS, low)), dict(zip(GLOVE_14_SENSORS, high)))
-    cal_path = write_glove_calibration(calibration, tmp_path / "cal.json", glove="5DT Data Glove 14 Ultra")
-    log = write_glove_5dt(raw, tmp_path / "raw.csv", time_s=np.arange(30) / 60.0, values="raw", time_unit="ms")
+    calibration = GloveCalibration(
+        dict(zip(GLOVE_14_SENSORS, low)), dict(zip(GLOVE_14_SENSORS, high))
+    )
+    cal_path = write_glove_calibration(
+        calibration, tmp_path / "cal.json", glove="5DT Data Glove 14 Ultra"
+    )
+    log = write_glove_5dt(
+        raw, tmp_path / "raw.csv", time_s=np.arange(30) / 60.0, values="raw", time_unit="ms"
+    )
     recording = read_glove_5dt(log, calibration=cal_path)
     expected = np.clip((raw - low) / (high - low), 0.0, 1.0)
-    np.testing.assert_allclose(recording.values(list(GLOVE_14_SENSORS)), expected, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(
+        recording.values(list(GLOVE_14_SENSORS)), expected, rtol=0, atol=1e-15
+    )
     np.testing.assert_allclose(recording.time_s, np.arange(30) / 60.0, rtol=0, atol=1e-12)
     used = recording.meta.extra["calibration"]
-    assert used["source"] == str(cal_path) and used["sha256"] == read_glove_calibration(cal_path).sha256
+    assert (
+        used["source"] == str(cal_path)
+        and used["sha256"] == read_glove_calibration(cal_path).sha256
+    )
     assert used["raw_min"]["thumb_mcp"] == low[0]
 
 
@@ -76,7 +97,9 @@ def test_session_calibration_spans_zero_to_one_and_constant_sensor_reads_zero(tm
     rng = np.random.default_rng(2)
     raw = np.rint(rng.uniform(800, 3500, (25, 14)))
     raw[:, 5] = 2000.0  # a sensor that never moves
-    recording = read_glove_5dt(write_glove_5dt(raw, tmp_path / "s.csv", sample_rate_hz=100.0, values="raw"))
+    recording = read_glove_5dt(
+        write_glove_5dt(raw, tmp_path / "s.csv", sample_rate_hz=100.0, values="raw")
+    )
     scaled = recording.values(list(GLOVE_14_SENSORS))
     moving = [i for i in range(14) if i != 5]
     np.testing.assert_array_equal(scaled[:, moving].min(axis=0), 0.0)
@@ -113,7 +136,9 @@ def test_column_order_does_not_matter(tmp_path):
     rate=st.sampled_from([60.0, 100.0, 120.0]),
 )
 def test_raw_session_round_trip_property(tmp_path_factory, raw, rate):
-    log = write_glove_5dt(raw, tmp_path_factory.mktemp("g") / "r.csv", sample_rate_hz=rate, values="raw")
+    log = write_glove_5dt(
+        raw, tmp_path_factory.mktemp("g") / "r.csv", sample_rate_hz=rate, values="raw"
+    )
     recording = read_glove_5dt(log)
     expected = session_calibration(raw, list(GLOVE_14_SENSORS)).scale(raw, list(GLOVE_14_SENSORS))
     np.testing.assert_array_equal(recording.values(list(GLOVE_14_SENSORS)), expected)
@@ -129,9 +154,25 @@ def test_raw_session_round_trip_property(tmp_path_factory, raw, rate):
         (lambda lines: [lines[0], "# hand: both", *lines[2:]], 2, "hand"),
         (lambda lines: [*lines[:3], "# time_unit: minutes", *lines[4:]], 4, "time_unit"),
         (lambda lines: [*lines[:2], "# sample_rate_hz: fast", *lines[3:]], 3, "sample_rate_hz"),
-        (lambda lines: [*lines[:5], lines[5].replace("ring_far", "ring_middle"), *lines[6:]], 6, "ring_middle"),
-        (lambda lines: [*lines[:5], lines[5].replace(",little_far", ""), *lines[6:]], 6, "little_far"),
-        (lambda lines: [*lines[:6], lines[6].replace(lines[6].split(",")[3], "4096", 1), *lines[7:]], 7, "thumb_index"),
+        (
+            lambda lines: [*lines[:5], lines[5].replace("ring_far", "ring_middle"), *lines[6:]],
+            6,
+            "ring_middle",
+        ),
+        (
+            lambda lines: [*lines[:5], lines[5].replace(",little_far", ""), *lines[6:]],
+            6,
+            "little_far",
+        ),
+        (
+            lambda lines: [
+                *lines[:6],
+                lines[6].replace(lines[6].split(",")[3], "4096", 1),
+                *lines[7:],
+            ],
+            7,
+            "thumb_index",
+        ),
         (lambda lines: [*lines[:7], lines[6], *lines[8:]], 8, "time"),  # duplicated timestamp
     ],
 )
@@ -162,7 +203,9 @@ def test_scaled_limits(tmp_path, value, ok):
 def test_samples_read():
     scaled = read_recording(SAMPLES / "s01_medium_wrap_5dt_scaled.csv", "glove")
     raw = read_recording(
-        SAMPLES / "s01_medium_wrap_5dt_raw.csv", "glove", calibration=str(SAMPLES / "s01_calibration.json")
+        SAMPLES / "s01_medium_wrap_5dt_raw.csv",
+        "glove",
+        calibration=str(SAMPLES / "s01_calibration.json"),
     )
     # the raw sample is the scaled one through the calibration file, rounded to counts
     np.testing.assert_allclose(raw.values(), np.clip(scaled.values(), 0, 1), atol=1e-3)
@@ -185,12 +228,16 @@ def test_generic_spec_and_options_agree():
         "header": "false",
         "device": "CyberGlove (18 sensors)",
     }
-    from_options = read_recording(log, "glove", format="glove-csv", **parse_options(get_format("glove-csv"), text_options))
+    from_options = read_recording(
+        log, "glove", format="glove-csv", **parse_options(get_format("glove-csv"), text_options)
+    )
     assert from_spec.n_samples == 80 and len(from_spec.channels()) == 18
     assert from_options.samples.equals(from_spec.samples)
     raw = np.loadtxt(log, delimiter="\t")
     np.testing.assert_allclose(from_spec.time_s, (raw[:, 0] - raw[0, 0]) / 1000.0, atol=1e-12)
-    expected = session_calibration(raw[:, 1:], list(column_map.sensors)).scale(raw[:, 1:], list(column_map.sensors))
+    expected = session_calibration(raw[:, 1:], list(column_map.sensors)).scale(
+        raw[:, 1:], list(column_map.sensors)
+    )
     np.testing.assert_array_equal(from_spec.values(), expected)
 
 
@@ -198,7 +245,9 @@ def test_generic_header_names_and_json_spec(tmp_path):
     log = tmp_path / "vmg.csv"
     log.write_text("device VMG30\nt,a,b,unused\n0.0,0.5,0.25,7\n0.02,0.75,1.0,7\n")
     spec = tmp_path / "vmg.json"
-    spec.write_text('{"sensors": {"index_mcp": "a", "index_pip": "b"}, "time_column": "t", "values": "scaled", "skip_lines": 1}')
+    spec.write_text(
+        '{"sensors": {"index_mcp": "a", "index_pip": "b"}, "time_column": "t", "values": "scaled", "skip_lines": 1}'
+    )
     recording = read_glove_csv(log, spec=spec)
     np.testing.assert_array_equal(recording.values(), [[0.5, 0.25], [0.75, 1.0]])
     assert recording.meta.extra["columns"] == {"index_mcp": "a", "index_pip": "b"}
@@ -261,7 +310,9 @@ def test_calibration_file_errors(tmp_path):
 
 
 def test_calibration_missing_sensor_is_ingest_error(tmp_path):
-    cal = write_glove_calibration(GloveCalibration({"thumb_mcp": 0.0}, {"thumb_mcp": 1.0}), tmp_path / "c.json")
+    cal = write_glove_calibration(
+        GloveCalibration({"thumb_mcp": 0.0}, {"thumb_mcp": 1.0}), tmp_path / "c.json"
+    )
     log = write_glove_5dt(np.zeros((3, 14)), tmp_path / "g.csv", sample_rate_hz=100.0, values="raw")
     with pytest.raises(IngestError) as info:
         read_glove_5dt(log, calibration=cal)

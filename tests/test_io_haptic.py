@@ -13,7 +13,14 @@ from scipy.spatial.transform import Rotation
 
 from workbench.errors import FormatError, IngestError, UsageError
 from workbench.io import detect_format, get_format, parse_options, read_recording
-from workbench.io.haptic import COLUMNS, parse_delimiter, parse_mapping, parse_vector, read_haptic_csv, write_haptic_csv
+from workbench.io.haptic import (
+    COLUMNS,
+    parse_delimiter,
+    parse_mapping,
+    parse_vector,
+    read_haptic_csv,
+    write_haptic_csv,
+)
 
 SAMPLES = Path(__file__).parents[1] / "datasets" / "samples" / "haptic"
 PHANTOM = SAMPLES / "phantom_hammer_strike.csv"
@@ -32,7 +39,11 @@ def test_phantom_sample():
     assert rec.meta.format == "haptic-csv" and rec.meta.device == "PHANTOM Omni"
     assert rec.meta.sample_rate_hz == 100.0
     assert tuple(rec.samples.columns) == COLUMNS
-    assert rec.meta.units["fx_n"] == "N" and rec.meta.units["tz_nm"] == "N*m" and rec.meta.units["contact"] == "1"
+    assert (
+        rec.meta.units["fx_n"] == "N"
+        and rec.meta.units["tz_nm"] == "N*m"
+        and rec.meta.units["contact"] == "1"
+    )
     assert rec.meta.extra == {
         "wrench_frame": "world",
         "wrench_point_m": [0.0, 0.0, 0.0],
@@ -52,7 +63,9 @@ def test_ati_sample_in_pounds_is_converted():
     assert rec.samples.loc[0, "tz_nm"] == pytest.approx(float(raw[7]) * LBF_IN, rel=1e-12)
     assert rec.samples.loc[1, "time_s"] == pytest.approx(0.005)  # Time (ms)
     assert rec.meta.sample_rate_hz == 200.0
-    assert rec.meta.extra["wrench_frame"] == "tool" and rec.meta.extra["ignored_columns"] == ["RDT Sequence"]
+    assert rec.meta.extra["wrench_frame"] == "tool" and rec.meta.extra["ignored_columns"] == [
+        "RDT Sequence"
+    ]
     assert rec.meta.extra["sensor_header"]["Calibration"] == "SI-65-5"
     # the sensor sits 0.15 m below the contact: torque = r x F with r = (0, 0, 0.15)
     force = rec.samples[["fx_n", "fy_n", "fz_n"]].to_numpy()
@@ -61,7 +74,9 @@ def test_ati_sample_in_pounds_is_converted():
 
 
 def test_ati_sample_in_newtons_without_time_uses_the_rate():
-    rec = read_recording(ATI_N, "haptic", tool_name="knife", tool_mass_kg=0.08, tool_com_m=(0, 0, 0.1))
+    rec = read_recording(
+        ATI_N, "haptic", tool_name="knife", tool_mass_kg=0.08, tool_com_m=(0, 0, 0.1)
+    )
     assert rec.samples["time_s"].to_numpy() == pytest.approx(np.arange(50) / 500.0)
     assert rec.samples.loc[0, "fz_n"] == -3.0
     assert rec.meta.extra["tool"] == {"name": "knife", "mass_kg": 0.08, "com_m": [0.0, 0.0, 0.1]}
@@ -96,16 +111,31 @@ def test_column_map_errors():
     with pytest.raises(UsageError, match="needs the option columns"):
         read_recording(LOGGER, "haptic", format="haptic-columns")
     with pytest.raises(UsageError) as caught:
-        read_recording(LOGGER, "haptic", format="haptic-columns", columns={"time_s": "t", "fx_n": "Force X"})
+        read_recording(
+            LOGGER, "haptic", format="haptic-columns", columns={"time_s": "t", "fx_n": "Force X"}
+        )
     assert caught.value.field == "fy_n"
     full = {"time_s": "t", "fx_n": "Force X", "fy_n": "Force Y", "fz_n": "Force Z"}
     full |= {"tx_nm": "Torque X", "ty_nm": "Torque Y", "tz_nm": "Torque Z"}
     with pytest.raises(UsageError, match="delimiter"):
         read_recording(LOGGER, "haptic", format="haptic-columns", columns=full, delimiter='"')
     with pytest.raises(UsageError, match="cannot be converted"):
-        read_recording(LOGGER, "haptic", format="haptic-columns", columns=full, units={"fx_n": "mm"}, **LOGGER_LAYOUT)
+        read_recording(
+            LOGGER,
+            "haptic",
+            format="haptic-columns",
+            columns=full,
+            units={"fx_n": "mm"},
+            **LOGGER_LAYOUT,
+        )
     with pytest.raises(IngestError) as caught:
-        read_recording(LOGGER, "haptic", format="haptic-columns", columns={**full, "fx_n": "Fx"}, **LOGGER_LAYOUT)
+        read_recording(
+            LOGGER,
+            "haptic",
+            format="haptic-columns",
+            columns={**full, "fx_n": "Fx"},
+            **LOGGER_LAYOUT,
+        )
     assert caught.value.field == "Fx" and caught.value.line == 2
 
 
@@ -123,7 +153,9 @@ def test_write_from_recording_round_trip_and_determinism(tmp_path):
     assert first == write_haptic_csv(rec, tmp_path / "b.csv").read_bytes()
     again = read_haptic_csv(tmp_path / "a.csv")
     assert again.samples.equals(rec.samples)
-    assert again.meta.replace(source_path=None, sha256=None) == rec.meta.replace(source_path=None, sha256=None)
+    assert again.meta.replace(source_path=None, sha256=None) == rec.meta.replace(
+        source_path=None, sha256=None
+    )
     assert first == PHANTOM.read_bytes()
 
 
@@ -140,8 +172,15 @@ def test_write_read_round_trip_property(tmp_path_factory, n, seed, with_pose, wi
     arrays = {"time_s": np.cumsum(rng.uniform(1e-4, 0.05, n))}
     if with_pose:
         arrays |= {f"tool.{a}": rng.normal(size=n) for a in ("x_m", "y_m", "z_m")}
-        arrays |= dict(zip(("tool.qx", "tool.qy", "tool.qz", "tool.qw"), Rotation.random(n, rng=rng).as_quat().T))
-    arrays |= {c: rng.normal(scale=10, size=n) for c in ("fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm")}
+        arrays |= dict(
+            zip(
+                ("tool.qx", "tool.qy", "tool.qz", "tool.qw"),
+                Rotation.random(n, rng=rng).as_quat().T,
+            )
+        )
+    arrays |= {
+        c: rng.normal(scale=10, size=n) for c in ("fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm")
+    }
     if with_contact:
         arrays["contact"] = rng.integers(0, 2, n).astype(float)
     point = rng.normal(size=3).tolist()
@@ -172,7 +211,12 @@ def test_writer_refuses_incomplete_input(tmp_path):
 
 
 def test_option_parsers():
-    assert parse_vector("0 0 0.1") == (0.0, 0.0, 0.1) == parse_vector("0,0,0.1") == parse_vector(" 0, 0  0.1 ")
+    assert (
+        parse_vector("0 0 0.1")
+        == (0.0, 0.0, 0.1)
+        == parse_vector("0,0,0.1")
+        == parse_vector(" 0, 0  0.1 ")
+    )
     for bad in ("0 0", "a b c", "0 0 inf", "1 2 3 4"):
         with pytest.raises(ValueError):
             parse_vector(bad)

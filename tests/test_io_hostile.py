@@ -17,7 +17,12 @@ from workbench.errors import IngestError, ValidationError
 from workbench.io import get_format, read_recording
 from workbench.io import tactile as tactile_io
 from workbench.io.registry import parse_options
-from workbench.io.tactile import MAX_RECORDING_BYTES, read_iobject_npy, read_iobject_npz, write_iobject_csv
+from workbench.io.tactile import (
+    MAX_RECORDING_BYTES,
+    read_iobject_npy,
+    read_iobject_npz,
+    write_iobject_csv,
+)
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 BAD = Path(__file__).parent / "data" / "bad"
@@ -54,14 +59,18 @@ def test_max_bytes_is_an_option_of_the_array_readers():
     npy = SAMPLES / "tactile" / "s02_tripod_iobject.npy"
     full = read_iobject_npz(npz)
     with pytest.raises(IngestError) as info:
-        read_iobject_npz(npz, max_bytes=full.n_samples * 8)  # time_s fits, counts then no longer does
+        read_iobject_npz(
+            npz, max_bytes=full.n_samples * 8
+        )  # time_s fits, counts then no longer does
     assert (info.value.path, info.value.field) == (npz, "counts")
     with pytest.raises(IngestError) as info:
         read_iobject_npy(npy, max_bytes=1000)
     assert (info.value.path, info.value.field) == (npy, "array")
     assert read_iobject_npy(npy, max_bytes=10**7).equals(read_iobject_npy(npy))
     for format_id in ("iobject-npz", "iobject-npy"):
-        assert parse_options(get_format(format_id), {"max_bytes": "4e9"}) == {"max_bytes": 4_000_000_000}
+        assert parse_options(get_format(format_id), {"max_bytes": "4e9"}) == {
+            "max_bytes": 4_000_000_000
+        }
     assert MAX_RECORDING_BYTES == 1 << 30
 
 
@@ -81,7 +90,9 @@ def test_the_limit_counts_every_member(tmp_path):
 
 def _frames(folder: Path, layout: str) -> Path:
     """An iobject-csv file in ``folder`` whose line 2 names ``layout``."""
-    path = write_iobject_csv(np.arange(3) / 300.0, np.zeros((3, 11, 20), dtype=int), folder / "frames.csv")
+    path = write_iobject_csv(
+        np.arange(3) / 300.0, np.zeros((3, 11, 20), dtype=int), folder / "frames.csv"
+    )
     lines = path.read_text().split("\n")
     lines[1] = f"# layout: {layout}"
     path.write_text("\n".join(lines))
@@ -101,7 +112,16 @@ def layouts(tmp_path):
 
 @pytest.mark.parametrize(
     "reference",
-    ["/etc/passwd", "{outside}", "../outside.csv", "sub/../../outside.csv", "link_out.csv", "sub", "missing.csv", " "],
+    [
+        "/etc/passwd",
+        "{outside}",
+        "../outside.csv",
+        "sub/../../outside.csv",
+        "link_out.csv",
+        "sub",
+        "missing.csv",
+        " ",
+    ],
 )
 def test_a_header_cannot_name_a_file_outside_its_folder(layouts, monkeypatch, reference):
     (layouts / "link_out.csv").symlink_to(layouts.parent / "outside.csv")
@@ -110,11 +130,17 @@ def test_a_header_cannot_name_a_file_outside_its_folder(layouts, monkeypatch, re
     monkeypatch.setattr(tactile_io, "read_layout", lambda p: opened.append(p))
     with pytest.raises(IngestError) as info:
         read_recording(_frames(layouts, reference), "tactile")
-    assert (info.value.path, info.value.line, info.value.field) == (layouts / "frames.csv", 2, "layout")
+    assert (info.value.path, info.value.line, info.value.field) == (
+        layouts / "frames.csv",
+        2,
+        "layout",
+    )
     assert opened == []
 
 
-@pytest.mark.parametrize("reference", ["sub/mine.csv", "./sub/mine.csv", "sub/../sub/mine.csv", "link_in.csv"])
+@pytest.mark.parametrize(
+    "reference", ["sub/mine.csv", "./sub/mine.csv", "sub/../sub/mine.csv", "link_in.csv"]
+)
 def test_a_header_may_name_a_file_in_its_folder(layouts, reference):
     (layouts / "link_in.csv").symlink_to(layouts / "sub" / "mine.csv")
     recording = read_recording(_frames(layouts, reference), "tactile")
@@ -129,7 +155,10 @@ def test_a_layout_option_is_the_users_and_may_be_anywhere(layouts):
 
 def test_an_archive_cannot_name_a_layout_outside_its_folder(layouts):
     path = layouts / "frames.npz"
-    with zipfile.ZipFile(SAMPLES / "tactile" / "s01_pinch_iobject.npz") as source, zipfile.ZipFile(path, "w") as out:
+    with (
+        zipfile.ZipFile(SAMPLES / "tactile" / "s01_pinch_iobject.npz") as source,
+        zipfile.ZipFile(path, "w") as out,
+    ):
         for info in source.infolist():
             if info.filename != "layout.npy":
                 out.writestr(info, source.read(info))
@@ -138,8 +167,12 @@ def test_an_archive_cannot_name_a_layout_outside_its_folder(layouts):
     with pytest.raises(IngestError) as info:
         read_recording(path, "tactile")
     assert (info.value.path, info.value.field) == (path, "layout")
-    with pytest.raises(ValueError, match="absolute path"):  # the writer refuses what the reader would
-        tactile_io.write_iobject_npz(np.arange(2.0), np.zeros((2, 11, 20)), path, layout="/etc/passwd")
+    with pytest.raises(
+        ValueError, match="absolute path"
+    ):  # the writer refuses what the reader would
+        tactile_io.write_iobject_npz(
+            np.arange(2.0), np.zeros((2, 11, 20)), path, layout="/etc/passwd"
+        )
 
 
 @pytest.mark.parametrize(
@@ -148,23 +181,33 @@ def test_an_archive_cannot_name_a_layout_outside_its_folder(layouts):
 def test_a_column_map_cannot_name_a_calibration_outside_its_folder(tmp_path, calibration, line):
     folder = tmp_path / "spec"
     folder.mkdir()
-    (tmp_path / "s01_calibration.json").write_bytes((SAMPLES / "glove" / "s01_calibration.json").read_bytes())
+    (tmp_path / "s01_calibration.json").write_bytes(
+        (SAMPLES / "glove" / "s01_calibration.json").read_bytes()
+    )
     (folder / "link.json").symlink_to(tmp_path / "s01_calibration.json")
     spec = folder / "glove.toml"
-    spec.write_text(f'device = "test"\nvalues = "raw"\ncalibration = "{calibration}"\n\n[sensors]\nthumb_mcp = 1\n')
+    spec.write_text(
+        f'device = "test"\nvalues = "raw"\ncalibration = "{calibration}"\n\n[sensors]\nthumb_mcp = 1\n'
+    )
     with pytest.raises(IngestError) as info:
-        read_recording(SAMPLES / "glove" / "cyberglove18.tsv", "glove", format="glove-csv", spec=str(spec))
+        read_recording(
+            SAMPLES / "glove" / "cyberglove18.tsv", "glove", format="glove-csv", spec=str(spec)
+        )
     assert (info.value.path, info.value.line, info.value.field) == (spec, line, "calibration")
 
 
 def test_a_column_map_may_name_a_calibration_beside_it(tmp_path):
-    (tmp_path / "cal.json").write_text('{"raw_min": {"thumb_mcp": 30}, "raw_max": {"thumb_mcp": 60}}')
+    (tmp_path / "cal.json").write_text(
+        '{"raw_min": {"thumb_mcp": 30}, "raw_max": {"thumb_mcp": 60}}'
+    )
     spec = tmp_path / "glove.toml"
     spec.write_text(
         'delimiter = "\\t"\nheader = false\ntime_column = 0\ntime_unit = "ms"\nvalues = "raw"\nraw_range = [0, 255]\n'
         'calibration = "cal.json"\n\n[sensors]\nthumb_mcp = 2\n'
     )
-    recording = read_recording(SAMPLES / "glove" / "cyberglove18.tsv", "glove", format="glove-csv", spec=str(spec))
+    recording = read_recording(
+        SAMPLES / "glove" / "cyberglove18.tsv", "glove", format="glove-csv", spec=str(spec)
+    )
     assert recording.meta.extra["calibration"]["source"] == str(tmp_path / "cal.json")
 
 
@@ -197,7 +240,11 @@ def test_a_time_span_no_recording_has_is_refused():
     high = PLAUSIBLE_RANGES["s"][1]
     meta = RecordingMeta(modality="glove", units={"time_s": "s"})
     Recording(pd.DataFrame({"time_s": [5.0, 5.0 + high]}), meta)
-    for times, frame in (([0.0, 1.0, 1e308], 2), ([-1.7e308, 0.0, 1.7e308], 1), ([1e9, 1e9 + 2 * high], 1)):
+    for times, frame in (
+        ([0.0, 1.0, 1e308], 2),
+        ([-1.7e308, 0.0, 1.7e308], 1),
+        ([1e9, 1e9 + 2 * high], 1),
+    ):
         with pytest.raises(ValidationError) as info:
             Recording(pd.DataFrame({"time_s": times}), meta)
         assert (info.value.frame, info.value.field) == (frame, "time_s")
@@ -210,11 +257,25 @@ def test_implausible_values_in_files_name_the_line_and_the_files_column(tmp_path
     source[5] = ";".join(cells)
     path = tmp_path / "log.txt"
     path.write_text("\n".join(source))
-    columns = {"time_s": "t", "fx_n": "Force X", "fy_n": "Force Y", "fz_n": "Force Z",
-               "tx_nm": "Torque X", "ty_nm": "Torque Y", "tz_nm": "Torque Z"}
+    columns = {
+        "time_s": "t",
+        "fx_n": "Force X",
+        "fy_n": "Force Y",
+        "fz_n": "Force Z",
+        "tx_nm": "Torque X",
+        "ty_nm": "Torque Y",
+        "tz_nm": "Torque Z",
+    }
     with pytest.raises(IngestError) as info:
-        read_recording(path, "haptic", format="haptic-columns", columns=columns, units={"time_s": "ms"},
-                       skip_lines=1, delimiter=";")
+        read_recording(
+            path,
+            "haptic",
+            format="haptic-columns",
+            columns=columns,
+            units={"time_s": "ms"},
+            skip_lines=1,
+            delimiter=";",
+        )
     assert (info.value.line, info.value.field) == (6, "Force Y")
 
 
@@ -231,21 +292,47 @@ def test_a_huge_quaternion_gives_the_error_alone(tmp_path):
 #: (modality, sample, format, reader options) of every text format
 TEXT_FORMATS = [
     ("glove", "s01_medium_wrap_5dt_scaled.csv", "5dt-csv", {}),
-    ("glove", "cyberglove18.tsv", "glove-csv", {"spec": str(SAMPLES / "glove" / "cyberglove18.toml")}),
+    (
+        "glove",
+        "cyberglove18.tsv",
+        "glove-csv",
+        {"spec": str(SAMPLES / "glove" / "cyberglove18.toml")},
+    ),
     ("tactile", "s01_power_iobject.csv", "iobject-csv", {}),
     ("haptic", "phantom_hammer_strike.csv", "haptic-csv", {}),
     ("haptic", "ati_pencil_lbf.csv", "ft-csv", {}),
-    ("haptic", "lab_logger_semicolon.txt", "haptic-columns",
-     {"columns": {"time_s": "t", "fx_n": "Force X", "fy_n": "Force Y", "fz_n": "Force Z",
-                  "tx_nm": "Torque X", "ty_nm": "Torque Y", "tz_nm": "Torque Z"},
-      "units": {"time_s": "ms"}, "skip_lines": 1, "delimiter": ";"}),
+    (
+        "haptic",
+        "lab_logger_semicolon.txt",
+        "haptic-columns",
+        {
+            "columns": {
+                "time_s": "t",
+                "fx_n": "Force X",
+                "fy_n": "Force Y",
+                "fz_n": "Force Z",
+                "tx_nm": "Torque X",
+                "ty_nm": "Torque Y",
+                "tz_nm": "Torque Z",
+            },
+            "units": {"time_s": "ms"},
+            "skip_lines": 1,
+            "delimiter": ";",
+        },
+    ),
     ("mocap", "motive_thumb_mug_mm.csv", "motive-csv", {}),
 ]
 
 
-@pytest.mark.parametrize(("modality", "name", "format_id", "options"), TEXT_FORMATS, ids=[c[2] for c in TEXT_FORMATS])
-@pytest.mark.parametrize("tail", ["   \n", " \t \r\n", "\n  \n\t\n", "  "], ids=["spaces", "crlf", "several", "no_end"])
-def test_lines_of_blanks_after_the_data_are_skipped(tmp_path, modality, name, format_id, options, tail):
+@pytest.mark.parametrize(
+    ("modality", "name", "format_id", "options"), TEXT_FORMATS, ids=[c[2] for c in TEXT_FORMATS]
+)
+@pytest.mark.parametrize(
+    "tail", ["   \n", " \t \r\n", "\n  \n\t\n", "  "], ids=["spaces", "crlf", "several", "no_end"]
+)
+def test_lines_of_blanks_after_the_data_are_skipped(
+    tmp_path, modality, name, format_id, options, tail
+):
     original = SAMPLES / modality / name
     expected = read_recording(original, modality, format=format_id, **options)
     path = tmp_path / name
@@ -254,7 +341,9 @@ def test_lines_of_blanks_after_the_data_are_skipped(tmp_path, modality, name, fo
     assert recording.samples.equals(expected.samples)
 
 
-@pytest.mark.parametrize(("modality", "name", "format_id", "options"), TEXT_FORMATS, ids=[c[2] for c in TEXT_FORMATS])
+@pytest.mark.parametrize(
+    ("modality", "name", "format_id", "options"), TEXT_FORMATS, ids=[c[2] for c in TEXT_FORMATS]
+)
 def test_a_line_of_blanks_inside_the_data_is_skipped_and_later_lines_keep_their_numbers(
     tmp_path, modality, name, format_id, options
 ):
@@ -264,12 +353,13 @@ def test_a_line_of_blanks_inside_the_data_is_skipped_and_later_lines_keep_their_
     delimiter = options.get("delimiter", "\t" if name.endswith(".tsv") else ",")
     cells = lines[at + 1].split(delimiter)
     cells[-1] = "x"
-    bad = lines[: at] + [" \t "] + lines[at:at + 1] + [delimiter.join(cells)] + lines[at + 2:]
+    bad = lines[:at] + [" \t "] + lines[at : at + 1] + [delimiter.join(cells)] + lines[at + 2 :]
     path = tmp_path / name
     path.write_text("\n".join(lines[:at] + [" \t "] + lines[at:]))
-    assert read_recording(path, modality, format=format_id, **options).samples.equals(expected.samples)
+    assert read_recording(path, modality, format=format_id, **options).samples.equals(
+        expected.samples
+    )
     path.write_text("\n".join(bad))
     with pytest.raises(IngestError) as info:
         read_recording(path, modality, format=format_id, **options)
     assert info.value.line == at + 3  # the cell "x", one line further down for the line of blanks
-

@@ -25,7 +25,11 @@ GRASP_TYPES = {"grasp_type": HUMAN_GRASP_TYPES}
 
 
 def test_parse_meta_pairs_types_trial():
-    assert parse_meta_pairs(["subject=s01", "trial=3", "task=a=b"]) == {"subject": "s01", "trial": 3, "task": "a=b"}
+    assert parse_meta_pairs(["subject=s01", "trial=3", "task=a=b"]) == {
+        "subject": "s01",
+        "trial": 3,
+        "task": "a=b",
+    }
     assert parse_meta_pairs([]) == {}
 
 
@@ -66,20 +70,29 @@ def test_an_ambiguous_name_is_refused_naming_the_splits():
     with pytest.raises(IngestError) as caught:
         labels("raw/s01_bottle_cap_tripod_t1.csv")
     message = str(caught.value)
-    assert caught.value.path.name == "s01_bottle_cap_tripod_t1.csv" and "more than one way" in message
+    assert (
+        caught.value.path.name == "s01_bottle_cap_tripod_t1.csv" and "more than one way" in message
+    )
     assert "object='bottle', grasp_type='cap_tripod'" in message and "--manifest" in message
 
 
 def test_known_grasp_types_settle_an_ambiguous_name_or_say_they_do_not():
     labels = parse_name_pattern("{subject}_{object}_{grasp_type}_t{trial}", GRASP_TYPES)
-    assert labels("s01_mug_medium_wrap_t1.csv") == {"subject": "s01", "object": "mug", "grasp_type": "medium_wrap", "trial": 1}
-    assert parse_name_pattern("{subject}-{object}-{grasp_type}-t{trial}", GRASP_TYPES)("s01-bottle_cap-tripod-t1.csv") == {
-        "subject": "s01", "object": "bottle_cap", "grasp_type": "tripod", "trial": 1
+    assert labels("s01_mug_medium_wrap_t1.csv") == {
+        "subject": "s01",
+        "object": "mug",
+        "grasp_type": "medium_wrap",
+        "trial": 1,
     }
+    assert parse_name_pattern("{subject}-{object}-{grasp_type}-t{trial}", GRASP_TYPES)(
+        "s01-bottle_cap-tripod-t1.csv"
+    ) == {"subject": "s01", "object": "bottle_cap", "grasp_type": "tripod", "trial": 1}
     with pytest.raises(IngestError, match="known grasp_type values do not settle it") as caught:
         labels("s01_bottle_cap_tripod_t1.csv")  # the subject could still be s01_bottle
     assert "object='bottle_cap', grasp_type='tripod'" in str(caught.value)
-    assert labels("s01_mug_hook_t2.csv")["grasp_type"] == "hook"  # one split: an unknown type is kept
+    assert (
+        labels("s01_mug_hook_t2.csv")["grasp_type"] == "hook"
+    )  # one split: an unknown type is kept
 
 
 def test_name_pattern_cost_stays_bounded_on_long_names():
@@ -104,7 +117,9 @@ def test_name_pattern_round_trip(subject, task, trial):
         assert labels(stem + ".csv") == {"subject": subject, "task": task, "trial": trial}
 
 
-@pytest.mark.parametrize("pattern", ["plain", "{colour}_{trial}", "{subject}_{subject}", "{subject}_{trial"])
+@pytest.mark.parametrize(
+    "pattern", ["plain", "{colour}_{trial}", "{subject}_{subject}", "{subject}_{trial"]
+)
 def test_bad_patterns(pattern):
     with pytest.raises(UsageError):
         parse_name_pattern(pattern)
@@ -162,7 +177,10 @@ def test_merge_precedence_pairs_over_manifest_over_pattern():
 
 
 def test_recording_labels_checks_keys_and_types():
-    assert recording_labels({"subject": 7, "trial": 2, "device": None}) == {"subject": "7", "trial": 2}
+    assert recording_labels({"subject": 7, "trial": 2, "device": None}) == {
+        "subject": "7",
+        "trial": 2,
+    }
     with pytest.raises(UsageError):
         recording_labels({"colour": "red"})
     with pytest.raises(UsageError):
@@ -177,20 +195,32 @@ def test_recording_labels_checks_keys_and_types():
 
 def test_manifest_rows_match_files_by_relative_path(tmp_path, monkeypatch):
     (tmp_path / "raw" / "s01").mkdir(parents=True)
-    files = [tmp_path / "raw" / "a.csv", tmp_path / "raw" / "s01" / "a.csv", tmp_path / "raw" / "b.csv"]
+    files = [
+        tmp_path / "raw" / "a.csv",
+        tmp_path / "raw" / "s01" / "a.csv",
+        tmp_path / "raw" / "b.csv",
+    ]
     for file in files:
         file.write_text("x")
     manifest = tmp_path / "manifest.csv"
-    manifest.write_text("file,subject,trial\nraw/a.csv,s01,1\nraw/s01/../s01/a.csv,s02,2\nb.csv,s03,3\nraw/gone.csv,s04,4\n")
+    manifest.write_text(
+        "file,subject,trial\nraw/a.csv,s01,1\nraw/s01/../s01/a.csv,s02,2\nb.csv,s03,3\nraw/gone.csv,s04,4\n"
+    )
     matched = match_manifest(manifest, files)
-    assert [matched.labels[f] for f in files] == [{"subject": "s01", "trial": 1}, {"subject": "s02", "trial": 2}, {"subject": "s03", "trial": 3}]
+    assert [matched.labels[f] for f in files] == [
+        {"subject": "s01", "trial": 1},
+        {"subject": "s02", "trial": 2},
+        {"subject": "s03", "trial": 3},
+    ]
     assert [row.line for row in matched.unmatched] == [5]
     assert "1 row(s) matched no file given: 'raw/gone.csv' (line 5)" in matched.warning(manifest)
     monkeypatch.chdir(tmp_path / "raw")
     elsewhere = tmp_path / "lists" / "m.csv"
     elsewhere.parent.mkdir()
     elsewhere.write_text("file,subject\ns01/a.csv,s09\n")  # relative to the current folder
-    assert match_manifest(elsewhere, [Path("s01/a.csv")]).labels == {Path("s01/a.csv"): {"subject": "s09"}}
+    assert match_manifest(elsewhere, [Path("s01/a.csv")]).labels == {
+        Path("s01/a.csv"): {"subject": "s09"}
+    }
 
 
 @pytest.mark.parametrize(
@@ -203,7 +233,9 @@ def test_manifest_rows_match_files_by_relative_path(tmp_path, monkeypatch):
 )
 def test_manifest_match_errors(tmp_path, rows, message, line):
     (tmp_path / "raw" / "sub").mkdir(parents=True)
-    names = ["raw/a.csv", "raw/b.csv"] + (["raw/same.csv", "raw/sub/same.csv"] if "same" in rows else [])
+    names = ["raw/a.csv", "raw/b.csv"] + (
+        ["raw/same.csv", "raw/sub/same.csv"] if "same" in rows else []
+    )
     files = [tmp_path / name for name in names]
     for file in files:
         file.write_text("x")
@@ -211,15 +243,37 @@ def test_manifest_match_errors(tmp_path, rows, message, line):
     manifest.write_text("file,subject\n" + rows)
     with pytest.raises(IngestError, match=message) as caught:
         match_manifest(manifest, files)
-    assert caught.value.path == manifest and caught.value.line == line and caught.value.field == "file"
+    assert (
+        caught.value.path == manifest and caught.value.line == line and caught.value.field == "file"
+    )
 
 
 def test_meta_resolver_labels_every_file_before_reading(tmp_path):
     (tmp_path / "raw").mkdir()
     files = [tmp_path / "raw" / "s01_mug_tripod_t1.csv", tmp_path / "raw" / "s02_cup_tripod_t2.csv"]
     manifest = tmp_path / "manifest.csv"
-    manifest.write_text("file,object,device\nraw/s01_mug_tripod_t1.csv,jar,\nraw/s02_cup_tripod_t2.csv,,glove_b\nraw/x.csv,jar,\n")
-    labels = meta_resolver(files, manifest=manifest, name_pattern="{subject}_{object}_{grasp_type}_t{trial}", meta_pairs=["task=lift"])
-    assert labels(files[0]) == {"subject": "s01", "object": "jar", "grasp_type": "tripod", "trial": 1, "task": "lift"}
-    assert labels(files[1]) == {"subject": "s02", "object": "cup", "grasp_type": "tripod", "trial": 2, "device": "glove_b", "task": "lift"}
+    manifest.write_text(
+        "file,object,device\nraw/s01_mug_tripod_t1.csv,jar,\nraw/s02_cup_tripod_t2.csv,,glove_b\nraw/x.csv,jar,\n"
+    )
+    labels = meta_resolver(
+        files,
+        manifest=manifest,
+        name_pattern="{subject}_{object}_{grasp_type}_t{trial}",
+        meta_pairs=["task=lift"],
+    )
+    assert labels(files[0]) == {
+        "subject": "s01",
+        "object": "jar",
+        "grasp_type": "tripod",
+        "trial": 1,
+        "task": "lift",
+    }
+    assert labels(files[1]) == {
+        "subject": "s02",
+        "object": "cup",
+        "grasp_type": "tripod",
+        "trial": 2,
+        "device": "glove_b",
+        "task": "lift",
+    }
     assert len(labels.warnings) == 1 and "'raw/x.csv' (line 4)" in labels.warnings[0]

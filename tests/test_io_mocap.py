@@ -42,22 +42,33 @@ def test_motive_sample_columns_units_and_metadata(motive):
     extra = motive.meta.extra
     assert extra["bodies"] == ["thumb", "mug"]
     assert extra["markers"] == ["thumb_marker1", "thumb_marker2", "thumb_marker3"]
-    assert extra["names"]["thumb_marker1"] == {"name": "Thumb:Marker1", "type": "Marker", "id": "101"}
-    assert extra["length_units"] == "Millimeters" and extra["take_name"] == "Take 2024-03-05 02.14.07 PM"
+    assert extra["names"]["thumb_marker1"] == {
+        "name": "Thumb:Marker1",
+        "type": "Marker",
+        "id": "101",
+    }
+    assert (
+        extra["length_units"] == "Millimeters"
+        and extra["take_name"] == "Take 2024-03-05 02.14.07 PM"
+    )
     assert motive.n_samples == int(extra["header"]["Total Exported Frames"])
 
 
 def test_millimetres_become_metres(motive):
     raw = _raw_data_line(MOTIVE_MM, 8)  # frame 0
     assert motive.samples.loc[0, "thumb.x_m"] == pytest.approx(float(raw[6]) / 1000.0, rel=1e-15)
-    assert motive.samples.loc[0, "thumb.marker_error_m"] == pytest.approx(float(raw[9]) / 1000.0, rel=1e-15)
+    assert motive.samples.loc[0, "thumb.marker_error_m"] == pytest.approx(
+        float(raw[9]) / 1000.0, rel=1e-15
+    )
     assert motive.samples.loc[0, "thumb.qw"] == float(raw[5])  # rotations are not scaled
 
 
 def test_occlusion_is_nan_never_zero_never_dropped(motive):
     thumb = [c for c in motive.samples.columns if c.startswith("thumb.")]
     assert motive.samples.loc[40:44, thumb].isna().all().all()
-    assert motive.samples.loc[39, thumb].notna().all() and motive.samples.loc[45, thumb].notna().all()
+    assert (
+        motive.samples.loc[39, thumb].notna().all() and motive.samples.loc[45, thumb].notna().all()
+    )
     assert motive.samples.loc[70:79, "thumb_marker2.x_m"].isna().all()
     assert motive.samples.loc[70:79, "thumb_marker1.x_m"].notna().all()
     assert motive.samples.loc[100].drop("time_s").isna().all()  # a frame where nothing was seen
@@ -67,7 +78,9 @@ def test_occlusion_is_nan_never_zero_never_dropped(motive):
 
 def test_lf_line_ends_and_quoted_ids_read_the_same(motive, tmp_path):
     lines = MOTIVE_MM.read_bytes().decode().split("\r\n")
-    lines[4] = ",".join(f'"{cell}"' if k >= 2 else cell for k, cell in enumerate(lines[4].split(",")))
+    lines[4] = ",".join(
+        f'"{cell}"' if k >= 2 else cell for k, cell in enumerate(lines[4].split(","))
+    )
     path = tmp_path / "lf_quoted.csv"
     path.write_text("\n".join(lines))
     other = read_recording(path, "mocap")
@@ -117,14 +130,18 @@ def test_write_read_round_trip_property(tmp_path_factory, n, seed, occluded, uni
     frame = pd.DataFrame(data)
     hidden = rng.random(n) < occluded
     frame.loc[hidden, [c for c in frame if c.startswith("hand.")]] = np.nan
-    path = write_motive_csv(frame, tmp_path_factory.mktemp("rt") / "take.csv", length_units=units, frame_rate_hz=100.0)
+    path = write_motive_csv(
+        frame, tmp_path_factory.mktemp("rt") / "take.csv", length_units=units, frame_rate_hz=100.0
+    )
     back = read_motive_csv(path)
     assert list(back.samples.columns) == list(frame.columns)
     assert back.samples["hand.qw"].isna().to_numpy().tolist() == hidden.tolist()
     if units == "Meters":
         assert back.samples.equals(frame)
     else:
-        np.testing.assert_allclose(back.values(), frame.drop(columns="time_s").to_numpy(), atol=1e-11)
+        np.testing.assert_allclose(
+            back.values(), frame.drop(columns="time_s").to_numpy(), atol=1e-11
+        )
 
 
 def test_euler_needs_a_convention_then_matches_quaternions(motive, tmp_path):
@@ -140,14 +157,19 @@ def test_euler_needs_a_convention_then_matches_quaternions(motive, tmp_path):
         assert (np.isfinite(q).all(axis=1) == seen).all()
         # same rotation: |<q, q_ref>| = 1 (the source quaternions carry 6 decimals)
         np.testing.assert_allclose(np.abs(np.sum(q[seen] * expected[seen], axis=1)), 1.0, atol=2e-6)
-        x, x_ref = euler.samples[f"{body}.x_m"].to_numpy(), motive.samples[f"{body}.x_m"].to_numpy()[:30]
+        x, x_ref = (
+            euler.samples[f"{body}.x_m"].to_numpy(),
+            motive.samples[f"{body}.x_m"].to_numpy()[:30],
+        )
         np.testing.assert_allclose(x[seen], x_ref[seen], atol=1e-6)
     rewritten = read_motive_csv(write_motive_csv(euler, tmp_path / "quaternions.csv"))
     assert rewritten.meta.extra["rotation_type"] == "Quaternion"
     assert rewritten.meta.extra["header"]["Take Name"] == "Take euler"
     assert rewritten.samples.equals(euler.samples)
     extrinsic = read_recording(MOTIVE_EULER, "mocap", euler="extrinsic")
-    assert not np.allclose(extrinsic.samples["thumb.qx"].dropna(), euler.samples["thumb.qx"].dropna())
+    assert not np.allclose(
+        extrinsic.samples["thumb.qx"].dropna(), euler.samples["thumb.qx"].dropna()
+    )
 
 
 def test_detection_and_wrong_format(tmp_path):
@@ -200,14 +222,19 @@ def test_c3d_sample_and_round_trip(motive, tmp_path):
     assert rec.meta.format == "c3d" and rec.meta.sample_rate_hz == 120.0
     assert rec.meta.extra["names"]["thumb_marker1"] == {"name": "thumb_marker1"}
     markers = [c for c in motive.samples.columns if c.startswith("thumb_marker")]
-    np.testing.assert_allclose(rec.samples[markers].to_numpy(), motive.samples[markers].to_numpy()[:60], atol=1e-6)
+    np.testing.assert_allclose(
+        rec.samples[markers].to_numpy(), motive.samples[markers].to_numpy()[:60], atol=1e-6
+    )
     assert rec.samples.loc[0:59, "time_s"].to_numpy() == pytest.approx(np.arange(60) / 120.0)
     for units in ("mm", "m"):
         path = write_c3d(rec, tmp_path / f"again_{units}.c3d", point_units=units)
         again = read_c3d(path)
         np.testing.assert_allclose(again.values(), rec.values(), rtol=1e-6, atol=1e-9)
         assert (again.samples.isna() == rec.samples.isna()).all().all()
-    assert write_c3d(rec, tmp_path / "x.c3d").read_bytes() == write_c3d(rec, tmp_path / "y.c3d").read_bytes()
+    assert (
+        write_c3d(rec, tmp_path / "x.c3d").read_bytes()
+        == write_c3d(rec, tmp_path / "y.c3d").read_bytes()
+    )
 
 
 def test_c3d_occlusion_round_trip(tmp_path):
@@ -247,7 +274,9 @@ def test_skeleton_bones_expected_markers_and_quality_columns(tmp_path):
     text = path.read_text()
     assert ",Bone,Bone," in text and "Rigid Body Marker" in text and "Marker Quality" in text
     back = read_motive_csv(path)
-    assert back.meta.extra["bodies"] == ["hand_thumb3"] and back.meta.extra["markers"] == ["cup_marker1"]
+    assert back.meta.extra["bodies"] == ["hand_thumb3"] and back.meta.extra["markers"] == [
+        "cup_marker1"
+    ]
     assert back.meta.extra["names"] == names
     assert back.meta.units["cup_marker1.marker_quality"] == "1"
     assert back.samples.equals(frame)

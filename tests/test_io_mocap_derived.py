@@ -39,7 +39,10 @@ def test_object_at_identity_leaves_the_thumb_pose_unchanged():
     n = 4
     thumb_r = Rotation.from_euler("xyz", np.linspace(0, 1, 3 * n).reshape(n, 3))
     thumb_p = np.arange(3 * n, dtype=float).reshape(n, 3) / 10
-    rec = _recording(np.arange(n) / 100, {"thumb": (thumb_p, thumb_r), "obj": (np.zeros((n, 3)), Rotation.identity(n))})
+    rec = _recording(
+        np.arange(n) / 100,
+        {"thumb": (thumb_p, thumb_r), "obj": (np.zeros((n, 3)), Rotation.identity(n))},
+    )
     relative = body_in_frame(rec, "thumb", "obj")
     assert list(relative.columns) == ["time_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"]
     np.testing.assert_allclose(relative[["x_m", "y_m", "z_m"]], thumb_p, atol=1e-12)
@@ -59,9 +62,13 @@ def test_analytic_offset_and_rotation():
     relative = body_in_frame(rec, "thumb", "obj")
     position = relative.loc[0, ["x_m", "y_m", "z_m"]].to_numpy(dtype=float)
     np.testing.assert_allclose(position, [1.0, 0.0, 0.0], atol=1e-12)
-    placement = thumb_placement(rec, "thumb", "obj", 0.0, contact_offset_m=(0, 0, -0.01), thumb_axis=(0, 2, 0))
+    placement = thumb_placement(
+        rec, "thumb", "obj", 0.0, contact_offset_m=(0, 0, -0.01), thumb_axis=(0, 2, 0)
+    )
     np.testing.assert_allclose(placement.point_m, [1.0, 0.0, -0.01], atol=1e-12)
-    np.testing.assert_allclose(placement.direction, [1.0, 0.0, 0.0], atol=1e-12)  # world +y is object +x
+    np.testing.assert_allclose(
+        placement.direction, [1.0, 0.0, 0.0], atol=1e-12
+    )  # world +y is object +x
     assert placement.time_s == 0.0
 
 
@@ -74,12 +81,15 @@ def test_placement_is_invariant_to_moving_the_whole_scene(seed, shift):
     obj = (rng.uniform(-1, 1, (n, 3)), Rotation.random(n, rng=rng))
     world = Rotation.random(rng=rng)
     moved = {
-        name: (world.apply(p) + np.asarray(shift), world * r) for name, (p, r) in (("thumb", thumb), ("obj", obj))
+        name: (world.apply(p) + np.asarray(shift), world * r)
+        for name, (p, r) in (("thumb", thumb), ("obj", obj))
     }
     offset, axis = rng.normal(size=3) / 50, rng.normal(size=3)
     time = np.arange(n) / 10
     model = {"contact_offset_m": offset, "thumb_axis": axis}
-    a = thumb_placement(_recording(time, {"thumb": thumb, "obj": obj}), "thumb", "obj", 0.25, **model)
+    a = thumb_placement(
+        _recording(time, {"thumb": thumb, "obj": obj}), "thumb", "obj", 0.25, **model
+    )
     b = thumb_placement(_recording(time, moved), "thumb", "obj", 0.25, **model)
     np.testing.assert_allclose(a.point_m, b.point_m, atol=1e-9)
     np.testing.assert_allclose(a.direction, b.direction, atol=1e-9)
@@ -93,14 +103,22 @@ def test_nan_propagates_only_to_untracked_samples():
     thumb_p[1] = np.nan
     obj_q = Rotation.identity(n).as_quat()
     obj_q[3] = np.nan
-    rec = _recording(np.arange(n) / 10, {"thumb": (thumb_p, Rotation.identity(n)), "obj": _still(n)})
+    rec = _recording(
+        np.arange(n) / 10, {"thumb": (thumb_p, Rotation.identity(n)), "obj": _still(n)}
+    )
     samples = rec.samples.copy()
     samples[["obj.qx", "obj.qy", "obj.qz", "obj.qw"]] = obj_q
     rec = Recording(samples, rec.meta)
     relative = body_in_frame(rec, "thumb", "obj")
     missing = relative.drop(columns="time_s").isna().all(axis=1).tolist()
     assert missing == [False, True, False, True, False]
-    assert relative.drop(columns="time_s").notna().all(axis=1).tolist() == [True, False, True, False, True]
+    assert relative.drop(columns="time_s").notna().all(axis=1).tolist() == [
+        True,
+        False,
+        True,
+        False,
+        True,
+    ]
     # the nearest tracked sample is used: 0.1 is missing, 0.0 and 0.2 are equally near, the first wins
     assert thumb_placement(rec, "thumb", "obj", 0.1).time_s == 0.0
     assert thumb_placement(rec, "thumb", "obj", 0.28).time_s == pytest.approx(0.2)
@@ -110,10 +128,16 @@ def test_nan_propagates_only_to_untracked_samples():
 def test_never_tracked_together_gives_nan_placement():
     n = 3
     thumb_p = np.full((n, 3), np.nan)
-    rec = _recording(np.arange(n) / 10, {"thumb": (thumb_p, Rotation.identity(n)), "obj": _still(n)})
+    rec = _recording(
+        np.arange(n) / 10, {"thumb": (thumb_p, Rotation.identity(n)), "obj": _still(n)}
+    )
     placement = thumb_placement(rec, "thumb", "obj")
     assert isinstance(placement, ThumbPlacement)
-    assert np.isnan(placement.point_m).all() and np.isnan(placement.direction).all() and np.isnan(placement.time_s)
+    assert (
+        np.isnan(placement.point_m).all()
+        and np.isnan(placement.direction).all()
+        and np.isnan(placement.time_s)
+    )
 
 
 def test_bad_arguments_raise_value_error():

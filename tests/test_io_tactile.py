@@ -33,10 +33,15 @@ LAYOUT = load_builtin_layout("iobject")
 TACTELS = LAYOUT.tactels
 
 
-def quantisation_bound(pressure: np.ndarray, calibration: TactileCalibration, gain: np.ndarray) -> np.ndarray:
+def quantisation_bound(
+    pressure: np.ndarray, calibration: TactileCalibration, gain: np.ndarray
+) -> np.ndarray:
     """Half a count's worth of pressure at ``pressure``: |dP/dcount| / 2 from Eq. 2, plus rounding slack."""
     y = pressure / (pressure + calibration.p_half_kpa)
-    return 0.5 * calibration.p_half_kpa / (gain * calibration.full_scale_count * (1 - y) ** 2) * 1.05 + 1e-9
+    return (
+        0.5 * calibration.p_half_kpa / (gain * calibration.full_scale_count * (1 - y) ** 2) * 1.05
+        + 1e-9
+    )
 
 
 def pressures(n_frames: int, seed: int) -> np.ndarray:
@@ -83,7 +88,13 @@ def test_per_tactel_gain_scales_the_reading():
 
 
 @pytest.mark.parametrize(
-    "kwargs", [{"p_half_kpa": 0.0}, {"noise_floor_kpa": 200.0}, {"gain": {"t_0_0": -1.0}}, {"adc_max_count": float("nan")}]
+    "kwargs",
+    [
+        {"p_half_kpa": 0.0},
+        {"noise_floor_kpa": 200.0},
+        {"gain": {"t_0_0": -1.0}},
+        {"adc_max_count": float("nan")},
+    ],
 )
 def test_calibration_refuses_bad_parameters(kwargs):
     with pytest.raises(ValueError):
@@ -102,7 +113,9 @@ def test_calibration_file_round_trip_and_errors(tmp_path):
     again = read_tactile_calibration(path)
     assert again.gain == gain and again.offset_count == 12.0 and again.noise_floor_kpa == 0.3
     assert again.source == str(path) and len(again.sha256) == 64
-    assert write_tactile_calibration(again, tmp_path / "cal2.json").read_bytes() == path.read_bytes()
+    assert (
+        write_tactile_calibration(again, tmp_path / "cal2.json").read_bytes() == path.read_bytes()
+    )
     path.write_text('{"model": "linear"}')
     with pytest.raises(IngestError) as info:
         read_tactile_calibration(path)
@@ -114,20 +127,28 @@ def test_calibration_file_round_trip_and_errors(tmp_path):
 
 
 WRITERS = {
-    "iobject-csv": lambda t, grid, path, **kw: write_iobject_csv(t, grid, path.with_suffix(".csv"), **kw),
-    "iobject-npz": lambda t, grid, path, **kw: write_iobject_npz(t, grid, path.with_suffix(".npz"), **kw),
+    "iobject-csv": lambda t, grid, path, **kw: write_iobject_csv(
+        t, grid, path.with_suffix(".csv"), **kw
+    ),
+    "iobject-npz": lambda t, grid, path, **kw: write_iobject_npz(
+        t, grid, path.with_suffix(".npz"), **kw
+    ),
 }
 
 
 @pytest.mark.parametrize("format_id", sorted(WRITERS))
 def test_round_trip_of_known_pressures(tmp_path, format_id):
-    gain = {t: g for t, g in zip(TACTELS, np.random.default_rng(5).uniform(0.9, 1.05, len(TACTELS)))}
+    gain = {
+        t: g for t, g in zip(TACTELS, np.random.default_rng(5).uniform(0.9, 1.05, len(TACTELS)))
+    }
     calibration = TactileCalibration(gain=gain, offset_count=10.0)
     p = pressures(40, seed=6)
     counts = calibration.to_counts(p, TACTELS)
     time_s = np.arange(40) / 300.0
     path = WRITERS[format_id](time_s, LAYOUT.to_grid(counts), tmp_path / "frames")
-    recording = read_recording(path, "tactile", calibration=calibration, meta={"subject": "s02", "trial": 1})
+    recording = read_recording(
+        path, "tactile", calibration=calibration, meta={"subject": "s02", "trial": 1}
+    )
     assert recording.meta.format == format_id
     assert list(recording.samples.columns) == ["time_s", *TACTELS]
     assert set(recording.meta.units.values()) == {"s", "kPa"}
@@ -142,11 +163,17 @@ def test_round_trip_of_known_pressures(tmp_path, format_id):
 
 
 @settings(max_examples=15, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), n_frames=st.integers(1, 12), rate=st.sampled_from([100.0, 300.0]))
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n_frames=st.integers(1, 12),
+    rate=st.sampled_from([100.0, 300.0]),
+)
 def test_round_trip_property_csv(tmp_path_factory, seed, n_frames, rate):
     p = pressures(n_frames, seed)
     counts = DEFAULT_CALIBRATION.to_counts(p, TACTELS)
-    path = write_iobject_csv(None, LAYOUT.to_grid(counts), tmp_path_factory.mktemp("t") / "f.csv", sample_rate_hz=rate)
+    path = write_iobject_csv(
+        None, LAYOUT.to_grid(counts), tmp_path_factory.mktemp("t") / "f.csv", sample_rate_hz=rate
+    )
     recording = read_iobject_csv(path)
     np.testing.assert_allclose(recording.time_s, np.arange(n_frames) / rate, atol=1e-12)
     expected = DEFAULT_CALIBRATION.to_pressure(counts.astype(float), TACTELS)
@@ -170,7 +197,10 @@ def test_csv_column_order_does_not_matter(tmp_path):
     lines = path.read_text().splitlines()
     order = np.random.default_rng(9).permutation(len(lines[5].split(",")))
     other = tmp_path / "b.csv"
-    other.write_text("\n".join(lines[:5] + [",".join(np.array(l.split(","))[order]) for l in lines[5:]]) + "\n")
+    other.write_text(
+        "\n".join(lines[:5] + [",".join(np.array(line.split(","))[order]) for line in lines[5:]])
+        + "\n"
+    )
     assert read_iobject_csv(other).samples.equals(read_iobject_csv(path).samples)
 
 
@@ -178,7 +208,9 @@ def test_dropped_frames_and_frame_time(tmp_path):
     frame = np.array([100, 101, 103, 104, 107])
     grid = np.zeros((5, *LAYOUT.grid_shape), dtype=int)
     recording = read_iobject_csv(write_iobject_csv(None, grid, tmp_path / "f.csv", frame=frame))
-    assert recording.meta.extra["dropped_frames"] == 3 and recording.meta.extra["first_frame"] == 100
+    assert (
+        recording.meta.extra["dropped_frames"] == 3 and recording.meta.extra["first_frame"] == 100
+    )
     np.testing.assert_allclose(recording.time_s, (frame - 100) / 300.0, atol=1e-12)
 
 
@@ -202,14 +234,18 @@ def small_layout(tmp_path) -> Path:
             "face": 0,
         }
     )
-    return write_layout(TactileLayout(table, name="plate", n_rows=2, n_cols=3), tmp_path / "plate.csv")
+    return write_layout(
+        TactileLayout(table, name="plate", n_rows=2, n_cols=3), tmp_path / "plate.csv"
+    )
 
 
 def test_other_layouts_are_data(tmp_path):
     layout_path = small_layout(tmp_path)
     grid = np.zeros((3, 2, 3), dtype=int)
     grid[:, 0, 1] = [0, 372, 3071]
-    frames = write_iobject_csv(np.arange(3) / 100.0, grid, tmp_path / "plate_frames.csv", layout="plate.csv")
+    frames = write_iobject_csv(
+        np.arange(3) / 100.0, grid, tmp_path / "plate_frames.csv", layout="plate.csv"
+    )
     recording = read_recording(frames, "tactile")
     assert recording.channels() == ["t_0_0", "t_0_1", "t_0_2", "t_1_0", "t_1_2"]
     np.testing.assert_allclose(recording.samples["t_0_1"], [0.0, 1.0, 30.0], rtol=1e-3)
@@ -223,10 +259,13 @@ def test_other_layouts_are_data(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("value", "words"), [(-1, "negative count"), (4096, "above the ADC maximum"), ("nan", "not finite")]
+    ("value", "words"),
+    [(-1, "negative count"), (4096, "above the ADC maximum"), ("nan", "not finite")],
 )
 def test_bad_readings_name_line_and_tactel(tmp_path, value, words):
-    path = write_iobject_csv(np.arange(4) / 300.0, np.zeros((4, *LAYOUT.grid_shape), dtype=int), tmp_path / "f.csv")
+    path = write_iobject_csv(
+        np.arange(4) / 300.0, np.zeros((4, *LAYOUT.grid_shape), dtype=int), tmp_path / "f.csv"
+    )
     lines = path.read_text().splitlines()
     cells = lines[8].split(",")
     cells[2 + 37] = str(value)
@@ -285,9 +324,13 @@ def test_detection_and_wrong_format(tmp_path):
 
 def test_sample_with_calibration_file_and_dropped_frame():
     recording = read_recording(
-        SAMPLES / "s01_pinch_iobject.npz", "tactile", calibration=str(SAMPLES / "iobject_calibration.json")
+        SAMPLES / "s01_pinch_iobject.npz",
+        "tactile",
+        calibration=str(SAMPLES / "iobject_calibration.json"),
     )
-    assert recording.meta.extra["dropped_frames"] == 1 and recording.meta.extra["first_frame"] == 1000
+    assert (
+        recording.meta.extra["dropped_frames"] == 1 and recording.meta.extra["first_frame"] == 1000
+    )
     assert recording.meta.extra["calibration"]["offset_count"] == 8.0
     assert recording.values().max() > 20.0  # the pinch peaks near 28 kPa
 

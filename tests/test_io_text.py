@@ -115,7 +115,9 @@ def test_bad_arguments(tmp_path):
 @settings(max_examples=40, deadline=None)
 @given(
     values=st.lists(
-        st.lists(st.floats(allow_nan=False, allow_infinity=False, width=64), min_size=3, max_size=3),
+        st.lists(
+            st.floats(allow_nan=False, allow_infinity=False, width=64), min_size=3, max_size=3
+        ),
         min_size=1,
         max_size=30,
     ),
@@ -159,10 +161,15 @@ def test_build_recording_labels_and_located_errors(tmp_path):
     assert (info.value.frame, info.value.line) == (2, None)
 
     good = samples.assign(time_s=[0.0, 1.0, 2.0])
-    recording = build_recording(good, **common, labels={"subject": "s01", "trial": "3"}, device="glove x")
+    recording = build_recording(
+        good, **common, labels={"subject": "s01", "trial": "3"}, device="glove x"
+    )
     assert recording.meta.trial == 3 and recording.meta.subject == "s01"
     assert recording.meta.device == "glove x" and len(recording.meta.sha256) == 64
-    assert build_recording(good, **common, labels={"device": "mine"}, device="file").meta.device == "mine"
+    assert (
+        build_recording(good, **common, labels={"device": "mine"}, device="file").meta.device
+        == "mine"
+    )
     with pytest.raises(UsageError):
         build_recording(good, **common, labels={"colour": "red"})
     with pytest.raises(UsageError):

@@ -42,7 +42,9 @@ def small_batches(request, monkeypatch):
     if request.param != "one piece":
         monkeypatch.setattr(text, "_PIECE_BYTES", 1000)
         monkeypatch.setattr(text.pa, "cpu_count", lambda: 3)
-    if request.param == "pieces, column by column":  # the copy without RecordBatch.to_tensor (pyarrow < 16)
+    if (
+        request.param == "pieces, column by column"
+    ):  # the copy without RecordBatch.to_tensor (pyarrow < 16)
         monkeypatch.setattr(text, "_TO_TENSOR", False)
 
 
@@ -78,7 +80,9 @@ def test_many_batches_give_the_one_go_table(tmp_path, small_batches, ends, blank
     path = write(tmp_path, ("a,b,c\n" + body).encode())
     table = read_numeric_table(path, skip_lines=0, allow_missing=True)
     np.testing.assert_array_equal(table.to_numpy(), values)
-    pd.testing.assert_frame_equal(table, read_numeric_arrow(path, skip_lines=0, allow_missing=True).to_pandas())
+    pd.testing.assert_frame_equal(
+        table, read_numeric_arrow(path, skip_lines=0, allow_missing=True).to_pandas()
+    )
 
 
 @pytest.mark.parametrize(
@@ -108,7 +112,9 @@ def test_only_empty_lines_is_no_data(tmp_path):
 @settings(max_examples=60, deadline=None)
 @given(
     values=st.lists(
-        st.lists(st.floats(allow_infinity=True, width=64) | st.just(float("nan")), min_size=3, max_size=3),
+        st.lists(
+            st.floats(allow_infinity=True, width=64) | st.just(float("nan")), min_size=3, max_size=3
+        ),
         min_size=1,
         max_size=60,
     ),
@@ -117,9 +123,14 @@ def test_only_empty_lines_is_no_data(tmp_path):
     block_size=st.sampled_from([64, 200, 1 << 20]),
     piece_bytes=st.sampled_from([1, 100, 8 << 20]),
 )
-def test_stream_equals_one_go_property(tmp_path_factory, values, ends, blank_every, block_size, piece_bytes):
+def test_stream_equals_one_go_property(
+    tmp_path_factory, values, ends, blank_every, block_size, piece_bytes
+):
     values = np.array(values, dtype=float)
-    path = write(tmp_path_factory.mktemp("stream"), ("a,b,c\n" + rows_text(values, ends, blank_every)).encode())
+    path = write(
+        tmp_path_factory.mktemp("stream"),
+        ("a,b,c\n" + rows_text(values, ends, blank_every)).encode(),
+    )
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(text, "_BLOCK_SIZE", block_size)
         patch.setattr(text, "_PIECE_BYTES", piece_bytes)
@@ -172,7 +183,9 @@ print(json.dumps({"numpy": numpy_peak, "arrow": pool.max_memory() - arrow_before
 def test_motive_reader_holds_the_samples_about_once(tmp_path):
     """Peak of numpy's (traced) and pyarrow's allocations while reading a 21.6 MB take: well under 2x."""
     output = subprocess.run(
-        [sys.executable, "-c", _MEMORY_PROBE, str(tmp_path / "take.csv")], capture_output=True, text=True
+        [sys.executable, "-c", _MEMORY_PROBE, str(tmp_path / "take.csv")],
+        capture_output=True,
+        text=True,
     )
     assert output.returncode == 0, output.stderr
     peaks = json.loads(output.stdout)

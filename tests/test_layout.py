@@ -166,8 +166,14 @@ def test_read_errors_name_file_and_field(tmp_path):
 def test_shipped_iobject_layout_equals_generated():
     assert "iobject" in builtin_layout_names()
     shipped, generated = load_builtin_layout("iobject"), iobject_layout()
-    assert (shipped.name, shipped.grid_shape, shipped.wrap_u_m) == (generated.name, generated.grid_shape, 0.2)
-    pd.testing.assert_frame_equal(shipped.table, generated.table, check_exact=False, rtol=0, atol=1e-15)
+    assert (shipped.name, shipped.grid_shape, shipped.wrap_u_m) == (
+        generated.name,
+        generated.grid_shape,
+        0.2,
+    )
+    pd.testing.assert_frame_equal(
+        shipped.table, generated.table, check_exact=False, rtol=0, atol=1e-15
+    )
     with pytest.raises(ValueError, match="unknown built-in layout"):
         load_builtin_layout("../layout")
 

@@ -38,7 +38,12 @@ def test_local_cluster_gives_the_local_results(monkeypatch):
     distributed = pytest.importorskip("distributed")
     local = parallel_map(seeded_work, ITEMS, n_jobs=1)
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+        n_workers=2,
+        threads_per_worker=1,
+        processes=False,
+        protocol="tcp",
+        host="127.0.0.1",
+        dashboard_address=None,
     ) as cluster:
         assert parallel_map(seeded_work, ITEMS, scheduler=cluster.scheduler_address) == local
         monkeypatch.setenv("WORKBENCH_SCHEDULER", cluster.scheduler_address)
@@ -82,7 +87,9 @@ def test_workers_exit_soon_after_their_parent_is_killed(tmp_path):
         while any(_alive(p) for p in descendants) and time.monotonic() < deadline:
             time.sleep(0.2)
         survivors = [p.pid for p in descendants if _alive(p)]
-        assert not survivors, f"{len(survivors)} of {len(descendants)} processes outlived their parent by 30 s"
+        assert not survivors, (
+            f"{len(survivors)} of {len(descendants)} processes outlived their parent by 30 s"
+        )
     finally:
         main.kill()
         for process in descendants:

@@ -24,7 +24,9 @@ def closing_motion(rng, final, via, n_samples, noise=0.01):
     """Open hand to ``final`` along a minimum-jerk profile, bent by ``via`` on the way."""
     tau = np.linspace(0.0, 1.0, n_samples)[:, None]
     s = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
-    return s * final + np.sin(np.pi * s) * via + rng.normal(0.0, noise, size=(n_samples, len(final)))
+    return (
+        s * final + np.sin(np.pi * s) * via + rng.normal(0.0, noise, size=(n_samples, len(final)))
+    )
 
 
 def grasps(seed=0, n_per_type=8, n_types=4, n_sensors=14, same_final=False):
@@ -45,14 +47,20 @@ def grasps(seed=0, n_per_type=8, n_types=4, n_sensors=14, same_final=False):
     return X, np.array(y), np.array(objects), np.array(subjects)
 
 
-@pytest.mark.parametrize("estimator", [TrajectoryClassifier(n_components=2), FinalPoseLDAClassifier()])
+@pytest.mark.parametrize(
+    "estimator", [TrajectoryClassifier(n_components=2), FinalPoseLDAClassifier()]
+)
 def test_scikit_learn_estimator_checks(estimator):
     check_estimator(estimator)
 
 
 def test_recognises_grasp_types_under_all_protocols():
     X, y, objects, subjects = grasps()
-    for protocol, groups in (("known_objects", None), ("unknown_objects", objects), ("unknown_users", subjects)):
+    for protocol, groups in (
+        ("known_objects", None),
+        ("unknown_objects", objects),
+        ("unknown_users", subjects),
+    ):
         result = evaluate_protocol(TrajectoryClassifier(), X, y, groups, protocol)
         assert recognition_rate(result.y_true, result.y_pred).rate >= 0.9, protocol
 
@@ -77,7 +85,10 @@ def test_prediction_is_invariant_to_time_and_speed():
 def test_fit_does_not_depend_on_the_order_of_the_training_trajectories():
     X, y, _, _ = grasps(seed=3)
     order = np.random.default_rng(0).permutation(len(X))
-    test = [closing_motion(np.random.default_rng(i), np.full(14, 0.5), np.zeros(14), 40) for i in range(3)]
+    test = [
+        closing_motion(np.random.default_rng(i), np.full(14, 0.5), np.zeros(14), 40)
+        for i in range(3)
+    ]
     first = TrajectoryClassifier(max_graph_points=None).fit(X, y)
     second = TrajectoryClassifier(max_graph_points=None).fit([X[i] for i in order], y[order])
     np.testing.assert_allclose(first.lpp_.components_, second.lpp_.components_, atol=1e-9)
@@ -120,7 +131,9 @@ class RecordingClassifier(TrajectoryClassifier):
 @pytest.mark.parametrize("protocol", ["known_objects", "unknown_objects", "unknown_users"])
 def test_no_held_out_trajectory_reaches_its_model(protocol):
     X, y, objects, subjects = grasps(seed=6, n_per_type=5)
-    groups = {"known_objects": None, "unknown_objects": objects, "unknown_users": subjects}[protocol]
+    groups = {"known_objects": None, "unknown_objects": objects, "unknown_users": subjects}[
+        protocol
+    ]
     _seen_in_fit.clear()
     result = evaluate_protocol(RecordingClassifier(), X, y, groups, protocol)
     assert len(_seen_in_fit) == result.fold.max() + 1
@@ -143,7 +156,9 @@ def test_protocol_predictions_equal_separate_fits():
     for subject in np.unique(subjects):
         held = subjects == subject
         model = FinalPoseLDAClassifier().fit([x for x, h in zip(X, held) if not h], y[~held])
-        np.testing.assert_array_equal(result.y_pred[held], model.predict([x for x, h in zip(X, held) if h]))
+        np.testing.assert_array_equal(
+            result.y_pred[held], model.predict([x for x, h in zip(X, held) if h])
+        )
     assert len(np.unique(result.fold)) == 2
     for fold in np.unique(result.fold):
         assert len(np.unique(subjects[result.fold == fold])) == 1
@@ -178,7 +193,9 @@ def test_recognition_rate_and_interval():
     estimate = recognition_rate(y_true, y_pred, seed=1)
     assert estimate.rate == pytest.approx(0.75) and estimate.n == 100
     assert estimate.low < 0.75 < estimate.high
-    assert 0.08 < estimate.high - estimate.low < 0.25  # about 4 standard errors of sqrt(.75 * .25 / 100)
+    assert (
+        0.08 < estimate.high - estimate.low < 0.25
+    )  # about 4 standard errors of sqrt(.75 * .25 / 100)
     assert recognition_rate(y_true, y_pred, seed=1) == estimate
     perfect = recognition_rate(y_true, y_true)
     assert (perfect.rate, perfect.low, perfect.high) == (1.0, 1.0, 1.0)
@@ -224,4 +241,6 @@ def test_baseline_embeds_final_poses():
     embedded = model.embed(X[:2])
     np.testing.assert_allclose(embedded, model.lda_.transform(np.stack([X[0][-1], X[1][-1]])))
     distances, indices = model.kneighbors(X[:2])
-    np.testing.assert_allclose(distances[:, 0], np.linalg.norm(model.embedding_[indices[:, 0]] - embedded, axis=1))
+    np.testing.assert_allclose(
+        distances[:, 0], np.linalg.norm(model.embedding_[indices[:, 0]] - embedded, axis=1)
+    )

@@ -28,7 +28,9 @@ def random_sets(rng, n, dim=3, low=1, high=60, walk=False):
 
 
 def scipy_matrix(xs, ys):
-    return np.array([[max(scipy_directed(a, b)[0], scipy_directed(b, a)[0]) for b in ys] for a in xs])
+    return np.array(
+        [[max(scipy_directed(a, b)[0], scipy_directed(b, a)[0]) for b in ys] for a in xs]
+    )
 
 
 @settings(deadline=None, max_examples=25)
@@ -68,7 +70,9 @@ def test_point_order_is_irrelevant_and_rigid_motions_preserve_distances():
     rotation = Rotation.random(random_state=7)
     moved = [rotation.apply(x) + [1.0, -2.0, 0.5] for x in xs]
     np.testing.assert_allclose(pairwise_hausdorff(moved), reference, atol=1e-12)
-    np.testing.assert_allclose(pairwise_hausdorff([3.0 * x for x in xs]), 3.0 * reference, rtol=1e-12)
+    np.testing.assert_allclose(
+        pairwise_hausdorff([3.0 * x for x in xs]), 3.0 * reference, rtol=1e-12
+    )
 
 
 def test_time_and_speed_invariance():
@@ -91,7 +95,12 @@ def test_paper_case_1_part_of_a_trajectory():
 
 def test_single_points_give_euclidean_distance():
     a, b = np.array([[0.0, 0.0]]), np.array([[3.0, 4.0]])
-    for func in (directed_hausdorff, hausdorff_distance, modified_hausdorff_distance, mean_pairwise_distance):
+    for func in (
+        directed_hausdorff,
+        hausdorff_distance,
+        modified_hausdorff_distance,
+        mean_pairwise_distance,
+    ):
         assert func(a, b) == pytest.approx(5.0)
 
 
@@ -102,8 +111,12 @@ def test_modified_and_mean_pairwise_against_brute_force():
         for b_index, b in enumerate(ys):
             pair = cdist(a, b)
             modified = max(pair.min(axis=1).mean(), pair.min(axis=0).mean())
-            assert pairwise_hausdorff(xs, ys, metric="modified_hausdorff")[a_index, b_index] == pytest.approx(modified)
-            assert pairwise_hausdorff(xs, ys, metric="mean_pairwise")[a_index, b_index] == pytest.approx(pair.mean())
+            assert pairwise_hausdorff(xs, ys, metric="modified_hausdorff")[
+                a_index, b_index
+            ] == pytest.approx(modified)
+            assert pairwise_hausdorff(xs, ys, metric="mean_pairwise")[
+                a_index, b_index
+            ] == pytest.approx(pair.mean())
     modified = pairwise_hausdorff(xs, metric="modified_hausdorff")
     np.testing.assert_allclose(modified, modified.T)
 

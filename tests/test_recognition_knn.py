@@ -74,7 +74,13 @@ def test_taxonomy_table_2():
     assert set(HUMAN_TO_ROBOT.values()) == set(ROBOT_GRASP_TYPES)
     robot = to_robot_types(list(HUMAN_GRASP_TYPES))
     counts = {t: int(np.sum(robot == t)) for t in ROBOT_GRASP_TYPES}
-    assert counts == {"power": 4, "power_sphere": 2, "precision": 4, "precision_sphere": 1, "lateral_pinch": 1}
+    assert counts == {
+        "power": 4,
+        "power_sphere": 2,
+        "precision": 4,
+        "precision_sphere": 1,
+        "lateral_pinch": 1,
+    }
     assert to_robot_types(["tripod"])[0] == "precision_sphere"
     assert to_robot_types(["lateral_pinch", "small_wrap"]).tolist() == ["lateral_pinch", "power"]
     assert to_robot_types(np.array([], dtype=str)).shape == (0,)

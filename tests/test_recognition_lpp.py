@@ -36,11 +36,15 @@ def dense_reference(X, k, regularization, n_components, weight="heat"):
 
 
 @settings(deadline=None, max_examples=15)
-@given(seed=st.integers(0, 2**32 - 1), k=st.integers(2, 8), weight=st.sampled_from(["heat", "simple"]))
+@given(
+    seed=st.integers(0, 2**32 - 1), k=st.integers(2, 8), weight=st.sampled_from(["heat", "simple"])
+)
 def test_matches_dense_reference(seed, k, weight):
     rng = np.random.default_rng(seed)
     X = rng.normal(size=(60, 5)) * [3.0, 1.0, 1.0, 0.5, 0.2]
-    model = LocalityPreservingProjection(3, n_neighbors=k, weight=weight, regularization=1e-6).fit(X)
+    model = LocalityPreservingProjection(3, n_neighbors=k, weight=weight, regularization=1e-6).fit(
+        X
+    )
     values, vectors = dense_reference(X, k, 1e-6, 3, weight)
     np.testing.assert_allclose(model.eigenvalues_, values, rtol=1e-7, atol=1e-10)
     for component, vector in zip(model.components_, vectors.T):
@@ -56,7 +60,9 @@ def test_embedding_is_normalised_and_sorted():
     graph = adjacency_graph(X)
     degree = np.asarray(graph.sum(axis=1)).ravel()
     Y = model.transform(X)
-    np.testing.assert_allclose(Y.T @ (degree[:, None] * Y), np.eye(4), atol=1e-6)  # yᵀ D y = 1, D-orthogonal
+    np.testing.assert_allclose(
+        Y.T @ (degree[:, None] * Y), np.eye(4), atol=1e-6
+    )  # yᵀ D y = 1, D-orthogonal
     np.testing.assert_allclose(degree @ Y, 0.0, atol=1e-8)  # orthogonal to the trivial solution
     cost = [(y @ (np.diag(degree) - graph.toarray()) @ y) for y in Y.T]
     np.testing.assert_allclose(cost, model.eigenvalues_, rtol=1e-6)
@@ -92,7 +98,9 @@ def test_pca_first_is_folded_into_the_components():
     pca = PCA(3).fit(X)
     inner = LocalityPreservingProjection(2).fit(pca.transform(X))
     signs = np.sign(np.sum(model.transform(X) * inner.transform(pca.transform(X)), axis=0))
-    np.testing.assert_allclose(model.transform(X) * signs, inner.transform(pca.transform(X)), atol=1e-8)
+    np.testing.assert_allclose(
+        model.transform(X) * signs, inner.transform(pca.transform(X)), atol=1e-8
+    )
 
 
 def test_graph_subsample_is_seeded():

@@ -56,7 +56,7 @@ def test_trajectory_set_indexing_shares_the_pool_and_works_with_scikit_learn():
     np.testing.assert_array_equal(data[3], sets[3])
     assert np.shares_memory(data[3], data[np.array([2, 3])][1])
     groups = np.arange(len(sets)) % 3
-    for train, test in LeaveOneGroupOut().split(data, groups=groups):
+    for train, _test in LeaveOneGroupOut().split(data, groups=groups):
         subset = _safe_indexing(data, train)
         assert isinstance(subset, TrajectorySet) and len(subset) == len(train)
         for position, i in enumerate(train):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-
 from conftest import make_glove_recording
+
 from workbench.data import Recording, RecordingMeta
 from workbench.errors import ValidationError
 
@@ -56,15 +56,27 @@ def test_rejected_samples_name_the_frame_and_field(data, field, frame, message):
 
 
 def test_mocap_allows_nan_gaps_but_not_infinities():
-    rec = _rec({"time_s": [0.0, 0.1, 0.2], "thumb.x_m": [0.1, np.nan, 0.1]}, modality="mocap", units={"time_s": "s", "thumb.x_m": "m"})
+    rec = _rec(
+        {"time_s": [0.0, 0.1, 0.2], "thumb.x_m": [0.1, np.nan, 0.1]},
+        modality="mocap",
+        units={"time_s": "s", "thumb.x_m": "m"},
+    )
     assert np.isnan(rec.values()[1, 0])
     with pytest.raises(ValidationError, match="infinite"):
-        _rec({"time_s": [0.0, 0.1], "thumb.x_m": [0.1, np.inf]}, modality="mocap", units={"time_s": "s", "thumb.x_m": "m"})
+        _rec(
+            {"time_s": [0.0, 0.1], "thumb.x_m": [0.1, np.inf]},
+            modality="mocap",
+            units={"time_s": "s", "thumb.x_m": "m"},
+        )
 
 
 def test_units_must_be_known_and_complete():
     with pytest.raises(ValidationError, match="unknown unit") as info:
-        _rec({"time_s": [0.0], "fx_n": [1.0]}, modality="haptic", units={"time_s": "s", "fx_n": "lbf"})
+        _rec(
+            {"time_s": [0.0], "fx_n": [1.0]},
+            modality="haptic",
+            units={"time_s": "s", "fx_n": "lbf"},
+        )
     assert info.value.field == "fx_n"
     with pytest.raises(ValidationError, match="no unit") as info:
         _rec({"time_s": [0.0], "fx_n": [1.0]}, modality="haptic", units={"time_s": "s"})
@@ -88,7 +100,9 @@ def test_metadata_rules():
 
 
 def test_metadata_json_round_trip():
-    meta = make_glove_recording().meta.replace(extra={"calibration": {"min": [1, 2], "max": [3.5, 4]}})
+    meta = make_glove_recording().meta.replace(
+        extra={"calibration": {"min": [1, 2], "max": [3.5, 4]}}
+    )
     assert RecordingMeta.from_json(meta.to_json()) == meta
 
 

@@ -99,7 +99,10 @@ def test_empty_report_says_how_to_fill_it(tmp_path):
 
 def test_markdown_subset():
     html = markdown_to_html("Intro **bold**\n\n- one\n- `two`\n\n### Head")
-    assert html == "<p>Intro <strong>bold</strong></p>\n<ul><li>one</li><li><code>two</code></li></ul>\n<h3>Head</h3>"
+    assert (
+        html
+        == "<p>Intro <strong>bold</strong></p>\n<ul><li>one</li><li><code>two</code></li></ul>\n<h3>Head</h3>"
+    )
     assert "&lt;script&gt;" in markdown_to_html("<script>")
 
 
@@ -107,7 +110,7 @@ def test_a_study_can_map_its_own_functions_over_worker_processes(tmp_path):
     (tmp_path / "analyses").mkdir()
     (tmp_path / "analyses" / "par.py").write_text(
         textwrap.dedent(
-            '''
+            """
             import pandas as pd
 
             def _square(x):
@@ -116,7 +119,7 @@ def test_a_study_can_map_its_own_functions_over_worker_processes(tmp_path):
             def run(ctx):
                 values = ctx.map(_square, range(6), desc="squares")
                 ctx.table("squares", pd.DataFrame({"x": range(6), "y": values}), "squares")
-            '''
+            """
         )
     )
     out = run_study("par", root=tmp_path, n_jobs=2)
@@ -133,7 +136,9 @@ def test_parameters_merge_overrides_and_refuse_unknown_ones(tmp_path):
     with pytest.raises(StudyError, match="no parameter 'nope'"):
         StudyContext(name="demo", root=tmp_path, overrides={"nope": 1}).parameters({"frames": 12})
     with pytest.raises(StudyError, match="must be an int"):
-        StudyContext(name="demo", root=tmp_path, overrides={"frames": "many"}).parameters({"frames": 12})
+        StudyContext(name="demo", root=tmp_path, overrides={"frames": "many"}).parameters(
+            {"frames": 12}
+        )
 
 
 def test_long_tables_show_their_first_rows_and_link_the_csv():

@@ -32,10 +32,20 @@ def _write(path):
     with study_recording("demo", path) as stream:
         log_markdown(stream, "notes", "# Demo\nparameters")
         log_mesh(stream, "world/object", np.eye(3), np.array([[0, 1, 2]]))
-        log_points(stream, "world/contacts", np.array([[0.0, 0.0, 0.1], [0.0, 0.1, 0.0]]), labels=["thumb", "index"], static=True)
+        log_points(
+            stream,
+            "world/contacts",
+            np.array([[0.0, 0.0, 0.1], [0.0, 0.1, 0.0]]),
+            labels=["thumb", "index"],
+            static=True,
+        )
         log_time_series(stream, "series/q1", np.arange(5) * 0.1, np.arange(5.0) ** 2)
-        log_time_series(stream, "series/pair", np.arange(3) * 0.5, np.ones((3, 2)), names=["region", "punctual"])
-        log_line_strips(stream, "world/lpp", [np.zeros((4, 3)), np.ones((2, 3))], labels=["a", "b"], static=True)
+        log_time_series(
+            stream, "series/pair", np.arange(3) * 0.5, np.ones((3, 2)), names=["region", "punctual"]
+        )
+        log_line_strips(
+            stream, "world/lpp", [np.zeros((4, 3)), np.ones((2, 3))], labels=["a", "b"], static=True
+        )
         for i in range(2):
             stream.set_time("time", duration=i * 0.01)
             log_arrows(stream, "world/forces", np.zeros((1, 3)), np.array([[0.0, 0.0, i + 1.0]]))
@@ -46,7 +56,16 @@ def test_logged_entities_read_back(tmp_path):
     path = tmp_path / "demo" / "demo.rrd"
     _write(path)
     chunks = read_rrd(path)
-    assert {"/notes", "/world/object", "/world/contacts", "/series/q1", "/series/pair", "/world/lpp", "/world/forces", "/world/tactile"} <= set(chunks)
+    assert {
+        "/notes",
+        "/world/object",
+        "/world/contacts",
+        "/series/q1",
+        "/series/pair",
+        "/world/lpp",
+        "/world/forces",
+        "/world/tactile",
+    } <= set(chunks)
     assert _column(chunks["/world/contacts"], "labels") == [["thumb", "index"]]
     scalars = _column(chunks["/series/q1"], "Scalars:scalars")
     assert [s[0] for s in scalars] == [0.0, 1.0, 4.0, 9.0, 16.0]

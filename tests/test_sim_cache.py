@@ -26,12 +26,18 @@ def _digests(folder: Path) -> dict[str, str]:
 
 def _l_prism() -> trimesh.Trimesh:
     """A closed non-convex prism over an L-shaped polygon (2 cm thick), m."""
-    polygon = np.array([[0.0, 0.0], [0.06, 0.0], [0.06, 0.02], [0.02, 0.02], [0.02, 0.06], [0.0, 0.06]])
+    polygon = np.array(
+        [[0.0, 0.0], [0.06, 0.0], [0.06, 0.02], [0.02, 0.02], [0.02, 0.06], [0.0, 0.06]]
+    )
     n = len(polygon)
     vertices = np.vstack([np.c_[polygon, np.zeros(n)], np.c_[polygon, np.full(n, 0.02)]])
     fan = [[0, k + 1, k] for k in range(1, n - 1)]  # the L is star-shaped about vertex 0
     faces = fan + [[n + a, n + c, n + b] for a, b, c in fan]
-    faces += [f for i in range(n) for f in ([i, (i + 1) % n, n + (i + 1) % n], [i, n + (i + 1) % n, n + i])]
+    faces += [
+        f
+        for i in range(n)
+        for f in ([i, (i + 1) % n, n + (i + 1) % n], [i, n + (i + 1) % n, n + i])
+    ]
     return trimesh.Trimesh(vertices, faces)
 
 
@@ -69,15 +75,19 @@ def test_processes_building_the_same_engine_files_agree(tmp_path, monkeypatch):
     serial = build_engine_files(vhacd=True)
     expected = _digests(tmp_path / "serial")
     kinds = sorted(name.split("_")[0] for name in expected)
-    assert kinds == ["barrett"] + ["piece"] * 8 + ["vhacd"]  # no V-HACD input, log or temporary file is kept
+    assert kinds == ["barrett"] + ["piece"] * 8 + [
+        "vhacd"
+    ]  # no V-HACD input, log or temporary file is kept
     repetitions = 10
     folders = [tmp_path / f"cache{r}" for r in range(repetitions)]
     for folder in folders:
         folder.mkdir()
     context = multiprocessing.get_context("spawn")
     barrier, results = context.Barrier(N_PROCESSES), context.Queue()
-    racers = [context.Process(target=_racer, args=(list(map(str, folders)), barrier, results))
-              for _ in range(N_PROCESSES)]
+    racers = [
+        context.Process(target=_racer, args=(list(map(str, folders)), barrier, results))
+        for _ in range(N_PROCESSES)
+    ]
     for racer in racers:
         racer.start()
     try:
@@ -93,7 +103,11 @@ def test_processes_building_the_same_engine_files_agree(tmp_path, monkeypatch):
         assert answer == (serial if index == 0 else serial[:1])
     for index, folder in enumerate(folders):
         got = _digests(folder)
-        assert got == (expected if index == 0 else {k: v for k, v in expected.items() if not k.startswith("vhacd")})
+        assert got == (
+            expected
+            if index == 0
+            else {k: v for k, v in expected.items() if not k.startswith("vhacd")}
+        )
 
 
 def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
@@ -106,4 +120,7 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="disk full"):
         cached_file("piece_x.obj", write)
     assert list(tmp_path.iterdir()) == []
-    assert cached_file("piece_x.obj", lambda path: Path(path).write_text("whole")).read_text() == "whole"
+    assert (
+        cached_file("piece_x.obj", lambda path: Path(path).write_text("whole")).read_text()
+        == "whole"
+    )

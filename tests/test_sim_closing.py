@@ -6,8 +6,16 @@ import numpy as np
 import pytest
 
 from workbench.geometry import make_object
-from workbench.sim import (BARRETT_BH8, GraspWorld, SimObject, approach_until_contact, close_finger, close_hand,
-                           dynamic_close, wrist_from_thumb)
+from workbench.sim import (
+    BARRETT_BH8,
+    GraspWorld,
+    SimObject,
+    approach_until_contact,
+    close_finger,
+    close_hand,
+    dynamic_close,
+    wrist_from_thumb,
+)
 from workbench.sim.closing import TOUCH_TOL, hand_contacts, penetration_depth
 
 H = BARRETT_BH8
@@ -21,13 +29,21 @@ def sphere_world():
 
 
 def _precision_wrist(theta33_deg: float, theta3_deg: float) -> np.ndarray:
-    return wrist_from_thumb(H, [RADIUS, 0, 0], [1, 0, 0], [0, 0, 1], theta33=np.radians(theta33_deg),
-                            theta3=np.radians(theta3_deg))
+    return wrist_from_thumb(
+        H,
+        [RADIUS, 0, 0],
+        [1, 0, 0],
+        [0, 0, 1],
+        theta33=np.radians(theta33_deg),
+        theta3=np.radians(theta3_deg),
+    )
 
 
 def test_fingers_stop_on_the_surface(sphere_world):
     wrist = _precision_wrist(30, 80)
-    closed = close_hand(sphere_world, wrist, spread=0.0, preshape={"F3": np.radians(80)}, closing=("F1", "F2"))
+    closed = close_hand(
+        sphere_world, wrist, spread=0.0, preshape={"F3": np.radians(80)}, closing=("F1", "F2")
+    )
     assert closed.touched == {"F1": True, "F2": True}
     assert closed.penetration <= 1e-3
     for finger in ("F1", "F2"):
@@ -84,7 +100,9 @@ def test_kinematic_closing_agrees_with_dynamic_closing(sphere_world, pitch, flex
     wrist = _precision_wrist(pitch, flexion)
     preshape = {"F3": np.radians(flexion)}
     kinematic = close_hand(sphere_world, wrist, spread=0.0, preshape=preshape, closing=("F1", "F2"))
-    dynamic = dynamic_close(sphere_world, wrist, spread=0.0, preshape=preshape, closing=("F1", "F2"))
+    dynamic = dynamic_close(
+        sphere_world, wrist, spread=0.0, preshape=preshape, closing=("F1", "F2")
+    )
     for finger in ("F1", "F2"):
         assert dynamic.touched[finger] == kinematic.touched[finger]
         assert np.degrees(abs(dynamic.thetas[finger] - kinematic.thetas[finger])) < 3.0

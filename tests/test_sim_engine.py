@@ -40,7 +40,9 @@ def test_native_output_is_dropped_and_output_around_it_kept():
             libc.printf(b"left in the C library's buffer\\n")
         libc.printf(b"after\\n")
     """)
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # the C library buffers a pipe
+    env = {
+        k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"
+    }  # the C library buffers a pipe
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, timeout=300, env=env)
     assert done.returncode == 0, done.stderr.decode()
     assert done.stdout == b"before\nafter\n"

@@ -12,9 +12,20 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import make_object
-from workbench.sim import (BARRETT_BH8, CoupledDriver, FingerSpec, GraspWorld, HandSpec, SimObject,
-                           finger_frames, hand_link_poses, hand_urdf, hand_urdf_path, placement_frame,
-                           wrist_from_thumb)
+from workbench.sim import (
+    BARRETT_BH8,
+    CoupledDriver,
+    FingerSpec,
+    GraspWorld,
+    HandSpec,
+    SimObject,
+    finger_frames,
+    hand_link_poses,
+    hand_urdf,
+    hand_urdf_path,
+    placement_frame,
+    wrist_from_thumb,
+)
 from workbench.sim.dynamics import disable_default_motors
 from workbench.sim.world import HandBody, pose_to_matrix4
 
@@ -33,13 +44,16 @@ def client():
 def test_thumb_tip_open_and_at_ninety_degrees_by_hand():
     # theta = 0: proximal flat along -y from the knuckle (0, -A1, Dw); distal bent 42 deg up.
     tip = finger_frames(H, "F3", theta=0.0).tip[:3, 3]
-    np.testing.assert_allclose(tip, [0.0, -(A1 + L1 + L2 * np.cos(PHI3)), DW + L2 * np.sin(PHI3)], atol=1e-12)
+    np.testing.assert_allclose(
+        tip, [0.0, -(A1 + L1 + L2 * np.cos(PHI3)), DW + L2 * np.sin(PHI3)], atol=1e-12
+    )
     # theta = 90 deg: proximal straight up, distal at 42 + 30 deg from the vertical towards the palm centre (+y).
     up = finger_frames(H, "F3", theta=np.pi / 2)
     distal = PHI3 + np.pi / 6
     np.testing.assert_allclose(up.distal[:3, 3], [0.0, -A1, DW + L1], atol=1e-12)
-    np.testing.assert_allclose(up.tip[:3, 3], [0.0, -A1 + L2 * np.sin(distal), DW + L1 + L2 * np.cos(distal)],
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        up.tip[:3, 3], [0.0, -A1 + L2 * np.sin(distal), DW + L1 + L2 * np.cos(distal)], atol=1e-12
+    )
 
 
 def test_spread_moves_f1_and_f2_apart_symmetrically():
@@ -69,7 +83,10 @@ def test_joint_limits_and_spec_validation():
 
 
 @settings(deadline=None, max_examples=15)
-@given(spread=st.floats(0.0, np.pi), thetas=st.lists(st.floats(0.0, np.radians(140)), min_size=3, max_size=3))
+@given(
+    spread=st.floats(0.0, np.pi),
+    thetas=st.lists(st.floats(0.0, np.radians(140)), min_size=3, max_size=3),
+)
 def test_urdf_in_pybullet_matches_numpy_kinematics(spread, thetas):
     cid = p.connect(p.DIRECT)
     try:
@@ -85,9 +102,15 @@ def test_urdf_in_pybullet_matches_numpy_kinematics(spread, thetas):
         for finger in H.finger_names:
             frames = finger_frames(H, finger, spread=spread, theta=config[finger])
             for part, expected in (("proximal", frames.proximal), ("distal", frames.distal)):
-                state = p.getLinkState(hand.id, hand.joints[finger, part], computeForwardKinematics=True,
-                                       physicsClientId=cid)
-                np.testing.assert_allclose(pose_to_matrix4(state[4], state[5]), wrist @ expected, atol=1e-6)
+                state = p.getLinkState(
+                    hand.id,
+                    hand.joints[finger, part],
+                    computeForwardKinematics=True,
+                    physicsClientId=cid,
+                )
+                np.testing.assert_allclose(
+                    pose_to_matrix4(state[4], state[5]), wrist @ expected, atol=1e-6
+                )
                 np.testing.assert_allclose(poses[f"{finger}_{part}"], wrist @ expected, atol=1e-12)
     finally:
         p.disconnect(cid)
@@ -104,23 +127,40 @@ def test_urdf_is_a_pure_function_of_the_spec_and_cached_by_hash():
 
 def test_another_hand_is_data_only(client):
     gripper = HandSpec(
-        name="two_finger", thumb="A", palm_radius=0.03, palm_height=0.05, link_radius=0.008,
-        coupling=(1.0, 0.5), theta_limits=(0.0, 1.5), spread_limits=(0.0, 1.0), proximal_offset=-np.pi / 2,
-        fingers=(FingerSpec("A", (0.0, 0.0, 0.05), 0.0, 0, 0.02, 0.04, 0.03),
-                 FingerSpec("B", (0.0, 0.0, 0.05), np.pi, 0, 0.02, 0.04, 0.03)))
+        name="two_finger",
+        thumb="A",
+        palm_radius=0.03,
+        palm_height=0.05,
+        link_radius=0.008,
+        coupling=(1.0, 0.5),
+        theta_limits=(0.0, 1.5),
+        spread_limits=(0.0, 1.0),
+        proximal_offset=-np.pi / 2,
+        fingers=(
+            FingerSpec("A", (0.0, 0.0, 0.05), 0.0, 0, 0.02, 0.04, 0.03),
+            FingerSpec("B", (0.0, 0.0, 0.05), np.pi, 0, 0.02, 0.04, 0.03),
+        ),
+    )
     hand = HandBody(client, gripper)
     hand.set_configuration(0.0, {"A": 0.7, "B": 1.1})
     for finger, theta in (("A", 0.7), ("B", 1.1)):
-        state = p.getLinkState(hand.id, hand.joints[finger, "distal"], computeForwardKinematics=True,
-                               physicsClientId=client)
+        state = p.getLinkState(
+            hand.id,
+            hand.joints[finger, "distal"],
+            computeForwardKinematics=True,
+            physicsClientId=client,
+        )
         expected = finger_frames(gripper, finger, theta=theta).distal
         np.testing.assert_allclose(pose_to_matrix4(state[4], state[5]), expected, atol=1e-6)
 
 
 @settings(deadline=None, max_examples=40)
-@given(theta33=st.floats(0.0, np.pi / 2), theta3=st.floats(0.0, np.radians(140)),
-       normal=st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.2),
-       point=st.tuples(*[st.floats(-0.1, 0.1)] * 3))
+@given(
+    theta33=st.floats(0.0, np.pi / 2),
+    theta3=st.floats(0.0, np.radians(140)),
+    normal=st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.2),
+    point=st.tuples(*[st.floats(-0.1, 0.1)] * 3),
+)
 def test_thumb_chain_keeps_the_fingertip_on_the_placement(theta33, theta3, normal, point):
     n = np.asarray(normal) / np.linalg.norm(normal)
     d = np.cross(n, [0.3, 0.5, 0.8])
@@ -145,7 +185,9 @@ def test_coupling_holds_while_moving_and_at_rest(client):
     hand = HandBody(client, H)
     hand.set_configuration(0.0, {})
     disable_default_motors(hand)
-    driver = CoupledDriver(hand, {f: 0.0 for f in H.finger_names}, np.radians(40), 1 / 240, np.radians(1))
+    driver = CoupledDriver(
+        hand, {f: 0.0 for f in H.finger_names}, np.radians(40), 1 / 240, np.radians(1)
+    )
     driver.goal.update({"F1": 2.0, "F2": 1.2, "F3": 0.8})
     a, b = H.coupling
     for step in range(480):

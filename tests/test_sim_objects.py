@@ -71,7 +71,9 @@ def test_object_pose_round_trip(rotvec, shift):
         np.testing.assert_allclose(body.pose(), pose, atol=1e-6)
         # pybullet's base position is the centre of mass.
         position, _ = p.getBasePositionAndOrientation(body.id, physicsClientId=cid)
-        np.testing.assert_allclose(position, pose[:3, :3] @ obj.center_mass + pose[:3, 3], atol=1e-6)
+        np.testing.assert_allclose(
+            position, pose[:3, :3] @ obj.center_mass + pose[:3, 3], atol=1e-6
+        )
     finally:
         p.disconnect(cid)
 
@@ -91,8 +93,12 @@ def test_non_convex_body_collides_as_its_pieces(client):
     obj = SimObject.from_rigid(make_object("torus"))
     body = ObjectBody(client, obj, static=True)
     body.set_pose(np.eye(4))
-    probe = p.createMultiBody(0.0, p.createCollisionShape(p.GEOM_SPHERE, radius=0.005, physicsClientId=client),
-                              basePosition=[0, 0, 0], physicsClientId=client)
+    probe = p.createMultiBody(
+        0.0,
+        p.createCollisionShape(p.GEOM_SPHERE, radius=0.005, physicsClientId=client),
+        basePosition=[0, 0, 0],
+        physicsClientId=client,
+    )
     # A small ball on the axis sits in the hole, 30 mm from the tube.
     distances = [r[8] for r in p.getClosestPoints(probe, body.id, 0.1, physicsClientId=client)]
     assert min(distances) == pytest.approx(0.05 - 0.015 - 0.005, abs=5e-4)
@@ -104,7 +110,9 @@ def test_scaling_about_a_point_scales_mass_and_inertia():
     big = obj.scaled(1.1, about=about)
     assert big.mass == pytest.approx(obj.mass * 1.1**3)
     np.testing.assert_allclose(big.principal_inertia, obj.principal_inertia * 1.1**5)
-    np.testing.assert_allclose(big.mesh.bounds[1, 0], 0.03)  # the face through the fixed point stays
+    np.testing.assert_allclose(
+        big.mesh.bounds[1, 0], 0.03
+    )  # the face through the fixed point stays
     np.testing.assert_allclose(big.center_mass, about + 1.1 * (obj.center_mass - about))
     with pytest.raises(ValueError):
         obj.scaled(0.0)
@@ -130,11 +138,15 @@ def test_reduced_hull_is_inside_and_close():
     reduced, deviation = reduce_hull(sphere, 400)
     assert len(reduced.vertices) == 400
     # Kept vertices are original vertices, so the reduced hull lies inside the sphere's hull.
-    assert np.isin(reduced.vertices.view([("", float)] * 3), sphere.vertices.view([("", float)] * 3)).all()
+    assert np.isin(
+        reduced.vertices.view([("", float)] * 3), sphere.vertices.view([("", float)] * 3)
+    ).all()
     assert reduced.volume < sphere.volume
     assert 0 < deviation < 1e-3
-    planes = reduced.face_normals @ sphere.vertices.T - np.sum(reduced.face_normals * reduced.triangles[:, 0],
-                                                               axis=1)[:, None]
+    planes = (
+        reduced.face_normals @ sphere.vertices.T
+        - np.sum(reduced.face_normals * reduced.triangles[:, 0], axis=1)[:, None]
+    )
     assert planes.max() == pytest.approx(deviation)
     same, zero = reduce_hull(make_object("box").mesh, 100)
     assert len(same.vertices) == 8 and zero == 0.0

@@ -11,7 +11,14 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import make_object
-from workbench.sim import BARRETT_BH8, UNCONSTRAINED, GraspWorld, SearchGrid, SimObject, thumb_constrained_search
+from workbench.sim import (
+    BARRETT_BH8,
+    UNCONSTRAINED,
+    GraspWorld,
+    SearchGrid,
+    SimObject,
+    thumb_constrained_search,
+)
 from workbench.sim.demonstration import body_prefix
 from workbench.sim.replay import planned_grasp, record_configuration, replay_grasps
 from workbench.sim.scoring import thumb_offset
@@ -27,16 +34,19 @@ def sphere() -> SimObject:
 
 @pytest.fixture(scope="module")
 def search(sphere):
-    return thumb_constrained_search(sphere, "precision", [0.04, 0.0, 0.0], [0.0, 0.0, 1.0],
-                                    grid=SearchGrid(step_deg=30.0))
+    return thumb_constrained_search(
+        sphere, "precision", [0.04, 0.0, 0.0], [0.0, 0.0, 1.0], grid=SearchGrid(step_deg=30.0)
+    )
 
 
 def test_record_configuration_round_trip(search):
     record = search.best
     wrist, spread, thetas = record_configuration(record, H)
     assert np.allclose(wrist[:3, 3], record[["x_m", "y_m", "z_m"]].to_numpy(float))
-    assert np.allclose(Rotation.from_matrix(wrist[:3, :3]).as_quat(),
-                       record[["qx", "qy", "qz", "qw"]].to_numpy(float))
+    assert np.allclose(
+        Rotation.from_matrix(wrist[:3, :3]).as_quat(),
+        record[["qx", "qy", "qz", "qw"]].to_numpy(float),
+    )
     assert np.isclose(np.degrees(spread), record["spread_deg"])
     assert all(np.isclose(np.degrees(thetas[f]), record[f"theta_{f}_deg"]) for f in H.finger_names)
 
@@ -89,8 +99,12 @@ def test_clearance_of_a_palm_down_hand():
 
 
 @settings(deadline=None, max_examples=15)
-@given(rotvec=st.lists(st.floats(-3, 3), min_size=3, max_size=3), lift=st.floats(0.0, 0.2),
-       turn=st.floats(-np.pi, np.pi), theta=st.floats(0.0, np.radians(140)))
+@given(
+    rotvec=st.lists(st.floats(-3, 3), min_size=3, max_size=3),
+    lift=st.floats(0.0, 0.2),
+    turn=st.floats(-np.pi, np.pi),
+    theta=st.floats(0.0, np.radians(140)),
+)
 def test_clearance_moves_with_height_and_ignores_turns(rotvec, lift, turn, theta):
     obj = SimObject.from_rigid(make_object("sphere", radius=0.04))
     wrist = _pose(Rotation.from_rotvec(rotvec), [0.02, -0.01, 0.15])
@@ -103,15 +117,23 @@ def test_clearance_moves_with_height_and_ignores_turns(rotvec, lift, turn, theta
     assert np.isclose(table_clearance(obj, turned, spread=0.3, thetas=thetas), base)
 
 
-@pytest.mark.parametrize("rotvec", [(0.0, 0.0, 0.0), (np.pi, 0.0, 0.0), (np.pi / 2, 0.0, 0.0), (0.4, 1.1, -0.3)])
+@pytest.mark.parametrize(
+    "rotvec", [(0.0, 0.0, 0.0), (np.pi, 0.0, 0.0), (np.pi / 2, 0.0, 0.0), (0.4, 1.1, -0.3)]
+)
 def test_clearance_matches_the_engine(rotvec):
     # The plane of the table as the top face of a wide slab: pybullet's distance from the hand to the slab.
     sphere = SimObject.from_rigid(make_object("sphere", radius=0.04))
     table = sphere.mesh.vertices[:, 2].min()
     slab = SimObject.from_rigid(make_object("box", extents=(2.0, 2.0, 0.02)))
-    slab = SimObject(slab.name, slab.mesh.copy().apply_translation([0, 0, table - 0.01]), slab.mass,
-                     slab.center_mass + [0, 0, table - 0.01], slab.principal_inertia, slab.principal_axes,
-                     tuple(p.copy().apply_translation([0, 0, table - 0.01]) for p in slab.pieces))
+    slab = SimObject(
+        slab.name,
+        slab.mesh.copy().apply_translation([0, 0, table - 0.01]),
+        slab.mass,
+        slab.center_mass + [0, 0, table - 0.01],
+        slab.principal_inertia,
+        slab.principal_axes,
+        tuple(p.copy().apply_translation([0, 0, table - 0.01]) for p in slab.pieces),
+    )
     wrist = _pose(Rotation.from_rotvec(rotvec), [0.0, 0.0, 0.3])
     thetas = {"F1": 0.6, "F2": 0.9, "F3": 0.3}
     expected = table_clearance(sphere, wrist, spread=0.4, thetas=thetas)
@@ -124,8 +146,11 @@ def test_clearance_matches_the_engine(rotvec):
 
 
 def test_body_prefix_from_the_capture_names():
-    names = {"thumb": {"name": "Thumb", "type": "Rigid Body"}, "cup": {"name": "Object", "type": "Rigid Body"},
-             "thumb_marker1": {"name": "Thumb:Marker1", "type": "Marker"}}
+    names = {
+        "thumb": {"name": "Thumb", "type": "Rigid Body"},
+        "cup": {"name": "Object", "type": "Rigid Body"},
+        "thumb_marker1": {"name": "Thumb:Marker1", "type": "Marker"},
+    }
     recording = SimpleNamespace(meta=SimpleNamespace(extra={"names": names}))
     assert body_prefix(recording, "object") == "cup" and body_prefix(recording, "THUMB") == "thumb"
     with pytest.raises(ValueError, match="rigid bodies: \\['Object', 'Thumb'\\]"):

@@ -9,8 +9,15 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import make_object
-from workbench.sim import BARRETT_BH8, DynamicGrasp, SearchGrid, SimObject, hand_link_poses, simulate_grasp
-from workbench.sim import thumb_constrained_search
+from workbench.sim import (
+    BARRETT_BH8,
+    DynamicGrasp,
+    SearchGrid,
+    SimObject,
+    hand_link_poses,
+    simulate_grasp,
+    thumb_constrained_search,
+)
 from workbench.sim.closing import Contacts
 from workbench.sim.replay import record_configuration, replay_grasps
 from workbench.viz.rerun import read_rrd, study_recording
@@ -26,20 +33,35 @@ def sphere() -> SimObject:
 
 @pytest.fixture(scope="module")
 def search(sphere):
-    return thumb_constrained_search(sphere, "precision", [0.04, 0.0, 0.0], [0.0, 0.0, 1.0],
-                                    grid=SearchGrid(step_deg=30.0))
+    return thumb_constrained_search(
+        sphere, "precision", [0.04, 0.0, 0.0], [0.0, 0.0, 1.0], grid=SearchGrid(step_deg=30.0)
+    )
 
 
 def _column(batches, name):
-    return [value for batch in batches if name in batch.schema.names for value in batch.column(name).to_pylist()]
+    return [
+        value
+        for batch in batches
+        if name in batch.schema.names
+        for value in batch.column(name).to_pylist()
+    ]
 
 
-unit_vectors = st.lists(st.floats(-1, 1), min_size=3, max_size=3).map(np.array).filter(
-    lambda v: np.linalg.norm(v) > 0.1).map(lambda v: v / np.linalg.norm(v))
+unit_vectors = (
+    st.lists(st.floats(-1, 1), min_size=3, max_size=3)
+    .map(np.array)
+    .filter(lambda v: np.linalg.norm(v) > 0.1)
+    .map(lambda v: v / np.linalg.norm(v))
+)
 
 
 @settings(deadline=None, max_examples=25)
-@given(normal=unit_vectors, mu=st.floats(0.1, 2.0), n_edges=st.integers(3, 12), height=st.floats(0.005, 0.05))
+@given(
+    normal=unit_vectors,
+    mu=st.floats(0.1, 2.0),
+    n_edges=st.integers(3, 12),
+    height=st.floats(0.005, 0.05),
+)
 def test_cone_edges_make_the_friction_angle_and_lie_outside(normal, mu, n_edges, height):
     apex = np.array([0.1, -0.2, 0.3])
     strips = cone_strips(apex[None], normal[None], mu, n_edges, height)
@@ -48,8 +70,8 @@ def test_cone_edges_make_the_friction_angle_and_lie_outside(normal, mu, n_edges,
     assert base.shape == (n_edges + 1, 3) and np.allclose(base[0], base[-1])
     for edge in strips[1:]:
         assert np.allclose(edge[0], apex)
-        along = apex - edge[1]                         # the force direction of that edge
-        assert np.isclose(along @ normal, height)      # base one cone height outside the surface
+        along = apex - edge[1]  # the force direction of that edge
+        assert np.isclose(along @ normal, height)  # base one cone height outside the surface
         angle = np.arccos(along @ normal / np.linalg.norm(along))
         assert np.isclose(angle, np.arctan(mu))
 
@@ -63,10 +85,14 @@ def test_search_round_trip(tmp_path, sphere, search):
     closed = replay_grasps(sphere, [r for _, r in candidates.iterrows()])
     path = tmp_path / "search.rrd"
     with study_recording("test", path) as stream:
-        end = log_search(stream, "scene", H, sphere.mesh, candidates, [c.contacts for c in closed], mu=0.9)
+        end = log_search(
+            stream, "scene", H, sphere.mesh, candidates, [c.contacts for c in closed], mu=0.9
+        )
     assert end == len(candidates)
     chunks = read_rrd(path)
-    assert len(_column(chunks["/scene/object/mesh"], "Mesh3D:vertex_positions")[0]) == len(sphere.mesh.vertices)
+    assert len(_column(chunks["/scene/object/mesh"], "Mesh3D:vertex_positions")[0]) == len(
+        sphere.mesh.vertices
+    )
     for link in ("palm", "F1_proximal", "F3_distal"):
         assert f"/scene/hand/{link}/geometry" in chunks
         steps = _column(chunks[f"/scene/hand/{link}"], "step")
@@ -94,7 +120,9 @@ def test_contacts_in_a_moved_frame(tmp_path):
     pose = np.eye(4)
     pose[:3, :3] = Rotation.from_euler("z", 90, degrees=True).as_matrix()
     pose[:3, 3] = [0.0, 0.0, 0.5]
-    contacts = Contacts(np.array([[0.01, 0.0, 0.0]]), np.array([[-1.0, 0.0, 0.0]]), ("F1_distal",), np.zeros(1))
+    contacts = Contacts(
+        np.array([[0.01, 0.0, 0.0]]), np.array([[-1.0, 0.0, 0.0]]), ("F1_distal",), np.zeros(1)
+    )
     path = tmp_path / "moved.rrd"
     with study_recording("test", path) as stream:
         stream.set_time("time", duration=0.0)
@@ -105,8 +133,12 @@ def test_contacts_in_a_moved_frame(tmp_path):
     positions = _column(chunks["/scene/hand/contacts"], "Points3D:positions")
     assert np.allclose(positions[0][0], [0.0, 0.01, 0.5], atol=1e-7)
     arrows = _column(chunks["/scene/hand/contacts/normals"], "Arrows3D:vectors")
-    assert np.allclose(np.array(arrows[0][0]) / np.linalg.norm(arrows[0][0]), [0.0, -1.0, 0.0], atol=1e-6)
-    assert any("Clear" in name for batch in chunks["/scene/hand/contacts"] for name in batch.schema.names)
+    assert np.allclose(
+        np.array(arrows[0][0]) / np.linalg.norm(arrows[0][0]), [0.0, -1.0, 0.0], atol=1e-6
+    )
+    assert any(
+        "Clear" in name for batch in chunks["/scene/hand/contacts"] for name in batch.schema.names
+    )
 
 
 def test_simulation_recorder_logs_the_lift(tmp_path):
@@ -117,9 +149,14 @@ def test_simulation_recorder_logs_the_lift(tmp_path):
     path = tmp_path / "simulation.rrd"
     with study_recording("test", path) as stream:
         recorder = SimulationRecorder(stream, "sim", mu=0.9, time_offset_s=2.0)
-        outcome = simulate_grasp((0.0, 0.0, 0.0), hand=H, obj=cylinder, grasp=DynamicGrasp(wrist), recorder=recorder)
+        outcome = simulate_grasp(
+            (0.0, 0.0, 0.0), hand=H, obj=cylinder, grasp=DynamicGrasp(wrist), recorder=recorder
+        )
     chunks = read_rrd(path)
-    times = np.array(_column(chunks["/sim/object"], "time"), dtype="timedelta64[ns]").astype(float) / 1e9
+    times = (
+        np.array(_column(chunks["/sim/object"], "time"), dtype="timedelta64[ns]").astype(float)
+        / 1e9
+    )
     assert len(times) == recorder.calls > 10
     assert times[0] >= 2.0 and np.all(np.diff(times) > 0)
     heights = np.array([t[0][2] for t in _column(chunks["/sim/object"], "Transform3D:translation")])

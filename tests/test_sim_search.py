@@ -7,10 +7,24 @@ import pandas as pd
 import pytest
 
 from workbench.geometry import make_object
-from workbench.sim import (BARRETT_BH8, GRASP_TYPES, HUMAN_TO_ROBOT, GraspWorld, PlannedGrasp, QualitySettings,
-                           SearchGrid, SimObject, grasp_quality, grasp_type, search_placement, size_robustness,
-                           thumb_constrained_search, thumb_position_robustness, unconstrained_search,
-                           wrist_from_thumb)
+from workbench.sim import (
+    BARRETT_BH8,
+    GRASP_TYPES,
+    HUMAN_TO_ROBOT,
+    GraspWorld,
+    PlannedGrasp,
+    QualitySettings,
+    SearchGrid,
+    SimObject,
+    grasp_quality,
+    grasp_type,
+    search_placement,
+    size_robustness,
+    thumb_constrained_search,
+    thumb_position_robustness,
+    unconstrained_search,
+    wrist_from_thumb,
+)
 from workbench.sim.kinematics import finger_frames
 
 H = BARRETT_BH8
@@ -48,8 +62,14 @@ def test_the_thumb_contact_stays_at_the_placement(precision, sphere):
     assert valid.loc[touching, "thumb_offset_m"].max() < 1e-3
     # ... and the fingertip centre is on the placement's normal for every candidate, valid or not.
     for _, row in c.sample(30, random_state=0).iterrows():
-        wrist = wrist_from_thumb(H, POINT, POINT / RADIUS, DIRECTION, theta33=np.radians(row["theta33_deg"]),
-                                 theta3=np.radians(row["theta3_deg"]))
+        wrist = wrist_from_thumb(
+            H,
+            POINT,
+            POINT / RADIUS,
+            DIRECTION,
+            theta33=np.radians(row["theta33_deg"]),
+            theta3=np.radians(row["theta3_deg"]),
+        )
         np.testing.assert_allclose(wrist[:3, 3], [row["x_m"], row["y_m"], row["z_m"]], atol=1e-9)
         tip = wrist @ finger_frames(H, "F3", theta=np.radians(row["theta3_deg"])).tip
         np.testing.assert_allclose(tip[:3, 3], POINT * (1 + H.link_radius / RADIUS), atol=1e-6)
@@ -94,7 +114,9 @@ def test_lateral_pinch_uses_f1_as_the_thumb(sphere):
     pinch = grasp_type("lateral_pinch")
     assert pinch.thumb_finger(H) == "F1" and pinch.closing_fingers(H) == ("F2",)
     with GraspWorld(H, sphere) as world:
-        c = search_placement(world, pinch, POINT, POINT / RADIUS, DIRECTION, grid=SearchGrid(step_deg=20.0))
+        c = search_placement(
+            world, pinch, POINT, POINT / RADIUS, DIRECTION, grid=SearchGrid(step_deg=20.0)
+        )
     np.testing.assert_allclose(c["spread_deg"], 90.0)
     assert (c["theta_F3_deg"] == 0.0).all()
     valid = c[c["status"] == "ok"]
@@ -109,8 +131,9 @@ def test_placement_sets_and_parallel_runs_agree(sphere):
     pd.testing.assert_frame_equal(serial.candidates, parallel.candidates)
     assert set(serial.candidates["placement"]) == {0, 1, 2}
     # Placements are moved onto the surface.
-    np.testing.assert_allclose(np.linalg.norm(serial.candidates[["px_m", "py_m", "pz_m"]], axis=1), RADIUS,
-                               rtol=5e-3)
+    np.testing.assert_allclose(
+        np.linalg.norm(serial.candidates[["px_m", "py_m", "pz_m"]], axis=1), RADIUS, rtol=5e-3
+    )
 
 
 def test_bad_arguments():
@@ -128,8 +151,14 @@ def test_extra_scores_plug_into_the_candidates(sphere):
     def n_contacts(points, normals):
         return float(len(points))
 
-    result = thumb_constrained_search(sphere, "precision", POINT, DIRECTION, grid=SearchGrid(step_deg=30.0),
-                                      extra_scores={"task": n_contacts})
+    result = thumb_constrained_search(
+        sphere,
+        "precision",
+        POINT,
+        DIRECTION,
+        grid=SearchGrid(step_deg=30.0),
+        extra_scores={"task": n_contacts},
+    )
     c = result.candidates
     valid = c["status"] == "ok"
     np.testing.assert_array_equal(c.loc[valid, "task"], c.loc[valid, "n_contacts"])
@@ -141,7 +170,12 @@ def test_quality_of_degenerate_contact_sets(sphere):
     assert grasp_quality(np.empty((0, 3)), np.empty((0, 3)), sphere, settings) == (0.0, 0.0, False)
     assert grasp_quality([[RADIUS, 0, 0]], [[-1, 0, 0]], sphere, settings) == (0.0, 0.0, False)
     # Two antipodal hard contacts have no 6-D interior.
-    assert grasp_quality([[RADIUS, 0, 0], [-RADIUS, 0, 0]], [[-1, 0, 0], [1, 0, 0]], sphere, settings)[2] is False
+    assert (
+        grasp_quality([[RADIUS, 0, 0], [-RADIUS, 0, 0]], [[-1, 0, 0], [1, 0, 0]], sphere, settings)[
+            2
+        ]
+        is False
+    )
 
 
 def test_baseline_planner_reports_candidates_and_thumb_distance(sphere):
@@ -159,11 +193,15 @@ def test_robustness_at_zero_error_reproduces_the_plan(precision, sphere):
     size = size_robustness(sphere, plan, [0.0, 0.05, 0.1])
     assert size.loc[0.0, "epsilon"] == pytest.approx(best["epsilon"], rel=1e-4)
     assert (size["epsilon"] >= 0.1).all()  # paper 003 Fig. 18: the sphere stays stable
-    thumb = thumb_position_robustness(sphere, "precision", best, POINT, DIRECTION, [0.0, 0.005, 0.01])
+    thumb = thumb_position_robustness(
+        sphere, "precision", best, POINT, DIRECTION, [0.0, 0.005, 0.01]
+    )
     assert thumb.loc[0.0, "epsilon"] == pytest.approx(best["epsilon"], rel=1e-4)
     # A tangent step of e projected back onto the sphere moves the point by the chord 2R sin(atan(e/R)/2).
     errors = np.array([0.0, 0.005, 0.01])
-    np.testing.assert_allclose(thumb["shift_m"], 2 * RADIUS * np.sin(np.arctan(errors / RADIUS) / 2), atol=1e-4)
+    np.testing.assert_allclose(
+        thumb["shift_m"], 2 * RADIUS * np.sin(np.arctan(errors / RADIUS) / 2), atol=1e-4
+    )
     # On a sphere a shift of the placement is a rotation of the whole grasp: epsilon barely moves.
     np.testing.assert_allclose(thumb["epsilon"], best["epsilon"], rtol=0.1)
 
@@ -185,17 +223,26 @@ def test_power_grasps_touch_with_the_palm_within_its_tolerance():
     valid = result.candidates[result.candidates["status"] == "ok"]
     assert len(valid) and valid["palm_contact"].all()
     assert result.best["epsilon"] >= 0.1
-    strict = thumb_constrained_search(cylinder, "power", [0.05, 0, 0], DIRECTION,
-                                      settings=QualitySettings(palm_tol=1e-4))
+    strict = thumb_constrained_search(
+        cylinder, "power", [0.05, 0, 0], DIRECTION, settings=QualitySettings(palm_tol=1e-4)
+    )
     assert (strict.candidates["status"] == "ok").sum() < len(valid)
 
 
 def test_two_finger_pinch_needs_soft_contacts_for_force_closure():
     box = SimObject.from_rigid(make_object("box"))
     grid = SearchGrid(step_deg=10.0)
-    hard = thumb_constrained_search(box, "lateral_pinch", [0.05, 0, 0], DIRECTION, grid=grid).candidates
-    soft = thumb_constrained_search(box, "lateral_pinch", [0.05, 0, 0], DIRECTION, grid=grid,
-                                    settings=QualitySettings(torsional_friction=0.005)).candidates
+    hard = thumb_constrained_search(
+        box, "lateral_pinch", [0.05, 0, 0], DIRECTION, grid=grid
+    ).candidates
+    soft = thumb_constrained_search(
+        box,
+        "lateral_pinch",
+        [0.05, 0, 0],
+        DIRECTION,
+        grid=grid,
+        settings=QualitySettings(torsional_friction=0.005),
+    ).candidates
     two = hard["status"].eq("ok") & hard["n_contacts"].eq(2)
     assert two.any() and (hard.loc[two, "epsilon"] == 0).all()
     assert soft["epsilon"].max() > 0

@@ -42,7 +42,12 @@ def test_planned_grasp_of_a_sphere_on_the_table_clears_the_table(sphere, on_tabl
         world.object.set_pose(world.resting_pose())
         world.hand.set_pose(world.resting_pose() @ wrist)
         world.hand.set_configuration(spread, thetas)
-        gap = min(row[8] for row in p.getClosestPoints(world.hand.id, world.table, 0.5, physicsClientId=world.client))
+        gap = min(
+            row[8]
+            for row in p.getClosestPoints(
+                world.hand.id, world.table, 0.5, physicsClientId=world.client
+            )
+        )
     assert gap == pytest.approx(best["table_clearance_m"], abs=1e-3)
     assert gap > CLEARANCE - 1e-3
 
@@ -52,7 +57,9 @@ def test_candidates_below_the_table_are_rejected(sphere, on_table):
     assert np.allclose(clearance, on_table["table_clearance_m"])
     below = on_table["status"] == "table"
     assert below.any() and (on_table.loc[below, "table_clearance_m"] < CLEARANCE).all()
-    assert (on_table.loc[below, "epsilon"] == 0).all() and not on_table.loc[below, "force_closure"].any()
+    assert (on_table.loc[below, "epsilon"] == 0).all() and not on_table.loc[
+        below, "force_closure"
+    ].any()
     assert (on_table.loc[~below, "table_clearance_m"] >= CLEARANCE).all()
     assert on_table.loc[below, "rank"].isna().all()
 
@@ -73,12 +80,18 @@ def test_standoffs_back_the_hand_off_along_the_approach(sphere):
     assert len(touching) == len(c) / 2
     for _, row in touching.iterrows():
         wrist, _, _ = record_configuration(row, H)
-        other = c[(c["direction"] == row["direction"]) & (c["roll_deg"] == row["roll_deg"]) & (c["standoff_m"] == 0.02)]
+        other = c[
+            (c["direction"] == row["direction"])
+            & (c["roll_deg"] == row["roll_deg"])
+            & (c["standoff_m"] == 0.02)
+        ]
         moved = other[["x_m", "y_m", "z_m"]].to_numpy(float)[0] - wrist[:3, 3]
         assert np.allclose(moved, -0.02 * wrist[:3, 2], atol=1e-9)
 
 
-@pytest.mark.parametrize("bad", [{"standoffs_m": ()}, {"standoffs_m": (-0.01,)}, {"min_table_clearance_m": np.nan}])
+@pytest.mark.parametrize(
+    "bad", [{"standoffs_m": ()}, {"standoffs_m": (-0.01,)}, {"min_table_clearance_m": np.nan}]
+)
 def test_bad_arguments_are_refused(sphere, bad):
     with pytest.raises(ValueError):
         unconstrained_search(sphere, n_directions=2, n_rolls=1, **bad)

@@ -7,8 +7,15 @@ import pandas as pd
 import pytest
 
 from workbench.geometry import PlanarPoseDistribution, make_object
-from workbench.sim import (BARRETT_BH8, DynamicGrasp, DynamicsSettings, SimObject, Thresholds, pose_uncertainty,
-                           simulate_grasp)
+from workbench.sim import (
+    BARRETT_BH8,
+    DynamicGrasp,
+    DynamicsSettings,
+    SimObject,
+    Thresholds,
+    pose_uncertainty,
+    simulate_grasp,
+)
 from workbench.sim.uncertainty import planar_pose
 
 H = BARRETT_BH8
@@ -41,8 +48,16 @@ def test_nominal_grasp_lifts_the_object_in_force_closure(cylinder, top_grasp):
 
 def test_recorder_sees_the_lift_on_a_time_line(cylinder, top_grasp):
     frames = []
-    simulate_grasp((0.0, 0.0, 0.0), hand=H, obj=cylinder, grasp=top_grasp, settings=FAST,
-                   recorder=lambda t, world: frames.append((t, world.hand.pose()[2, 3], world.object.pose()[2, 3])))
+    simulate_grasp(
+        (0.0, 0.0, 0.0),
+        hand=H,
+        obj=cylinder,
+        grasp=top_grasp,
+        settings=FAST,
+        recorder=lambda t, world: frames.append(
+            (t, world.hand.pose()[2, 3], world.object.pose()[2, 3])
+        ),
+    )
     times, hand_z, object_z = np.array(frames).T
     assert np.all(np.diff(times) > 0)
     np.testing.assert_allclose(np.diff(times), 8 * FAST.time_step_s)

@@ -23,7 +23,11 @@ def test_anticorrelated_and_noisy_groups_have_wide_intervals():
     means = [s.mean() for s in samples]
     assert r == pytest.approx(np.corrcoef(means, [1, 2, 3])[0, 1])
     assert low < high and high - low > 0.1
-    assert group_mean_correlation(samples, [1.0, 2.0, 3.0], n_resamples=300, seed=3) == (r, low, high)
+    assert group_mean_correlation(samples, [1.0, 2.0, 3.0], n_resamples=300, seed=3) == (
+        r,
+        low,
+        high,
+    )
 
 
 def test_constant_means_give_nan_and_bad_shapes_raise():

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
 from test_cli import invoke
+
 from workbench.synth import make_datasets
 from workbench.viz.rerun import read_rrd
 
@@ -23,14 +23,28 @@ def project(tmp_path_factory):
     shutil.copytree(ROOT / "analyses", root / "analyses")
     shutil.copytree(ROOT / "datasets" / "reference", root / "datasets" / "reference")
     (root / "pyproject.toml").write_text("")
-    make_datasets(root / "datasets", small=True, only=["glove-default", "iobject-default"], n_jobs=2)
+    make_datasets(
+        root / "datasets", small=True, only=["glove-default", "iobject-default"], n_jobs=2
+    )
     return root
 
 
 @pytest.mark.slow
 def test_region_vs_punctual(project, monkeypatch, capsys):
     monkeypatch.setenv("WORKBENCH_ROOT", str(project))
-    code, out, err = invoke(capsys, "run", "region_vs_punctual", "--set", "frames_per_hold=3", "--set", "evolution_stride=6", "--set", "n_bootstrap=200", "--jobs", "2")
+    code, out, err = invoke(
+        capsys,
+        "run",
+        "region_vs_punctual",
+        "--set",
+        "frames_per_hold=3",
+        "--set",
+        "evolution_stride=6",
+        "--set",
+        "n_bootstrap=200",
+        "--jobs",
+        "2",
+    )
     assert code == 0, err
     out_dir = project / "reports" / "region_vs_punctual"
     table = pd.read_csv(out_dir / "q1_q2_by_type.csv")
@@ -40,8 +54,20 @@ def test_region_vs_punctual(project, monkeypatch, capsys):
     assert (table.loc[table.grasp_type.isin(["side_2", "top_2"]), "q1_punctual_mean"] == 0).all()
     assert (table.q1_region_mean > 0).all()
     corr = pd.read_csv(out_dir / "correlation.csv")
-    assert set(corr.measure) == {"q1_region", "q1_punctual", "q2_region", "q2_punctual", "q3", "q4", "q5", "q6"}
-    assert corr.set_index("measure").loc["q4", "n_types"] == 5 and corr.set_index("measure").loc["q5", "n_types"] == 7
+    assert set(corr.measure) == {
+        "q1_region",
+        "q1_punctual",
+        "q2_region",
+        "q2_punctual",
+        "q3",
+        "q4",
+        "q5",
+        "q6",
+    }
+    assert (
+        corr.set_index("measure").loc["q4", "n_types"] == 5
+        and corr.set_index("measure").loc["q5", "n_types"] == 7
+    )
     rises = pd.read_csv(out_dir / "rise_times.csv").set_index("contacts")
     assert rises.rise_time_s.gt(0).all()
     manifest = json.loads((out_dir / "manifest.json").read_text())
@@ -54,17 +80,24 @@ def test_region_vs_punctual(project, monkeypatch, capsys):
 @pytest.mark.slow
 def test_grasp_recognition_and_report(project, monkeypatch, capsys):
     monkeypatch.setenv("WORKBENCH_ROOT", str(project))
-    code, _, err = invoke(capsys, "run", "grasp_recognition", "--set", "n_bootstrap=200", "--jobs", "2")
+    code, _, err = invoke(
+        capsys, "run", "grasp_recognition", "--set", "n_bootstrap=200", "--jobs", "2"
+    )
     assert code == 0, err
     out_dir = project / "reports" / "grasp_recognition"
     table = pd.read_csv(out_dir / "table1.csv", index_col=0)
     assert list(table.index) == ["known_objects", "unknown_objects", "unknown_users"]
     for method in ("trajectory", "lda"):
-        assert ((table[f"{method}_ci_low"] <= table[f"{method}_rate"]) & (table[f"{method}_rate"] <= table[f"{method}_ci_high"])).all()
+        assert (
+            (table[f"{method}_ci_low"] <= table[f"{method}_rate"])
+            & (table[f"{method}_rate"] <= table[f"{method}_ci_high"])
+        ).all()
         assert (table[f"{method}_rate"] > 1 / 12).all()  # far better than chance over 12 types
     assert table.loc["known_objects", "paper_trajectory_rate"] == 0.96
     confusion = pd.read_csv(out_dir / "confusion_trajectory_unknown_objects.csv", index_col=0)
-    assert confusion.to_numpy().sum() == len(pd.read_csv(project / "datasets" / "glove-default" / "raw" / "manifest.csv"))
+    assert confusion.to_numpy().sum() == len(
+        pd.read_csv(project / "datasets" / "glove-default" / "raw" / "manifest.csv")
+    )
     chunks = read_rrd(out_dir / "grasp_recognition.rrd")
     assert "/lpp/trajectories" in chunks and any(e.startswith("/glove/") for e in chunks)
     code, out, _ = invoke(capsys, "report")

@@ -1,4 +1,7 @@
-"""The manipulator effort study: executing a tool motion with a grasp (placement, grasp, start, resampling), end to end."""
+"""The manipulator effort study end to end: executing a tool motion with a grasp.
+
+Placement, grasp, start and resampling.
+"""
 
 from __future__ import annotations
 
@@ -15,8 +18,13 @@ from scipy.spatial.transform import Rotation
 from workbench.geometry import compose_poses
 from workbench.report import run_study
 from workbench.sim.arm_effort import Arm, end_effector_trajectory
-from workbench.sim.task_execution import (arm_link_positions, place_motion, resample_motion, start_configuration,
-                                          tool_in_hand)
+from workbench.sim.task_execution import (
+    arm_link_positions,
+    place_motion,
+    resample_motion,
+    start_configuration,
+    tool_in_hand,
+)
 from workbench.synth.pipeline import make_datasets
 from workbench.viz.rerun import read_rrd
 
@@ -48,8 +56,13 @@ def test_tool_in_hand_round_trip(seed):
     p, q = compose_poses(wrist_p, wrist_q, tool_p, tool_q)
     assert np.allclose(p, 0, atol=1e-12) and Rotation.from_quat(q).magnitude() < 1e-9
     # the end effector that holds the tool at the identity pose is the wrist pose itself
-    ee_p, ee_q = end_effector_trajectory(np.zeros((1, 3)), np.array([[0, 0, 0, 1.0]]), tool_p, tool_q)
-    assert np.allclose(ee_p[0], wrist_p) and (Rotation.from_quat(ee_q[0]) * Rotation.from_quat(wrist_q).inv()).magnitude() < 1e-9
+    ee_p, ee_q = end_effector_trajectory(
+        np.zeros((1, 3)), np.array([[0, 0, 0, 1.0]]), tool_p, tool_q
+    )
+    assert (
+        np.allclose(ee_p[0], wrist_p)
+        and (Rotation.from_quat(ee_q[0]) * Rotation.from_quat(wrist_q).inv()).magnitude() < 1e-9
+    )
 
 
 def test_resample_motion_keeps_samples_and_interpolates():
@@ -72,7 +85,10 @@ def test_start_configuration_reaches_a_reachable_pose_and_links_follow():
     with Arm() as arm:
         target_q = np.array([0.3, -0.4, -0.9, 0.2, 1.1, -0.5])
         ee_p, ee_q = arm.end_effector_pose(target_q)
-        grasp_p, grasp_q = np.array([0.0, 0.0, 0.1]), Rotation.from_euler("x", 30, degrees=True).as_quat()
+        grasp_p, grasp_q = (
+            np.array([0.0, 0.0, 0.1]),
+            Rotation.from_euler("x", 30, degrees=True).as_quat(),
+        )
         tool_p, tool_q = compose_poses(ee_p, ee_q, grasp_p, grasp_q)
         seeds = np.array([np.zeros(6), [0, -0.5, -1.0, 0, 1.0, 0]])
         q, p_err, o_err = start_configuration(arm, tool_p, tool_q, grasp_p, grasp_q, seeds)
@@ -88,12 +104,29 @@ def test_start_configuration_reaches_a_reachable_pose_and_links_follow():
 
 # -- end to end ----------------------------------------------------------------------------------------------------
 OVERRIDES = {
-    "max_samples": 500, "step_deg": 30.0, "n_along": 2, "n_around": 2, "n_candidates": 4, "n_stage1": 2,
-    "ik_rate_hz": 100.0, "rerun_stride": 10,
+    "max_samples": 500,
+    "step_deg": 30.0,
+    "n_along": 2,
+    "n_around": 2,
+    "n_candidates": 4,
+    "n_stage1": 2,
+    "ik_rate_hz": 100.0,
+    "rerun_stride": 10,
     "tasks": {
-        "bulb": {"tool": "light_bulb", "grasp_type": "precision", "thumb": "along", "gravity": False,
-                 "window_s": (0.4, 1.0)},
-        "cup": {"tool": "cup", "grasp_type": "power", "thumb": "around", "gravity": True, "window_s": (1.0, 2.5)},
+        "bulb": {
+            "tool": "light_bulb",
+            "grasp_type": "precision",
+            "thumb": "along",
+            "gravity": False,
+            "window_s": (0.4, 1.0),
+        },
+        "cup": {
+            "tool": "cup",
+            "grasp_type": "power",
+            "thumb": "around",
+            "gravity": True,
+            "window_s": (1.0, 2.5),
+        },
     },
 }
 
@@ -116,9 +149,13 @@ def test_grasps_have_coverage_effort_and_reasons(report):
         assert np.all(np.diff(group.q_w.to_numpy()) <= 1e-12)  # ranked by coverage
     feasible = grasps[grasps.feasible]
     assert (feasible.q_e > 0).all() and feasible.reason.isna().all()
-    assert grasps[~grasps.feasible].q_e.isna().all() and grasps[~grasps.feasible].reason.notna().all()
+    assert (
+        grasps[~grasps.feasible].q_e.isna().all() and grasps[~grasps.feasible].reason.notna().all()
+    )
     motions = pd.read_csv(report / "motions.csv").set_index("task")
-    assert np.isclose(motions.loc["cup", "duration_s"], 1.5) and motions.loc["cup", "n_samples"] == 151
+    assert (
+        np.isclose(motions.loc["cup", "duration_s"], 1.5) and motions.loc["cup", "n_samples"] == 151
+    )
 
 
 @pytest.mark.slow

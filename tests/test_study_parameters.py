@@ -26,8 +26,17 @@ DECLARED = {
 
 
 def test_overrides_are_converted_to_the_declared_types():
-    params = resolve_parameters("demo", DECLARED, {"share": 1, "window_s": [0.5, 1.0], "k": 99, "gravity": True})
-    assert params == {"k": 99, "share": 1.0, "mode": "joint", "window_s": (0.5, 1.0), "table": {"a": 1}, "gravity": True}
+    params = resolve_parameters(
+        "demo", DECLARED, {"share": 1, "window_s": [0.5, 1.0], "k": 99, "gravity": True}
+    )
+    assert params == {
+        "k": 99,
+        "share": 1.0,
+        "mode": "joint",
+        "window_s": (0.5, 1.0),
+        "table": {"a": 1},
+        "gravity": True,
+    }
     assert type(params["share"]) is float and type(params["window_s"]) is tuple
     assert parameter_defaults(DECLARED)["k"] == 5
 
@@ -54,7 +63,9 @@ def test_values_a_parameter_does_not_accept_are_usage_errors(override, expected)
 
 @pytest.mark.parametrize("study", available_studies(ROOT))
 def test_every_study_accepts_its_own_defaults(study):
-    spec = importlib.util.spec_from_file_location(f"declared_{study}", ROOT / "analyses" / f"{study}.py")
+    spec = importlib.util.spec_from_file_location(
+        f"declared_{study}", ROOT / "analyses" / f"{study}.py"
+    )
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     defaults = parameter_defaults(module.PARAMETERS)

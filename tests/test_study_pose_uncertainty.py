@@ -13,8 +13,14 @@ from workbench.report import run_study
 from workbench.viz.rerun import read_rrd
 
 ROOT = Path(__file__).resolve().parents[1]
-OVERRIDES = {"objects": {"sphere": {"radius": 0.04}, "cylinder": {"radius": 0.035, "height": 0.12}},
-             "n_directions": 12, "n_rolls": 2, "grasps_per_object": 2, "n_samples": 6, "n_recorded": 1}
+OVERRIDES = {
+    "objects": {"sphere": {"radius": 0.04}, "cylinder": {"radius": 0.035, "height": 0.12}},
+    "n_directions": 12,
+    "n_rolls": 2,
+    "grasps_per_object": 2,
+    "n_samples": 6,
+    "n_recorded": 1,
+}
 
 
 @pytest.fixture(scope="module")
@@ -47,13 +53,22 @@ def test_summary_matches_the_samples(report):
     summary = pd.read_csv(report / "summary.csv").set_index("label")
     assert (samples.groupby("label").size() == 6).all() and set(samples.label) == set(summary.index)
     by_label = samples.groupby("label")
-    for column, source in (("p_force_closure", "force_closure"), ("success_rate", "success"), ("mean_q1", "q1"),
-                           ("lift_rate", "lifted"), ("mean_skewness", "skewness")):
+    for column, source in (
+        ("p_force_closure", "force_closure"),
+        ("success_rate", "success"),
+        ("mean_q1", "q1"),
+        ("lift_rate", "lifted"),
+        ("mean_skewness", "skewness"),
+    ):
         assert np.allclose(summary.loc[by_label.size().index, column], by_label[source].mean())
     assert summary.nominal_success.isin([True, False]).all() and (summary.nominal_q1 >= 0).all()
     # a success needs force closure, a lift, and skewness within pi/8 (the default thresholds)
     success = samples[samples.success]
-    assert success.force_closure.all() and success.lifted.all() and (success.skewness <= np.pi / 8).all()
+    assert (
+        success.force_closure.all()
+        and success.lifted.all()
+        and (success.skewness <= np.pi / 8).all()
+    )
     assert ((samples.skewness >= 0) & (samples.skewness <= np.pi / 4)).all()
     # pose errors: isotropic, sigma = 1 cm / sqrt(pi / 2); none beyond five sigma
     sigma = 0.01 / np.sqrt(np.pi / 2)
@@ -71,7 +86,9 @@ def test_comparison_text_and_rerun(report):
     assert np.isclose(comparison.loc[0, "success_rate"], summary.success_rate.mean())
     manifest = json.loads((report / "manifest.json").read_text())
     assert manifest["parameters"]["n_samples"] == 6
-    assert f"{len(summary)} grasps on {summary.object.nunique()} objects were" in manifest["text"][0]
+    assert (
+        f"{len(summary)} grasps on {summary.object.nunique()} objects were" in manifest["text"][0]
+    )
     chunks = read_rrd(report / "pose_uncertainty.rrd")
     recorded = [e for e in chunks if e.startswith("/simulation/") and e.endswith("/object")]
     assert len(recorded) == len(summary)

@@ -16,9 +16,16 @@ from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
 from workbench.geometry.rigid_motion import GRAVITY
 from workbench.grasp import TaskWrenchSet, grasp_wrench_space, task_coverage
-from workbench.grasp.task_selection import (CoverageScore, demonstration, first_reversal, gravity_wrenches,
-                                            rank_agreement, required_wrenches, two_stage_selection,
-                                            weighted_selection)
+from workbench.grasp.task_selection import (
+    CoverageScore,
+    demonstration,
+    first_reversal,
+    gravity_wrenches,
+    rank_agreement,
+    required_wrenches,
+    two_stage_selection,
+    weighted_selection,
+)
 from workbench.report import run_study
 from workbench.sim import QualitySettings, SearchGrid, SimObject, thumb_constrained_search
 from workbench.sim.replay import replay_grasps
@@ -28,13 +35,18 @@ from workbench.viz.rerun import read_rrd
 ROOT = Path(__file__).resolve().parents[1]
 
 # six antipodal contacts on a unit cube's faces: force closure with mu = 1
-CUBE_POINTS = np.array([[0.5, 0, 0], [-0.5, 0, 0], [0, 0.5, 0], [0, -0.5, 0], [0, 0, 0.5], [0, 0, -0.5]])
+CUBE_POINTS = np.array(
+    [[0.5, 0, 0], [-0.5, 0, 0], [0, 0.5, 0], [0, -0.5, 0], [0, 0, 0.5], [0, 0, -0.5]]
+)
 CUBE_NORMALS = -2.0 * CUBE_POINTS
 
 
 # -- disturbances and required wrenches ---------------------------------------------------------------------------
 def test_gravity_wrench_turns_with_the_tool():
-    upright, flipped = Rotation.identity().as_quat(), Rotation.from_euler("x", 180, degrees=True).as_quat()
+    upright, flipped = (
+        Rotation.identity().as_quat(),
+        Rotation.from_euler("x", 180, degrees=True).as_quat(),
+    )
     w = gravity_wrenches(np.array([upright, flipped]), 2.0)
     assert np.allclose(w[0], [0, 0, 2.0 * GRAVITY[2], 0, 0, 0])
     assert np.allclose(w[1], [0, 0, -2.0 * GRAVITY[2], 0, 0, 0])
@@ -50,7 +62,9 @@ def test_required_wrenches_oppose_and_scale():
         required_wrenches(d, 0.0)
 
 
-def _recording(contact_w: np.ndarray, mass: float, com: np.ndarray, n: int = 40) -> tuple[pd.DataFrame, dict]:
+def _recording(
+    contact_w: np.ndarray, mass: float, com: np.ndarray, n: int = 40
+) -> tuple[pd.DataFrame, dict]:
     """A static tool whose logged load is contact + weight (tool frame, about the COM)."""
     rot = Rotation.from_euler("y", 35, degrees=True)
     weight = rot.inv().apply(mass * GRAVITY)
@@ -62,7 +76,11 @@ def _recording(contact_w: np.ndarray, mass: float, com: np.ndarray, n: int = 40)
     for i, column in enumerate(["fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"]):
         frame[column] = contact_w[i] + (weight[i] if i < 3 else 0.0)
     frame["contact"] = 1.0
-    return frame, {"wrench_frame": "tool", "wrench_point_m": list(com), "tool": {"mass_kg": mass, "com_m": list(com)}}
+    return frame, {
+        "wrench_frame": "tool",
+        "wrench_point_m": list(com),
+        "tool": {"mass_kg": mass, "com_m": list(com)},
+    }
 
 
 def test_demonstration_recovers_the_contact_wrench_and_can_add_the_weight():
@@ -71,7 +89,9 @@ def test_demonstration_recovers_the_contact_wrench_and_can_add_the_weight():
     demo = demonstration(samples, extra)
     assert np.allclose(demo.disturbances, contact, atol=1e-9) and demo.contact.all()
     loaded = demonstration(samples, extra, include_gravity=True)
-    assert np.allclose(loaded.disturbances, samples[["fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"]], atol=1e-9)
+    assert np.allclose(
+        loaded.disturbances, samples[["fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"]], atol=1e-9
+    )
     with pytest.raises(ValueError, match="lack"):
         demonstration(samples.drop(columns="contact"), extra)
 
@@ -82,7 +102,9 @@ def test_coverage_score_matches_task_coverage_and_counts_inside_wrenches():
     required = rng.normal(scale=0.5, size=(200, 6))
     task = TaskWrenchSet(required)
     score = CoverageScore(task, 1.5, 1.0, 8, (0.0, 0.0, 0.0), 2.0)
-    hull = grasp_wrench_space(CUBE_POINTS, CUBE_NORMALS, mu=1.0, n_edges=8, center_of_mass=np.zeros(3), torque_scale=2.0)
+    hull = grasp_wrench_space(
+        CUBE_POINTS, CUBE_NORMALS, mu=1.0, n_edges=8, center_of_mass=np.zeros(3), torque_scale=2.0
+    )
     value = score(CUBE_POINTS, CUBE_NORMALS)
     assert value == pytest.approx(task_coverage(hull, required, 1.5))
     assert value == pytest.approx(np.mean(hull.contains(required / 1.5)))
@@ -101,23 +123,32 @@ def test_coverage_grows_with_the_scale(k, factor):
 
 @settings(deadline=None, max_examples=10)
 @given(st.integers(0, 10_000))
-@example(seed=4372)                     # 6 of 120 samples move: exactly the bound
+@example(seed=4372)  # 6 of 120 samples move: exactly the bound
 def test_coverage_is_invariant_to_rotating_grasp_and_task_together(seed):
     rng = np.random.default_rng(seed)
     rot = Rotation.random(random_state=seed)
     required = rng.normal(scale=0.4, size=(120, 6))
     turned = np.hstack([rot.apply(required[:, :3]), rot.apply(required[:, 3:])])
-    a = CoverageScore(TaskWrenchSet(required), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(CUBE_POINTS, CUBE_NORMALS)
-    b = CoverageScore(TaskWrenchSet(turned), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(rot.apply(CUBE_POINTS),
-                                                                                 rot.apply(CUBE_NORMALS))
+    a = CoverageScore(TaskWrenchSet(required), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(
+        CUBE_POINTS, CUBE_NORMALS
+    )
+    b = CoverageScore(TaskWrenchSet(turned), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(
+        rot.apply(CUBE_POINTS), rot.apply(CUBE_NORMALS)
+    )
     # the 8-edge cones turn with the contacts only up to their own roll, so allow the boundary samples to move:
     # at most 5 % of them, counted in samples (0.775 - 0.725 is 0.05000000000000004 in floating point)
     assert round(abs(a - b) * len(required)) <= 0.05 * len(required)
 
 
 # -- selection rules -----------------------------------------------------------------------------------------------
-CANDIDATES = pd.DataFrame({"grasp": [1, 2, 3, 4, 5], "q_w": [0.9, 0.8, 0.7, 0.6, 0.5],
-                           "q_e": [10.0, np.nan, 3.0, 1.0, 0.5], "feasible": [True, False, True, True, True]})
+CANDIDATES = pd.DataFrame(
+    {
+        "grasp": [1, 2, 3, 4, 5],
+        "q_w": [0.9, 0.8, 0.7, 0.6, 0.5],
+        "q_e": [10.0, np.nan, 3.0, 1.0, 0.5],
+        "feasible": [True, False, True, True, True],
+    }
+)
 
 
 def test_two_stage_rejects_infeasible_and_picks_least_effort_among_the_best():
@@ -146,9 +177,17 @@ def test_weighted_sum_spans_coverage_and_effort():
 
 
 def test_rank_agreement_signs_and_groups():
-    frame = pd.DataFrame({"task": ["a"] * 5 + ["b"] * 5, "q_w": [1, 2, 3, 4, 5] * 2,
-                          "q_e": [5, 4, 3, 2, 1, 1, 2, 3, 4, 5], "eps": [1, 1, 1, 1, 1, 3, 1, 4, 1, 5]})
-    table = rank_agreement(frame, ["q_w", "q_e", "eps"], by="task", lower_is_better=["q_e"]).set_index(["task", "measure_a", "measure_b"])
+    frame = pd.DataFrame(
+        {
+            "task": ["a"] * 5 + ["b"] * 5,
+            "q_w": [1, 2, 3, 4, 5] * 2,
+            "q_e": [5, 4, 3, 2, 1, 1, 2, 3, 4, 5],
+            "eps": [1, 1, 1, 1, 1, 3, 1, 4, 1, 5],
+        }
+    )
+    table = rank_agreement(
+        frame, ["q_w", "q_e", "eps"], by="task", lower_is_better=["q_e"]
+    ).set_index(["task", "measure_a", "measure_b"])
     assert table.loc[("a", "q_w", "q_e"), "spearman_rho"] == pytest.approx(1.0)
     assert table.loc[("b", "q_w", "q_e"), "spearman_rho"] == pytest.approx(-1.0)
     assert np.isnan(table.loc[("a", "q_w", "eps"), "spearman_rho"])  # a constant measure
@@ -174,7 +213,9 @@ def test_region_placements_grid():
     points, directions = region_placements(region, 3, 4, margin=0.001)
     assert points.shape == (12, 3) and np.allclose(np.unique(points[:, 2]), [0.1, 0.15, 0.2])
     assert np.allclose(np.linalg.norm(points[:, :2], axis=1), 0.021)
-    assert np.allclose(np.sum(directions[:, :2] * points[:, :2], axis=1), 0.0)  # tangent to the circle
+    assert np.allclose(
+        np.sum(directions[:, :2] * points[:, :2], axis=1), 0.0
+    )  # tangent to the circle
     assert np.allclose(np.linalg.norm(directions, axis=1), 1.0)
     _, along = region_placements(region, 1, 2, thumb="along")
     assert np.allclose(along, [[0, 0, 1]] * 2)
@@ -189,28 +230,55 @@ def test_reclosed_candidates_reproduce_the_searched_quality():
     obj = SimObject.from_rigid(tool)
     settings_ = QualitySettings(mu=1.0, torque_scale=1.0 / tool.max_radius)
     points, directions = region_placements(tool.features["thumb_region"], 1, 2)
-    result = thumb_constrained_search(obj, "precision", points, directions, grid=SearchGrid(step_deg=30.0),
-                                      settings=settings_)
+    result = thumb_constrained_search(
+        obj, "precision", points, directions, grid=SearchGrid(step_deg=30.0), settings=settings_
+    )
     valid = result.candidates[result.candidates.status == "ok"].head(4)
-    contacts = [g.contacts for g in replay_grasps(obj, valid.to_dict("records"), palm_tol=settings_.palm_tol)]
+    contacts = [
+        g.contacts
+        for g in replay_grasps(obj, valid.to_dict("records"), palm_tol=settings_.palm_tol)
+    ]
     assert len(contacts) == len(valid)
     for c, (_, row) in zip(contacts, valid.iterrows()):
         assert len(c) == row.n_contacts
         if len(c) >= 2:
-            hull = grasp_wrench_space(c.points, c.normals, mu=1.0, n_edges=8, center_of_mass=obj.center_mass,
-                                      torque_scale=settings_.torque_scale)
+            hull = grasp_wrench_space(
+                c.points,
+                c.normals,
+                mu=1.0,
+                n_edges=8,
+                center_of_mass=obj.center_mass,
+                torque_scale=settings_.torque_scale,
+            )
             assert hull.q1 == pytest.approx(row.epsilon, abs=1e-9)
     assert replay_grasps(obj, []) == []
 
 
 # -- end to end ----------------------------------------------------------------------------------------------------
 OVERRIDES = {
-    "max_samples": 500, "step_deg": 30.0, "n_around": 2, "n_curves": 5, "n_scales": 20, "rerun_stride": 10,
+    "max_samples": 500,
+    "step_deg": 30.0,
+    "n_around": 2,
+    "n_curves": 5,
+    "n_scales": 20,
+    "rerun_stride": 10,
     "searches": {
-        "pencil": {"tasks": ["writing"], "grasp_type": "precision", "thumb": "around", "band_m": (0.06, 0.16),
-                   "n_along": 3, "working_end": "tip"},
-        "knife": {"tasks": ["cutting", "spreading"], "grasp_type": "precision", "thumb": "around", "band_m": None,
-                  "n_along": 2, "working_end": "tip"},
+        "pencil": {
+            "tasks": ["writing"],
+            "grasp_type": "precision",
+            "thumb": "around",
+            "band_m": (0.06, 0.16),
+            "n_along": 3,
+            "working_end": "tip",
+        },
+        "knife": {
+            "tasks": ["cutting", "spreading"],
+            "grasp_type": "precision",
+            "thumb": "around",
+            "band_m": None,
+            "n_along": 2,
+            "working_end": "tip",
+        },
     },
 }
 
@@ -232,7 +300,11 @@ def test_task_wrenches_and_k0(report):
     # k0 = min(max ||w||, 20) of the required wrenches, at least the largest force
     assert ((summary.k0 >= summary.force_max_n - 1e-9) | np.isclose(summary.k0, 20.0)).all()
     assert (summary.k0 <= 20.0 + 1e-12).all()
-    assert summary.loc[["writing", "cutting", "spreading"], "paper_k0"].tolist() == [2.6, 8.04, 3.25]
+    assert summary.loc[["writing", "cutting", "spreading"], "paper_k0"].tolist() == [
+        2.6,
+        8.04,
+        3.25,
+    ]
     # writing presses the tip onto the paper: the disturbance pushes the pencil back along -z of the tool
     assert summary.loc["writing", "mean_fz_n"] < 0
 
@@ -248,7 +320,9 @@ def test_candidates_chosen_and_findings_agree(report):
         assert row[row.chosen_by] == pytest.approx(group[row.chosen_by].max())
     cross = pd.read_csv(report / "cross_task.csv").set_index("best_for")
     knife = candidates[candidates.search == "knife"]
-    assert cross.loc["cutting", "q_cutting"] == pytest.approx(knife[knife.task == "cutting"].q_k0.max())
+    assert cross.loc["cutting", "q_cutting"] == pytest.approx(
+        knife[knife.task == "cutting"].q_k0.max()
+    )
     findings = pd.read_csv(report / "findings.csv")
     pencil = findings[findings.finding.str.startswith("pencil/writing")].iloc[0]
     assert pencil.holds == (pencil.value_a > pencil.value_b)
@@ -264,8 +338,13 @@ def test_candidates_chosen_and_findings_agree(report):
 def test_text_figures_and_rerun(report):
     manifest = json.loads((report / "manifest.json").read_text())
     assert manifest["parameters"]["max_samples"] == 500
-    assert {f["name"] for f in manifest["figures"]} >= {"fig7_9_task_wrenches", "coverage_vs_epsilon"}
+    assert {f["name"] for f in manifest["figures"]} >= {
+        "fig7_9_task_wrenches",
+        "coverage_vs_epsilon",
+    }
     assert "pencil/writing" in manifest["text"][0]
     chunks = read_rrd(report / "task_wrench_coverage.rrd")
-    assert {"/world/writing/tool", "/world/writing/tool/mesh", "/world/writing/tool/wrench"} <= set(chunks)
+    assert {"/world/writing/tool", "/world/writing/tool/mesh", "/world/writing/tool/wrench"} <= set(
+        chunks
+    )
     assert any(e.startswith("/world/cutting/tool/contacts_knife") for e in chunks)

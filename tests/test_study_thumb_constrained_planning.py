@@ -15,8 +15,14 @@ from workbench.viz.rerun import read_rrd
 
 ROOT = Path(__file__).resolve().parents[1]
 #: A 15-degree grid, a coarse baseline and three error levels keep the run near a minute.
-OVERRIDES = {"step_deg": 15.0, "baseline_directions": 6, "baseline_rolls": 2, "size_errors": [0.0, 0.05, 0.1],
-             "thumb_errors_m": [0.0, 0.005, 0.01], "n_logged_best": 1}
+OVERRIDES = {
+    "step_deg": 15.0,
+    "baseline_directions": 6,
+    "baseline_rolls": 2,
+    "size_errors": [0.0, 0.05, 0.1],
+    "thumb_errors_m": [0.0, 0.005, 0.01],
+    "n_logged_best": 1,
+}
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +45,13 @@ def test_placements_recovered(report):
 def test_best_grasps_and_counts(report):
     best = pd.read_csv(report / "best_grasps.csv")
     assert len(best) == 18
-    assert set(best.robot_grasp_type) == {"power", "power_sphere", "precision", "precision_sphere", "lateral_pinch"}
+    assert set(best.robot_grasp_type) == {
+        "power",
+        "power_sphere",
+        "precision",
+        "precision_sphere",
+        "lateral_pinch",
+    }
     # 7 pitches x 10 flexions; sphere types add up to 3 seeds x 6 spreads
     plain = ~best.robot_grasp_type.str.endswith("sphere")
     assert (best.loc[plain, "n_evaluated"] == 70).all()
@@ -54,9 +66,17 @@ def test_best_grasps_and_counts(report):
     searched = candidates.groupby(["object", "human_grasp_type", "robot_grasp_type"]).size()
     for _, row in best.iterrows():
         assert searched[row.object, row.human_grasp_type, row.robot_grasp_type] == row.n_evaluated
-        ok = candidates[(candidates.object == row.object) & (candidates.human_grasp_type == row.human_grasp_type)
-                        & (candidates.robot_grasp_type == row.robot_grasp_type) & (candidates.status == "ok")]
-        assert np.isclose(ok.epsilon.max(), row.best_epsilon) if len(ok) else np.isnan(row.best_epsilon)
+        ok = candidates[
+            (candidates.object == row.object)
+            & (candidates.human_grasp_type == row.human_grasp_type)
+            & (candidates.robot_grasp_type == row.robot_grasp_type)
+            & (candidates.status == "ok")
+        ]
+        assert (
+            np.isclose(ok.epsilon.max(), row.best_epsilon)
+            if len(ok)
+            else np.isnan(row.best_epsilon)
+        )
 
 
 @pytest.mark.slow
@@ -82,7 +102,14 @@ def test_surface_and_robustness(report):
 @pytest.mark.slow
 def test_rerun_recording(report):
     chunks = read_rrd(report / "thumb_constrained_planning.rrd")
-    steps = [s for batch in chunks["/search/box_precision/hand/palm"] for s in batch.column("step").to_pylist()]
+    steps = [
+        s
+        for batch in chunks["/search/box_precision/hand/palm"]
+        for s in batch.column("step").to_pylist()
+    ]
     assert steps == list(range(70))
-    assert "/search/box_precision/object/mesh" in chunks and "/search/box_precision/hand/contacts/cones" in chunks
+    assert (
+        "/search/box_precision/object/mesh" in chunks
+        and "/search/box_precision/hand/contacts/cones" in chunks
+    )
     assert sum(e.startswith("/baseline/") and e.endswith("/hand/palm") for e in chunks) == 9

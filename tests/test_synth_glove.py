@@ -15,8 +15,21 @@ from workbench.io.glove import GLOVE_14_SENSORS
 from workbench.io.glove_calibration import GloveCalibration
 from workbench.recognition.taxonomy import HUMAN_GRASP_TYPES
 from workbench.synth.glove_default import N_TRIALS, SUBJECTS, generate_glove_default
-from workbench.synth.glove_motion import SubjectStyle, TrialVariation, draw_subject_style, draw_trial, glove_motion
-from workbench.synth.glove_postures import GRASPS, OBJECTS, final_posture, open_posture, preshape_posture, sensor_index
+from workbench.synth.glove_motion import (
+    SubjectStyle,
+    TrialVariation,
+    draw_subject_style,
+    draw_trial,
+    glove_motion,
+)
+from workbench.synth.glove_postures import (
+    GRASPS,
+    OBJECTS,
+    final_posture,
+    open_posture,
+    preshape_posture,
+    sensor_index,
+)
 from workbench.synth.glove_sensor import ADC_MAX, GloveFit, draw_glove_fit, glove_readings
 from workbench.synth.hand_motion import minimum_jerk, minimum_jerk_acceleration, phase
 
@@ -52,7 +65,9 @@ def test_grasp_types_and_objects_follow_the_protocol():
     assert tuple(GRASPS) == HUMAN_GRASP_TYPES
     assert len(OBJECTS) == 18
     uses = Counter(g for o in OBJECTS for g in o.grasp_types)
-    assert set(uses) == set(HUMAN_GRASP_TYPES) and min(uses.values()) >= 2  # unknown-object validation possible
+    assert (
+        set(uses) == set(HUMAN_GRASP_TYPES) and min(uses.values()) >= 2
+    )  # unknown-object validation possible
     n = len(SUBJECTS) * N_TRIALS * sum(len(o.grasp_types) for o in OBJECTS)
     assert 650 <= n <= 750  # "about 700 trajectories"
 
@@ -60,17 +75,26 @@ def test_grasp_types_and_objects_follow_the_protocol():
 @settings(deadline=None, max_examples=60)
 @given(TYPES, GRIP, SCALE)
 def test_postures_are_bend_values(grasp_type, grip, scale):
-    for posture in (final_posture(grasp_type, grip, scale), preshape_posture(grasp_type), open_posture()):
+    for posture in (
+        final_posture(grasp_type, grip, scale),
+        preshape_posture(grasp_type),
+        open_posture(),
+    ):
         assert posture.shape == (14,)
         assert np.all((posture >= 0) & (posture <= 1))
 
 
 @settings(deadline=None, max_examples=40)
-@given(st.sampled_from(["large_wrap", "medium_wrap", "small_wrap", "power_sphere"]), GRIP, GRIP, SCALE)
+@given(
+    st.sampled_from(["large_wrap", "medium_wrap", "small_wrap", "power_sphere"]), GRIP, GRIP, SCALE
+)
 def test_wrap_closes_more_on_thinner_objects(grasp_type, a, b, scale):
     small, large = sorted((a, b))
     flexion = [sensor_index(f"{f}_mcp") for f in ("index", "middle", "ring", "little")]
-    assert np.all(final_posture(grasp_type, small, scale)[flexion] >= final_posture(grasp_type, large, scale)[flexion])
+    assert np.all(
+        final_posture(grasp_type, small, scale)[flexion]
+        >= final_posture(grasp_type, large, scale)[flexion]
+    )
 
 
 def test_wrap_flexion_is_the_curl_angle_over_the_range():
@@ -86,7 +110,9 @@ def test_precision_grasps_use_their_fingers():
     assert posture[index] > idle[index]  # the index opens for a wider object
     assert posture[little] == idle[little]  # the idle little finger stays tucked
     gap = sensor_index("index_middle_abd")
-    assert final_posture("precision_sphere", 0.07)[gap] < final_posture("four_finger_thumb", 0.07)[gap]
+    assert (
+        final_posture("precision_sphere", 0.07)[gap] < final_posture("four_finger_thumb", 0.07)[gap]
+    )
 
 
 def test_bad_arguments_are_refused():
@@ -105,7 +131,9 @@ def test_motion_starts_open_and_ends_at_the_posture(grasp_type, grip, seed):
     style, trial = draw_subject_style(rng), draw_trial(rng)
     motion = glove_motion(grasp_type, grip, style, trial)
     np.testing.assert_allclose(motion.bend[0], open_posture())
-    expected = np.clip(final_posture(grasp_type, grip, style.hand_scale) + style.bias + trial.jitter, 0, 1)
+    expected = np.clip(
+        final_posture(grasp_type, grip, style.hand_scale) + style.bias + trial.jitter, 0, 1
+    )
     np.testing.assert_allclose(motion.bend[-1], expected, atol=1e-12)
     np.testing.assert_allclose(motion.final, expected)
     assert np.all((motion.bend >= 0) & (motion.bend <= 1))
@@ -138,8 +166,12 @@ def test_lateral_pinch_and_small_wrap_differ_on_the_way():
 
 
 def test_slower_trials_last_longer_and_pass_the_same_postures():
-    fast = glove_motion("medium_wrap", 0.05, _neutral_style(), TrialVariation(1.2, np.zeros(14), 0.2))
-    slow = glove_motion("medium_wrap", 0.05, _neutral_style(), TrialVariation(0.8, np.zeros(14), 0.2))
+    fast = glove_motion(
+        "medium_wrap", 0.05, _neutral_style(), TrialVariation(1.2, np.zeros(14), 0.2)
+    )
+    slow = glove_motion(
+        "medium_wrap", 0.05, _neutral_style(), TrialVariation(0.8, np.zeros(14), 0.2)
+    )
     assert len(slow.time_s) > len(fast.time_s)
     np.testing.assert_allclose(slow.final, fast.final)
 
@@ -153,7 +185,9 @@ def test_glove_readings_and_calibration():
     span = fit.expected_counts(np.ones(14)) - fit.expected_counts(np.zeros(14))
     assert span.min() > 256  # the 8-bit minimum dynamic range
     calibration = fit.calibration(rng)
-    scaled = calibration.scale(fit.expected_counts(np.vstack([fit.flat_hand, fit.fist])), list(GLOVE_14_SENSORS))
+    scaled = calibration.scale(
+        fit.expected_counts(np.vstack([fit.flat_hand, fit.fist])), list(GLOVE_14_SENSORS)
+    )
     np.testing.assert_allclose(scaled, [np.zeros(14), np.ones(14)], atol=0.01)
     # cross-talk makes an abduction sensor read some of the neighbouring flexion
     flexed = np.zeros(14)
@@ -165,8 +199,13 @@ def test_glove_readings_and_calibration():
 def test_crosstalk_couples_only_neighbouring_joints():
     fit = draw_glove_fit(np.random.default_rng(0))
     assert isinstance(fit, GloveFit) and fit.crosstalk.shape == (14, 14)
-    coupled = {(GLOVE_14_SENSORS[i], GLOVE_14_SENSORS[j]) for i, j in zip(*np.nonzero(fit.crosstalk))}
-    assert ("index_middle_abd", "index_mcp") in coupled and ("index_middle_abd", "middle_mcp") in coupled
+    coupled = {
+        (GLOVE_14_SENSORS[i], GLOVE_14_SENSORS[j]) for i, j in zip(*np.nonzero(fit.crosstalk))
+    }
+    assert ("index_middle_abd", "index_mcp") in coupled and (
+        "index_middle_abd",
+        "middle_mcp",
+    ) in coupled
     assert ("ring_mcp", "ring_pip") in coupled and ("thumb_mcp", "thumb_ip") in coupled
     assert len(coupled) == 4 * 2 + 5  # two MCPs per abduction sensor, the distal joint per MCP
 

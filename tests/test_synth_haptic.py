@@ -53,7 +53,11 @@ def _compensated(recording, truth_entry) -> np.ndarray:
     spline = RotationSpline(time, rotation)
     omega, omega_dot = spline(time, 1), spline(time, 2)
     logged = samples[WRENCH].to_numpy()
-    force = logged[:, :3] - rotation.inv().apply(mass * GRAVITY_M_S2) + mass * rotation.inv().apply(acceleration)
+    force = (
+        logged[:, :3]
+        - rotation.inv().apply(mass * GRAVITY_M_S2)
+        + mass * rotation.inv().apply(acceleration)
+    )
     torque = logged[:, 3:] + omega_dot @ inertia.T + np.cross(omega, omega @ inertia.T)
     return np.hstack([force, torque])
 
@@ -75,7 +79,9 @@ def test_files_ingest_with_detected_format_and_tool_header(generated):
         assert recording.meta.sample_rate_hz == 100.0
         assert recording.meta.extra["wrench_frame"] == "tool"
         assert recording.meta.extra["tool"]["name"] == entry["object"]
-        assert recording.meta.extra["tool"]["mass_kg"] == pytest.approx(make_object(entry["object"]).mass)
+        assert recording.meta.extra["tool"]["mass_kg"] == pytest.approx(
+            make_object(entry["object"]).mass
+        )
         np.testing.assert_allclose(recording.meta.extra["wrench_point_m"], entry["tool_com_m"])
         assert np.all(np.diff(recording.time_s) == pytest.approx(0.01))
         assert 4.9 <= recording.time_s[-1] <= 11.0  # 5-10 s demonstrations
@@ -100,7 +106,9 @@ def test_contact_forces_obey_coulomb_friction(generated):
         recording = read_recording(raw / name, "haptic")
         rows = table[table["file"] == name]
         mu = truth["files"][name]["mu"]
-        rotation = Rotation.from_quat(recording.samples[["tool.qx", "tool.qy", "tool.qz", "tool.qw"]].to_numpy())
+        rotation = Rotation.from_quat(
+            recording.samples[["tool.qx", "tool.qy", "tool.qz", "tool.qw"]].to_numpy()
+        )
         force = rotation.apply(_compensated(recording, truth["files"][name])[:, :3])
         normal = rows[[f"normal_{a}" for a in "xyz"]].to_numpy()
         slip = rows[[f"slip_{a}_m_s" for a in "xyz"]].to_numpy()
@@ -114,7 +122,9 @@ def test_contact_forces_obey_coulomb_friction(generated):
         assert np.all(magnitude <= mu * np.maximum(normal_part, 0.0) + scale)
         speed = np.linalg.norm(slip, axis=1)
         sliding = touching & (speed > 2 * V_STICK_M_S) & (normal_part > 0.05)
-        cosine = np.sum(tangential[sliding] * slip[sliding], axis=1) / (magnitude[sliding] * speed[sliding])
+        cosine = np.sum(tangential[sliding] * slip[sliding], axis=1) / (
+            magnitude[sliding] * speed[sliding]
+        )
         np.testing.assert_allclose(cosine, -1.0, atol=1e-6)
         np.testing.assert_allclose(magnitude[sliding], mu * normal_part[sliding], rtol=1e-6)
         assert np.all(np.abs(force[~touching]) <= 1e-6 * max(1.0, np.abs(force).max()))
@@ -131,7 +141,9 @@ def test_threads_resist_the_turning(generated):
         wrench = _compensated(recording, truth["files"][name])
         point = rows[[f"point_tool_{a}_m" for a in "xyz"]].to_numpy()
         about_contact = wrench[:, 3:] - np.cross(point - com, wrench[:, :3])
-        rotation = Rotation.from_quat(recording.samples[["tool.qx", "tool.qy", "tool.qz", "tool.qw"]].to_numpy())
+        rotation = Rotation.from_quat(
+            recording.samples[["tool.qx", "tool.qy", "tool.qz", "tool.qw"]].to_numpy()
+        )
         normal = rows[[f"normal_{a}" for a in "xyz"]].to_numpy()
         torsion = np.sum(rotation.apply(about_contact) * normal, axis=1)
         spin = rows["spin_rad_s"].to_numpy()
@@ -174,7 +186,9 @@ def test_same_seed_same_bytes_whatever_the_workers_other_seed_differs(tmp_path):
     for label, seed, n_jobs in (("a", 3, 1), ("b", 3, 2), ("c", 4, 1)):
         folder = tmp_path / label
         folder.mkdir()
-        haptic_default.generate(folder, seed, n_jobs, None, subjects=("s02",), tasks=("writing", "bulb"), trials=(1,))
+        haptic_default.generate(
+            folder, seed, n_jobs, None, subjects=("s02",), tasks=("writing", "bulb"), trials=(1,)
+        )
         runs[label] = {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
     assert runs["a"] == runs["b"]
     assert runs["a"].keys() == runs["c"].keys()
@@ -190,7 +204,12 @@ def test_friction_analytic_cases():
     normal = np.array([[0.0, 0.0, 1.0]] * 3)
     velocity = np.array([[1.0, 0.0, 0.3], [0.5 * V_STICK_M_S, 0.0, 0.0], [0.0, 0.0, -2.0]])
     tangential, slip, spin, torsion = friction_forces(
-        normal, np.array([2.0, 2.0, 2.0]), velocity, np.array([[0.0, 0.0, 3.0]] * 3), 0.5, np.array([0.1, 0.1, 0.0])
+        normal,
+        np.array([2.0, 2.0, 2.0]),
+        velocity,
+        np.array([[0.0, 0.0, 3.0]] * 3),
+        0.5,
+        np.array([0.1, 0.1, 0.0]),
     )
     np.testing.assert_allclose(tangential, [[-1.0, 0.0, 0.0], [-0.5, 0.0, 0.0], [0.0, 0.0, 0.0]])
     np.testing.assert_allclose(slip[0], [1.0, 0.0, 0.0])
@@ -226,7 +245,9 @@ def test_contact_wrench_of_a_force_at_a_point():
 
 def test_non_contact_wrench_at_rest_is_the_weight_in_tool_axes():
     rotation = Rotation.from_euler("x", [90.0], degrees=True)
-    wrench = non_contact_wrench(rotation, np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), 2.0, np.eye(3))
+    wrench = non_contact_wrench(
+        rotation, np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), 2.0, np.eye(3)
+    )
     np.testing.assert_allclose(wrench, [[0.0, -19.62, 0.0, 0.0, 0.0, 0.0]], atol=1e-12)
 
 
@@ -244,5 +265,11 @@ def test_tool_motion_is_exact_for_constant_acceleration_and_spin():
 
 def test_empty_selection_gives_an_empty_manifest(tmp_path):
     manifest = haptic_default.generate(tmp_path, 0, 1, None, trials=())
-    assert manifest.empty and list(manifest.columns) == ["file", "subject", "object", "task", "trial"]
+    assert manifest.empty and list(manifest.columns) == [
+        "file",
+        "subject",
+        "object",
+        "task",
+        "trial",
+    ]
     assert pd.read_parquet(tmp_path / "ground_truth.parquet").empty

@@ -11,7 +11,13 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog
 
 from workbench.data.layout import load_builtin_layout
-from workbench.geometry.iobject import CIRCUMFERENCE_M, HEIGHT_M, MASS_KG, TACTEL_PITCH_M, iobject_layout
+from workbench.geometry.iobject import (
+    CIRCUMFERENCE_M,
+    HEIGHT_M,
+    MASS_KG,
+    TACTEL_PITCH_M,
+    iobject_layout,
+)
 from workbench.grasp import primitive_wrenches
 from workbench.io import read_recording
 from workbench.io.tactile_calibration import DEFAULT_CALIBRATION
@@ -34,7 +40,12 @@ from workbench.synth.iobject_forces import (
     load_wrenches,
     torsional_friction,
 )
-from workbench.synth.iobject_movement import CARRY_DISTANCE_M, force_envelope, movement_timing, object_acceleration
+from workbench.synth.iobject_movement import (
+    CARRY_DISTANCE_M,
+    force_envelope,
+    movement_timing,
+    object_acceleration,
+)
 from workbench.synth.iobject_pressure import patch_pressure, tactel_counts
 from workbench.tactile.grasp_types import IOBJECT_GRASP_TYPES, iobject_grasp_type
 
@@ -94,7 +105,10 @@ def test_rotating_the_placement_rotates_the_patches(grasp_id, turn, scale):
     turned = grasp_patches(grasp_id, HandPlacement(hand_scale=scale, azimuth_deg=turn))
     shift = turn / 360 * CIRCUMFERENCE_M
     for a, b in zip(base, turned):
-        delta = np.mod(b.u_m - a.u_m - shift + CIRCUMFERENCE_M / 2, CIRCUMFERENCE_M) - CIRCUMFERENCE_M / 2
+        delta = (
+            np.mod(b.u_m - a.u_m - shift + CIRCUMFERENCE_M / 2, CIRCUMFERENCE_M)
+            - CIRCUMFERENCE_M / 2
+        )
         assert abs(delta) < 1e-12
         assert b.v_m == a.v_m and b.half_u_m == a.half_u_m
 
@@ -128,15 +142,21 @@ def test_two_opposed_contacts_need_the_slip_force_times_the_margin():
     points = np.array([[0.0, -0.03, 0.0], [0.0, 0.03, 0.0]])
     normals = np.array([[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])
     load = load_wrenches(np.zeros((1, 3)), MASS_KG)
-    forces = grip_forces(points, normals, np.ones(2), np.full(2, 0.008), load, mu=0.4, safety_margin=1.5)
+    forces = grip_forces(
+        points, normals, np.ones(2), np.full(2, 0.008), load, mu=0.4, safety_margin=1.5
+    )
     expected = MASS_KG * GRAVITY_M_S2 / 2 / (0.4 / 1.5)
     np.testing.assert_allclose(forces, [[expected, expected]], rtol=1e-6)
     # a stronger friction needs proportionally less grip
-    easier = grip_forces(points, normals, np.ones(2), np.full(2, 0.008), load, mu=0.8, safety_margin=1.5)
+    easier = grip_forces(
+        points, normals, np.ones(2), np.full(2, 0.008), load, mu=0.8, safety_margin=1.5
+    )
     np.testing.assert_allclose(easier, forces / 2, rtol=1e-6)
     with pytest.raises(ValueError, match="cannot hold"):
         # one contact cannot hold anything up against gravity
-        grip_forces(points[:1], normals[:1], np.ones(1), np.full(1, 0.008), load, mu=0.4, safety_margin=1.5)
+        grip_forces(
+            points[:1], normals[:1], np.ones(1), np.full(1, 0.008), load, mu=0.4, safety_margin=1.5
+        )
     with pytest.raises(ValueError, match="safety_margin"):
         grip_forces(points, normals, np.ones(2), np.full(2, 0.008), load, mu=0.4, safety_margin=0.5)
 
@@ -166,7 +186,9 @@ def test_convex_weights_refuse_points_outside():
         convex_weights([[2.0, 0, 0]], support)
     with pytest.raises(ValueError):
         convex_weights([[0.5, 1.0, 0]], support)
-    np.testing.assert_array_equal(convex_weights(np.zeros((3, 3)), np.zeros((1, 3))), np.ones((3, 1)))
+    np.testing.assert_array_equal(
+        convex_weights(np.zeros((3, 3)), np.zeros((1, 3))), np.ones((3, 1))
+    )
 
 
 def test_movement_carries_the_can_thirty_centimetres():
@@ -189,8 +211,14 @@ def _holds(points, normals, radii, forces, load, mu):
     """Whether contact forces with these normal components, inside the cones of mu, supply the load."""
     blocks = [
         primitive_wrenches(
-            points[i : i + 1], normals[i : i + 1], mu=mu, n_edges=16, center_of_mass=np.zeros(3),
-            torque_scale=1.0, soft_finger=True, torsional_friction=float(torsional_friction(mu, radii[i])),
+            points[i : i + 1],
+            normals[i : i + 1],
+            mu=mu,
+            n_edges=16,
+            center_of_mass=np.zeros(3),
+            torque_scale=1.0,
+            soft_finger=True,
+            torsional_friction=float(torsional_friction(mu, radii[i])),
         )
         for i in range(len(points))
     ]
@@ -216,14 +244,23 @@ def test_every_grasp_holds_the_can_through_the_movement(grasp_id):
     normals = np.array([p.normal for p in sim.patches])
     radii = np.array([np.sqrt(p.half_u_m * p.half_v_m) for p in sim.patches])
     held = np.flatnonzero(sim.held)
-    assert sim.time_s[held[0]] >= sim.timing.lift_off_s and sim.time_s[held[-1]] <= sim.timing.touch_down_s
+    assert (
+        sim.time_s[held[0]] >= sim.timing.lift_off_s
+        and sim.time_s[held[-1]] <= sim.timing.touch_down_s
+    )
     peaks = [int(np.argmax(np.abs(sim.accelerations[:, axis]))) for axis in (0, 2)]
     for frame in sorted(set(held[:: max(1, len(held) // 12)]) | set(peaks)):
         load = load_wrenches(sim.accelerations[frame], MASS_KG)[0]
         assert _holds(points, normals, radii, sim.forces_n[frame], load, FRICTION_COEFFICIENT)
     # the grip the model chose is not wasteful: with no margin at all, a tenth of it would not hold
-    assert not _holds(points, normals, radii, 0.1 * sim.forces_n[held[0]],
-                      load_wrenches(np.zeros(3), MASS_KG)[0], FRICTION_COEFFICIENT)
+    assert not _holds(
+        points,
+        normals,
+        radii,
+        0.1 * sim.forces_n[held[0]],
+        load_wrenches(np.zeros(3), MASS_KG)[0],
+        FRICTION_COEFFICIENT,
+    )
     assert np.all(sim.forces_n >= 0)
     assert sim.forces_n[sim.time_s < sim.timing.contact_s].max() == 0
     assert sim.forces_n[-1].max() == 0
@@ -241,7 +278,9 @@ def test_pressure_integrates_to_the_force_and_follows_the_patch():
     np.testing.assert_allclose(centroid, centres[0], atol=TACTEL_PITCH_M / 20)
     # moving the patch by one tactel moves the image by one column, across the seam too
     moved = patch_pressure(LAYOUT, centres + [[TACTEL_PITCH_M * 10, 0]], axes, forces, 5.0)
-    np.testing.assert_allclose(LAYOUT.to_grid(moved), np.roll(LAYOUT.to_grid(pressure), 10, axis=-1), atol=1e-9)
+    np.testing.assert_allclose(
+        LAYOUT.to_grid(moved), np.roll(LAYOUT.to_grid(pressure), 10, axis=-1), atol=1e-9
+    )
     with pytest.raises(ValueError):
         patch_pressure(LAYOUT, centres, axes, -forces, 5.0)
 
@@ -280,7 +319,9 @@ def test_generation_is_deterministic(tmp_path):
     assert list(manifest["grasp_type"]) == ["side_2", "top_4"]
     smaller = tmp_path / "d"
     smaller.mkdir()
-    generate_iobject_default(smaller, 5, n_jobs=1, subjects=["s03"], grasp_types=["top_4"], repetitions=[2])
+    generate_iobject_default(
+        smaller, 5, n_jobs=1, subjects=["s03"], grasp_types=["top_4"], repetitions=[2]
+    )
     assert _files(smaller)["s03_top_4_r2.npz"] == runs[0]["s03_top_4_r2.npz"]
     with pytest.raises(ValueError, match="grasp type"):
         generate_iobject_default(smaller, 5, grasp_types=["side_9"])
@@ -295,7 +336,9 @@ def test_files_ingest_and_agree_with_the_ground_truth(tmp_path):
         recording = read_recording(tmp_path / row.file, "tactile")
         assert recording.meta.format == "iobject-npz" and recording.meta.sample_rate_hz == 300.0
         pressure = recording.samples[layout.tactels].to_numpy()
-        assert len(pressure) == record["n_frames"] and 3.0 < recording.samples["time_s"].iloc[-1] < 6.0
+        assert (
+            len(pressure) == record["n_frames"] and 3.0 < recording.samples["time_s"].iloc[-1] < 6.0
+        )
         assert pressure.min() >= 0 and pressure.max() <= DEFAULT_CALIBRATION.p_max_kpa
         first, last = record["held_frames"]
         hold = pressure[first : last + 1]

@@ -39,7 +39,9 @@ def generated(tmp_path_factory) -> tuple[Path, pd.DataFrame, dict]:
 
 
 def _angle_deg(a, b) -> float:
-    return float(np.degrees(np.arccos(np.clip(np.dot(a, b) / np.linalg.norm(a) / np.linalg.norm(b), -1, 1))))
+    return float(
+        np.degrees(np.arccos(np.clip(np.dot(a, b) / np.linalg.norm(a) / np.linalg.norm(b), -1, 1)))
+    )
 
 
 def test_manifest_covers_every_object_and_grasp(generated):
@@ -75,7 +77,11 @@ def test_thumb_placement_recovers_the_ground_truth_within_marker_noise(generated
         entry = truth["files"][name]
         recording = read_recording(raw / name, "mocap")
         found = thumb_placement(
-            recording, "thumb", "object", contact_offset_m=entry["contact_offset_m"], thumb_axis=entry["thumb_axis"]
+            recording,
+            "thumb",
+            "object",
+            contact_offset_m=entry["contact_offset_m"],
+            thumb_axis=entry["thumb_axis"],
         )
         error = np.linalg.norm(found.point_m - entry["placement_point_m"])
         # A 0.2-0.5 mm marker error moves a three-marker, ~10 mm cluster by about
@@ -96,9 +102,13 @@ def test_noise_free_demonstration_places_the_pad_exactly():
     pad = demo.thumb_position + demo.thumb_rotation.apply(body.contact_offset_m)
     in_object = demo.object_rotation.inv().apply(pad - demo.object_position)
     held = demo.time_s >= demo.contact_start_s
-    np.testing.assert_allclose(in_object[held], np.tile(placement.point_m, (held.sum(), 1)), atol=1e-12)
+    np.testing.assert_allclose(
+        in_object[held], np.tile(placement.point_m, (held.sum(), 1)), atol=1e-12
+    )
     pad_normal = demo.object_rotation.inv().apply(demo.thumb_rotation.apply(body.pad_normal))
-    np.testing.assert_allclose(pad_normal[held], np.tile(-placement.normal, (held.sum(), 1)), atol=1e-12)
+    np.testing.assert_allclose(
+        pad_normal[held], np.tile(-placement.normal, (held.sum(), 1)), atol=1e-12
+    )
     # Before contact the pad is away from the object; after the lift both have risen.
     assert np.linalg.norm(in_object[0] - placement.point_m) > 0.1
     assert demo.object_position[-1] @ UP - demo.object_position[0] @ UP > 0.07
@@ -120,13 +130,17 @@ def test_objects_start_resting_on_the_table(generated):
         samples = read_recording(raw / name, "mocap").samples
         first = samples[samples["object.x_m"].notna()].iloc[0]
         assert first["time_s"] < entry["contact_start_s"]
-        rotation = Rotation.from_quat(first[[f"object.{q}" for q in QUATERNION]].to_numpy(dtype=float))
+        rotation = Rotation.from_quat(
+            first[[f"object.{q}" for q in QUATERNION]].to_numpy(dtype=float)
+        )
         position = first[[f"object.{p}" for p in POSITION]].to_numpy(dtype=float)
         obj = make_object(entry["object"], **entry["object_dimensions"])
         lowest = (rotation.apply(obj.mesh.vertices) + position)[:, 1].min()
         assert lowest == pytest.approx(mocap_default.TABLE_HEIGHT_M, abs=3e-3), name
         up_axis = np.array(mocap_default.OBJECTS[entry["object"]][1])
-        assert _angle_deg(rotation.apply(up_axis), UP) < 3.0, name  # marker noise tilts a fit by ~1 deg
+        assert _angle_deg(rotation.apply(up_axis), UP) < 3.0, (
+            name
+        )  # marker noise tilts a fit by ~1 deg
 
 
 def test_occluded_samples_are_nan_never_zero(generated):
@@ -164,7 +178,13 @@ def test_same_seed_same_bytes_whatever_the_workers_other_seed_differs(tmp_path):
         folder = tmp_path / label
         folder.mkdir()
         mocap_default.generate(
-            folder, seed, n_jobs, None, subjects=("s01",), object_names=("sphere", "hammer"), trials=(1,)
+            folder,
+            seed,
+            n_jobs,
+            None,
+            subjects=("s01",),
+            object_names=("sphere", "hammer"),
+            trials=(1,),
         )
         runs[label] = {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
     assert runs["a"] == runs["b"]
@@ -175,7 +195,9 @@ def test_a_file_does_not_depend_on_the_others_made(tmp_path):
     one, many = tmp_path / "one", tmp_path / "many"
     one.mkdir(), many.mkdir()
     mocap_default.generate(one, 2, 1, None, subjects=("s03",), object_names=("torus",), trials=(3,))
-    mocap_default.generate(many, 2, 1, None, subjects=("s01", "s03"), object_names=("cone", "torus"), trials=(3,))
+    mocap_default.generate(
+        many, 2, 1, None, subjects=("s01", "s03"), object_names=("cone", "torus"), trials=(3,)
+    )
     for path in one.glob("*.csv"):
         assert path.read_bytes() == (many / path.name).read_bytes()
 
@@ -223,7 +245,13 @@ def test_occlusion_bursts(onset, mean_burst, seed):
 
 def test_empty_selection_gives_an_empty_manifest(tmp_path):
     manifest = mocap_default.generate(tmp_path, 0, 1, None, subjects=())
-    assert manifest.empty and list(manifest.columns) == ["file", "subject", "object", "grasp_type", "trial"]
+    assert manifest.empty and list(manifest.columns) == [
+        "file",
+        "subject",
+        "object",
+        "grasp_type",
+        "trial",
+    ]
     assert json.loads((tmp_path / "ground_truth.json").read_text())["files"] == {}
 
 
@@ -237,4 +265,6 @@ def test_grasp_types_are_the_taxonomy_ids():
     from workbench.synth.mocap_demonstration import GRASP_THUMB_ANGLE_DEG
 
     assert set(GRASP_THUMB_ANGLE_DEG) == set(HUMAN_GRASP_TYPES)
-    assert {g for _, _, grasps in mocap_default.OBJECTS.values() for g in grasps} <= set(HUMAN_GRASP_TYPES)
+    assert {g for _, _, grasps in mocap_default.OBJECTS.values() for g in grasps} <= set(
+        HUMAN_GRASP_TYPES
+    )

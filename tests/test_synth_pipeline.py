@@ -6,8 +6,8 @@ import subprocess
 import sys
 
 import pytest
-
 from test_dataset import snapshot
+
 from workbench.data import Dataset
 from workbench.errors import UsageError
 from workbench.synth import generators, make_datasets
@@ -23,7 +23,11 @@ def small(tmp_path_factory):
 
 def test_every_generator_makes_and_ingests_its_dataset(small):
     out, made = small
-    assert set(made) == set(generators()) == {"glove-default", "iobject-default", "haptic-default", "mocap-default"}
+    assert (
+        set(made)
+        == set(generators())
+        == {"glove-default", "iobject-default", "haptic-default", "mocap-default"}
+    )
     for name, folder in made.items():
         dataset = Dataset.open(folder)
         manifest = (folder / "raw" / "manifest.csv").read_text().splitlines()
@@ -35,7 +39,9 @@ def test_every_generator_makes_and_ingests_its_dataset(small):
 
 def test_same_seed_same_bytes_and_existing_datasets_are_kept(small, tmp_path):
     out, _ = small
-    again = make_datasets(tmp_path, seed=0, small=True, n_jobs=2, only=["haptic-default", "mocap-default"])
+    again = make_datasets(
+        tmp_path, seed=0, small=True, n_jobs=2, only=["haptic-default", "mocap-default"]
+    )
     for name, folder in again.items():
         assert snapshot(folder) == snapshot(out / name)
     before = snapshot(tmp_path / "haptic-default")
@@ -62,7 +68,10 @@ def test_two_processes_making_one_dataset_at_once_both_succeed(small, tmp_path):
     out, _ = small
     for repetition in range(2):
         target = tmp_path / f"r{repetition}"
-        runs = [subprocess.Popen([sys.executable, "-c", _MAKE_ONE, str(target)], stderr=subprocess.PIPE) for _ in range(2)]
+        runs = [
+            subprocess.Popen([sys.executable, "-c", _MAKE_ONE, str(target)], stderr=subprocess.PIPE)
+            for _ in range(2)
+        ]
         errors = [run.communicate()[1].decode() for run in runs]
         assert [run.returncode for run in runs] == [0, 0], errors
         assert snapshot(target / "haptic-default") == snapshot(out / "haptic-default")
@@ -74,5 +83,7 @@ def test_a_failing_generator_leaves_no_folder_behind(tmp_path):
         raise RuntimeError("generator failed")
 
     with pytest.raises(RuntimeError, match="generator failed"):
-        make_dataset(Generator("broken", "glove", "fails", fail), tmp_path / "out" / "broken", seed=0)
+        make_dataset(
+            Generator("broken", "glove", "fails", fail), tmp_path / "out" / "broken", seed=0
+        )
     assert list((tmp_path / "out").iterdir()) == []

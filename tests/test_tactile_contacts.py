@@ -35,7 +35,9 @@ def patches(centres_uv, peak_kpa=20.0, radius=0.009):
 
 
 def circular_error(a, b):
-    du = np.abs(np.mod(a[:, 0] - b[:, 0] + CIRCUMFERENCE_M / 2, CIRCUMFERENCE_M) - CIRCUMFERENCE_M / 2)
+    du = np.abs(
+        np.mod(a[:, 0] - b[:, 0] + CIRCUMFERENCE_M / 2, CIRCUMFERENCE_M) - CIRCUMFERENCE_M / 2
+    )
     return np.hypot(du, a[:, 1] - b[:, 1])
 
 
@@ -46,7 +48,9 @@ def match(found, truth):
 
 SIDE_5 = np.array([[0.020, 0.055], [0.105, 0.100], [0.115, 0.070], [0.125, 0.040], [0.150, 0.015]])
 SIDE_4 = np.array([[0.020, 0.060], [0.110, 0.095], [0.120, 0.060], [0.130, 0.025]])
-ADJACENT = np.array([[0.020, 0.055], [0.115, 0.100], [0.120, 0.075], [0.125, 0.050], [0.130, 0.025]])
+ADJACENT = np.array(
+    [[0.020, 0.055], [0.115, 0.100], [0.120, 0.075], [0.125, 0.050], [0.130, 0.025]]
+)
 
 
 def generator_frames():
@@ -61,7 +65,11 @@ def generator_frames():
             pads = grasp_patches(grasp.id, HandPlacement(hand_scale=scale))
             centres = np.array([[p.u_m, p.v_m] for p in pads])
             axes = np.array([[p.half_u_m, p.half_v_m] for p in pads])
-            yield f"{grasp.id}@{scale}", patch_pressure(LAYOUT, centres, axes, np.full((1, len(pads)), 5.0), 5.0)[0], centres
+            yield (
+                f"{grasp.id}@{scale}",
+                patch_pressure(LAYOUT, centres, axes, np.full((1, len(pads)), 5.0), 5.0)[0],
+                centres,
+            )
     for name, truth in (("side_5", SIDE_5), ("side_4", SIDE_4), ("adjacent", ADJACENT)):
         for radius in (0.009, 0.011):
             yield f"{name}-hertz-{radius}", patches(truth, radius=radius), truth
@@ -70,7 +78,9 @@ def generator_frames():
 CLEAN_FRAMES = list(generator_frames())
 
 
-@pytest.mark.parametrize(("name", "pressure", "truth"), CLEAN_FRAMES, ids=[c[0] for c in CLEAN_FRAMES])
+@pytest.mark.parametrize(
+    ("name", "pressure", "truth"), CLEAN_FRAMES, ids=[c[0] for c in CLEAN_FRAMES]
+)
 def test_clean_patches_are_recovered_within_one_tactel(name, pressure, truth):
     for seed in (0, 1):
         contacts = extract_contacts(pressure, LAYOUT, len(truth), shell_point, seed=seed)
@@ -98,8 +108,12 @@ def test_a_patch_across_the_seam_is_one_region():
     truth = np.array([[0.0, 0.05], [0.10, 0.05]])
     contacts = extract_contacts(patches(truth), LAYOUT, 2, shell_point, seed=0)
     assert match(contacts.sheet_centroids, truth).max() < PITCH / 2
-    on_seam = contacts.labels[np.isin(contacts.active, np.flatnonzero(LAYOUT.sheet_positions()[:, 0] > 0.15))]
-    near_zero = contacts.labels[np.isin(contacts.active, np.flatnonzero(LAYOUT.sheet_positions()[:, 0] < 0.05))]
+    on_seam = contacts.labels[
+        np.isin(contacts.active, np.flatnonzero(LAYOUT.sheet_positions()[:, 0] > 0.15))
+    ]
+    near_zero = contacts.labels[
+        np.isin(contacts.active, np.flatnonzero(LAYOUT.sheet_positions()[:, 0] < 0.05))
+    ]
     assert len(set(on_seam) | set(near_zero)) == 1
 
 
@@ -108,7 +122,10 @@ def test_fewer_active_tactels_than_fingers_and_empty_frames():
     pressure[[3, 50]] = [5.0, 7.0]
     contacts = extract_contacts(pressure, LAYOUT, 5, shell_point)
     assert contacts.n_contacts == 2
-    np.testing.assert_allclose(np.sort(contacts.sheet_centroids, axis=0), np.sort(LAYOUT.sheet_positions()[[3, 50]], axis=0))
+    np.testing.assert_allclose(
+        np.sort(contacts.sheet_centroids, axis=0),
+        np.sort(LAYOUT.sheet_positions()[[3, 50]], axis=0),
+    )
     empty = extract_contacts(np.zeros(LAYOUT.n_tactels), LAYOUT, 3, shell_point)
     assert empty.n_contacts == 0 and empty.points.shape == (0, 3)
     with pytest.raises(ValueError, match="220"):
@@ -137,8 +154,12 @@ def test_extraction_is_deterministic_for_a_seed():
 
 def test_normalised_observations():
     uv = np.array([[0.0, 0.02], [0.1, 0.04]])
-    np.testing.assert_allclose(normalise_observations(uv, np.array([3.0, 5.0])), [[0, 0, 0], [1, 0.2, 1]])
-    np.testing.assert_allclose(normalise_observations(uv, np.array([3.0, 5.0]), "separate"), [[0, 0, 0], [1, 1, 1]])
+    np.testing.assert_allclose(
+        normalise_observations(uv, np.array([3.0, 5.0])), [[0, 0, 0], [1, 0.2, 1]]
+    )
+    np.testing.assert_allclose(
+        normalise_observations(uv, np.array([3.0, 5.0]), "separate"), [[0, 0, 0], [1, 1, 1]]
+    )
     np.testing.assert_array_equal(normalise_observations(uv[:1], np.array([3.0])), [[0, 0, 0]])
     with pytest.raises(ValueError):
         normalise_observations(uv, np.ones(2), "other")
@@ -154,8 +175,7 @@ def test_unwrap_keeps_circular_distances_and_cuts_the_widest_gap(u, shift):
     np.testing.assert_allclose(np.mod(a, 0.2), np.mod(u, 0.2), atol=1e-12)
     # shifting every point shifts the unwrapped set rigidly (up to the period)
     b, _ = unwrap(u + shift, 0.2)
-    spread = lambda x: x.max() - x.min()
-    assert spread(a) == pytest.approx(spread(b), abs=1e-9)
+    assert np.ptp(a) == pytest.approx(np.ptp(b), abs=1e-9)
 
 
 def test_held_frames_and_rise_time():

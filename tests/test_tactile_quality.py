@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from test_tactile_contacts import LAYOUT, SIDE_4, patches
+
 from workbench.geometry.iobject import CENTER_OF_MASS_M, shell_point
 from workbench.grasp import quality_measures
 from workbench.tactile import frame_quality, hold_quality, region_contacts
@@ -17,7 +17,11 @@ def test_two_punctual_contacts_give_zero_q1_while_their_regions_do_not():
     opposed = patches(np.array([[0.05, 0.06], [0.15, 0.06]]), radius=0.011)
     row, contacts = frame_quality(opposed, LAYOUT, 2, shell_point, **OPTIONS)
     assert contacts.n_contacts == 2
-    assert row["q1_punctual"] == 0.0 and row["q2_punctual"] == 0.0 and not row["force_closure_punctual"]
+    assert (
+        row["q1_punctual"] == 0.0
+        and row["q2_punctual"] == 0.0
+        and not row["force_closure_punctual"]
+    )
     assert row["q1_region"] > 0 and row["force_closure_region"]
 
 
@@ -46,9 +50,15 @@ def test_hold_quality_picks_frames_spread_over_the_hold():
     time_s = np.arange(len(envelope)) / 300
     result = hold_quality(pressure, time_s, LAYOUT, 4, shell_point, n_frames=5, **OPTIONS)
     assert len(result.table) == len(result.contacts) == 5
-    assert result.table.frame.min() >= 16 and result.table.frame.max() <= 63  # inside the >= 80 % run
-    assert np.allclose(result.table.q1_region, result.table.q1_region.iloc[0])  # scaled frames: same region
-    empty = hold_quality(np.zeros((10, LAYOUT.n_tactels)), time_s[:10], LAYOUT, 4, shell_point, **OPTIONS)
+    assert (
+        result.table.frame.min() >= 16 and result.table.frame.max() <= 63
+    )  # inside the >= 80 % run
+    assert np.allclose(
+        result.table.q1_region, result.table.q1_region.iloc[0]
+    )  # scaled frames: same region
+    empty = hold_quality(
+        np.zeros((10, LAYOUT.n_tactels)), time_s[:10], LAYOUT, 4, shell_point, **OPTIONS
+    )
     assert empty.table.empty and empty.contacts == []
 
 

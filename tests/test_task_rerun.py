@@ -7,7 +7,12 @@ from scipy.spatial.transform import Rotation
 
 from workbench.geometry import make_object
 from workbench.viz.rerun import read_rrd, study_recording
-from workbench.viz.task_rerun import FORCE_ARROW_M_PER_N, log_arm_motion, log_contacts, log_tool_motion
+from workbench.viz.task_rerun import (
+    FORCE_ARROW_M_PER_N,
+    log_arm_motion,
+    log_contacts,
+    log_tool_motion,
+)
 
 
 def _column(chunks, entity: str, name: str) -> list:
@@ -30,43 +35,104 @@ def test_tool_motion_wrenches_contacts_and_arm(tmp_path):
     positions = np.column_stack([np.linspace(0, 0.04, 5), np.zeros(5), np.full(5, 0.1)])
     quaternions = Rotation.from_euler("z", np.linspace(0, 40, 5)[:, None], degrees=True).as_quat()
     wrenches = np.column_stack([np.zeros((5, 2)), -np.arange(1, 6, dtype=float), np.zeros((5, 3))])
-    links = np.stack([np.array([[0, 0, 0], [0, 0, 0.3], [0.2, 0, 0.4 + i * 0.01]]) for i in range(5)])
+    links = np.stack(
+        [np.array([[0, 0, 0], [0, 0, 0.3], [0.2, 0, 0.4 + i * 0.01]]) for i in range(5)]
+    )
     path = tmp_path / "task.rrd"
     with study_recording("task_test", path) as stream:
-        log_tool_motion(stream, "world/writing/tool", tool.mesh.vertices, tool.mesh.faces, time_s, positions,
-                        quaternions, tool.center_mass, wrenches, series="series/writing/force")
-        log_contacts(stream, "world/writing/tool/contacts", np.array([[0.004, 0, 0.15], [-0.004, 0, 0.15]]),
-                     np.array([[-1.0, 0, 0], [1.0, 0, 0]]), label="best")
-        log_arm_motion(stream, "world/writing/arm/grasp_1", time_s, links, positions, quaternions,
-                       tool.mesh.vertices, tool.mesh.faces)
+        log_tool_motion(
+            stream,
+            "world/writing/tool",
+            tool.mesh.vertices,
+            tool.mesh.faces,
+            time_s,
+            positions,
+            quaternions,
+            tool.center_mass,
+            wrenches,
+            series="series/writing/force",
+        )
+        log_contacts(
+            stream,
+            "world/writing/tool/contacts",
+            np.array([[0.004, 0, 0.15], [-0.004, 0, 0.15]]),
+            np.array([[-1.0, 0, 0], [1.0, 0, 0]]),
+            label="best",
+        )
+        log_arm_motion(
+            stream,
+            "world/writing/arm/grasp_1",
+            time_s,
+            links,
+            positions,
+            quaternions,
+            tool.mesh.vertices,
+            tool.mesh.faces,
+        )
     chunks = read_rrd(path)
-    expected = {"/world/writing/tool", "/world/writing/tool/mesh", "/world/writing/tool/wrench",
-                "/world/writing/tool/contacts", "/world/writing/tool/contacts/normals", "/series/writing/force",
-                "/world/writing/arm/grasp_1/links", "/world/writing/arm/grasp_1/tool",
-                "/world/writing/arm/grasp_1/tool/mesh"}
+    expected = {
+        "/world/writing/tool",
+        "/world/writing/tool/mesh",
+        "/world/writing/tool/wrench",
+        "/world/writing/tool/contacts",
+        "/world/writing/tool/contacts/normals",
+        "/series/writing/force",
+        "/world/writing/arm/grasp_1/links",
+        "/world/writing/arm/grasp_1/tool",
+        "/world/writing/arm/grasp_1/tool/mesh",
+    }
     assert expected <= set(chunks)
 
     # one pose per sample on the time timeline, in order, with the logged translations
     times = _column(chunks, "/world/writing/tool", "time")
     assert len(times) == 5 and times == sorted(times)
-    translations = np.array([row[0] for row in _column(chunks, "/world/writing/tool",
-                                                       _named(chunks, "/world/writing/tool", "translation"))])
+    translations = np.array(
+        [
+            row[0]
+            for row in _column(
+                chunks, "/world/writing/tool", _named(chunks, "/world/writing/tool", "translation")
+            )
+        ]
+    )
     assert np.allclose(translations, positions, atol=1e-6)
 
     # the force arrows start at the centre of mass and scale with the force
-    vectors = np.array([row[0] for row in _column(chunks, "/world/writing/tool/wrench",
-                                                  _named(chunks, "/world/writing/tool/wrench", "vectors"))])
+    vectors = np.array(
+        [
+            row[0]
+            for row in _column(
+                chunks,
+                "/world/writing/tool/wrench",
+                _named(chunks, "/world/writing/tool/wrench", "vectors"),
+            )
+        ]
+    )
     assert np.allclose(vectors, FORCE_ARROW_M_PER_N * wrenches[:, :3], atol=1e-7)
-    origins = np.array([row[0] for row in _column(chunks, "/world/writing/tool/wrench",
-                                                  _named(chunks, "/world/writing/tool/wrench", "origins"))])
+    origins = np.array(
+        [
+            row[0]
+            for row in _column(
+                chunks,
+                "/world/writing/tool/wrench",
+                _named(chunks, "/world/writing/tool/wrench", "origins"),
+            )
+        ]
+    )
     assert np.allclose(origins, np.tile(tool.center_mass, (5, 1)), atol=1e-7)
 
     # the mesh and the contacts are static (no time column), the contact normals point into the tool
     assert not _column(chunks, "/world/writing/tool/mesh", "time")
-    normals = _column(chunks, "/world/writing/tool/contacts/normals",
-                      _named(chunks, "/world/writing/tool/contacts/normals", "vectors"))[0]
+    normals = _column(
+        chunks,
+        "/world/writing/tool/contacts/normals",
+        _named(chunks, "/world/writing/tool/contacts/normals", "vectors"),
+    )[0]
     assert np.allclose(np.array(normals)[:, 0], [-0.02, 0.02], atol=1e-7)
 
     # the arm: one polyline per sample through the link origins
-    strips = _column(chunks, "/world/writing/arm/grasp_1/links", _named(chunks, "/world/writing/arm/grasp_1/links", "strips"))
+    strips = _column(
+        chunks,
+        "/world/writing/arm/grasp_1/links",
+        _named(chunks, "/world/writing/arm/grasp_1/links", "strips"),
+    )
     assert len(strips) == 5 and np.allclose(np.array(strips[-1][0]), links[-1], atol=1e-6)

@@ -13,8 +13,9 @@ import json
 import os
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import click
 from rich.console import Console
@@ -23,7 +24,6 @@ from rich.table import Table
 from workbench import __version__
 from workbench.errors import SchedulerError, UsageError, WorkbenchError, error_line
 from workbench.progress import set_quiet
-
 
 
 def _print_table(table: Table) -> None:
@@ -85,9 +85,15 @@ def _parallel_options(func: Callable[..., Any]) -> Callable[..., Any]:
         help="Dask scheduler address (tcp://host:8786); default $WORKBENCH_SCHEDULER, else local processes.",
     )(func)
     func = click.option(
-        "--jobs", "-j", type=click.IntRange(min=1), default=None, help="Local worker processes (default: CPUs)."
+        "--jobs",
+        "-j",
+        type=click.IntRange(min=1),
+        default=None,
+        help="Local worker processes (default: CPUs).",
     )(func)
-    return click.option("--seed", type=int, default=0, show_default=True, help="Base random seed.")(func)
+    return click.option("--seed", type=int, default=0, show_default=True, help="Base random seed.")(
+        func
+    )
 
 
 def _pairs(values: tuple[str, ...], what: str) -> dict[str, str]:
@@ -137,8 +143,16 @@ def datasets_list(folder: Path | None) -> None:
 
 @datasets.command("show")
 @click.argument("folder", type=click.Path(path_type=Path))
-@click.option("--query", "-q", default=None, help="pandas query on the catalog, e.g. \"subject == 's01'\".")
-@click.option("--columns", "-c", default="recording_id,modality,format,n_samples,sample_rate_hz,subject,object,grasp_type,task,trial", show_default=True, help="Catalog columns to show.")
+@click.option(
+    "--query", "-q", default=None, help="pandas query on the catalog, e.g. \"subject == 's01'\"."
+)
+@click.option(
+    "--columns",
+    "-c",
+    default="recording_id,modality,format,n_samples,sample_rate_hz,subject,object,grasp_type,task,trial",
+    show_default=True,
+    help="Catalog columns to show.",
+)
 @command_options
 def datasets_show(folder: Path, query: str | None, columns: str) -> None:
     """Show the catalog of the dataset in FOLDER as a table."""
@@ -159,21 +173,44 @@ def datasets_show(folder: Path, query: str | None, columns: str) -> None:
 
 
 @datasets.command("make")
-@click.option("--out", type=click.Path(path_type=Path), default=None, help="Folder for the datasets (default: datasets/).")
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Folder for the datasets (default: datasets/).",
+)
 @click.option("--only", multiple=True, help="Make only these datasets (repeatable).")
 @click.option("--force", is_flag=True, help="Remake datasets that already exist.")
-@click.option("--small", is_flag=True, help="Make the small versions (a few subjects and trials) for a quick look.")
+@click.option(
+    "--small",
+    is_flag=True,
+    help="Make the small versions (a few subjects and trials) for a quick look.",
+)
 @_parallel_options
 @command_options
 def datasets_make(
-    out: Path | None, only: tuple[str, ...], force: bool, small: bool, seed: int, jobs: int | None, scheduler: str | None
+    out: Path | None,
+    only: tuple[str, ...],
+    force: bool,
+    small: bool,
+    seed: int,
+    jobs: int | None,
+    scheduler: str | None,
 ) -> None:
     """Generate the bundled synthetic datasets and ingest them."""
     from workbench.report import project_root
     from workbench.synth import make_datasets
 
     out = out or project_root() / "datasets"
-    made = make_datasets(out, seed=seed, only=list(only) or None, force=force, small=small, n_jobs=jobs, scheduler=scheduler)
+    made = make_datasets(
+        out,
+        seed=seed,
+        only=list(only) or None,
+        force=force,
+        small=small,
+        n_jobs=jobs,
+        scheduler=scheduler,
+    )
     for name, path in made.items():
         click.echo(f"{name}: {path}")
 
@@ -182,13 +219,47 @@ def datasets_make(
 @app.command()
 @click.argument("modality", type=click.Choice(["glove", "tactile", "haptic", "mocap"]))
 @click.argument("paths", nargs=-1, required=True, type=click.Path(path_type=Path))
-@click.option("--dataset", "dataset_dir", required=True, type=click.Path(path_type=Path), help="Dataset folder (created if missing).")
-@click.option("--format", "format_id", default=None, help="Format id (detected from the content if left out).")
-@click.option("--meta", multiple=True, help="Label for every file, key=value (subject, object, grasp_type, trial, task, device).")
-@click.option("--manifest", type=click.Path(path_type=Path), default=None, help="CSV with a file column and label columns.")
-@click.option("--name-pattern", default=None, help="Labels from file names, e.g. '{subject}_{object}_{grasp_type}_t{trial}'.")
-@click.option("--option", "-o", "reader_options", multiple=True, help="Reader option key=value (see datasets/FORMATS.md).")
-@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True, help="Files read in parallel.")
+@click.option(
+    "--dataset",
+    "dataset_dir",
+    required=True,
+    type=click.Path(path_type=Path),
+    help="Dataset folder (created if missing).",
+)
+@click.option(
+    "--format", "format_id", default=None, help="Format id (detected from the content if left out)."
+)
+@click.option(
+    "--meta",
+    multiple=True,
+    help="Label for every file, key=value (subject, object, grasp_type, trial, task, device).",
+)
+@click.option(
+    "--manifest",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="CSV with a file column and label columns.",
+)
+@click.option(
+    "--name-pattern",
+    default=None,
+    help="Labels from file names, e.g. '{subject}_{object}_{grasp_type}_t{trial}'.",
+)
+@click.option(
+    "--option",
+    "-o",
+    "reader_options",
+    multiple=True,
+    help="Reader option key=value (see datasets/FORMATS.md).",
+)
+@click.option(
+    "--jobs",
+    "-j",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="Files read in parallel.",
+)
 @click.option(
     "--wait",
     "wait_s",
@@ -223,15 +294,30 @@ def ingest(
     if reader_options:
         if format_id is None:
             raise UsageError("reader options (-o) need --format to say which reader they are for")
-        options = parse_options(get_format(format_id, modality), _pairs(reader_options, "reader option"))
+        options = parse_options(
+            get_format(format_id, modality), _pairs(reader_options, "reader option")
+        )
     vocabularies = _grasp_types() if name_pattern else None
     labels = meta_resolver(
-        list(paths), meta_pairs=list(meta), manifest=manifest, name_pattern=name_pattern, vocabularies=vocabularies
+        list(paths),
+        meta_pairs=list(meta),
+        manifest=manifest,
+        name_pattern=name_pattern,
+        vocabularies=vocabularies,
     )
-    dataset = Dataset.open_or_new(dataset_dir)  # written by the ingest's commit, left as it was if it fails
+    dataset = Dataset.open_or_new(
+        dataset_dir
+    )  # written by the ingest's commit, left as it was if it fails
     wait_s = DEFAULT_WAIT_S if wait_s is None else wait_s
     result = ingest_files(
-        list(paths), modality, dataset, format=format_id, meta_for=labels, options=options, n_jobs=jobs, wait_s=wait_s
+        list(paths),
+        modality,
+        dataset,
+        format=format_id,
+        meta_for=labels,
+        options=options,
+        n_jobs=jobs,
+        wait_s=wait_s,
     )
     click.echo(f"{dataset.path}: {result.summary()}")
     for warning in labels.warnings:
@@ -248,15 +334,24 @@ def _grasp_types() -> dict[str, tuple[str, ...]]:
 # -- studies ----------------------------------------------------------------------
 @app.command("run")
 @click.argument("study")
-@click.option("--set", "settings", multiple=True, help="Override a study parameter, key=value (value read as JSON, else text).")
+@click.option(
+    "--set",
+    "settings",
+    multiple=True,
+    help="Override a study parameter, key=value (value read as JSON, else text).",
+)
 @_parallel_options
 @command_options
-def run(study: str, settings: tuple[str, ...], seed: int, jobs: int | None, scheduler: str | None) -> None:
+def run(
+    study: str, settings: tuple[str, ...], seed: int, jobs: int | None, scheduler: str | None
+) -> None:
     """Run the study STUDY (the name of a script in analyses/); results go to reports/STUDY/."""
     from workbench.report import run_study
 
     overrides = {key: _literal(text) for key, text in _pairs(settings, "parameter").items()}
-    click.echo(f"{study}: {run_study(study, seed=seed, n_jobs=jobs, scheduler=scheduler, overrides=overrides)}")
+    click.echo(
+        f"{study}: {run_study(study, seed=seed, n_jobs=jobs, scheduler=scheduler, overrides=overrides)}"
+    )
 
 
 def _literal(text: str) -> Any:
@@ -269,10 +364,16 @@ def _literal(text: str) -> Any:
 
 @app.command()
 @click.option("--force-datasets", is_flag=True, help="Remake the datasets even if they exist.")
-@click.option("--small", is_flag=True, help="Make missing datasets in their small versions (a quick look, not the papers' sizes).")
+@click.option(
+    "--small",
+    is_flag=True,
+    help="Make missing datasets in their small versions (a quick look, not the papers' sizes).",
+)
 @_parallel_options
 @command_options
-def reproduce(force_datasets: bool, small: bool, seed: int, jobs: int | None, scheduler: str | None) -> None:
+def reproduce(
+    force_datasets: bool, small: bool, seed: int, jobs: int | None, scheduler: str | None
+) -> None:
     """Make the bundled datasets if missing, run every study, build the report.
 
     A study that fails does not stop the others: the report marks it with its error,
@@ -283,19 +384,30 @@ def reproduce(force_datasets: bool, small: bool, seed: int, jobs: int | None, sc
     from workbench.synth import make_datasets
 
     root = project_root()
-    make_datasets(root / "datasets", seed=seed, force=force_datasets, small=small, n_jobs=jobs, scheduler=scheduler)
+    make_datasets(
+        root / "datasets",
+        seed=seed,
+        force=force_datasets,
+        small=small,
+        n_jobs=jobs,
+        scheduler=scheduler,
+    )
     studies = available_studies(root)
     failed = []
     for study in studies:
         try:
-            click.echo(f"{study}: {run_study(study, root=root, seed=seed, n_jobs=jobs, scheduler=scheduler)}")
+            click.echo(
+                f"{study}: {run_study(study, root=root, seed=seed, n_jobs=jobs, scheduler=scheduler)}"
+            )
         except Exception as error:  # recorded for the report; the next study still runs
             failed.append(study)
             click.echo(f"{study}: failed: {error_line(error)}")
     page = build_report(root / "reports")
     click.echo(f"report: {page}")
     if failed:
-        raise StudyError(f"{len(failed)} of {len(studies)} studies failed ({', '.join(failed)}); see {page}")
+        raise StudyError(
+            f"{len(failed)} of {len(studies)} studies failed ({', '.join(failed)}); see {page}"
+        )
 
 
 @app.command()

@@ -58,7 +58,7 @@ class WorkbenchError(Exception):
         prefix = ", ".join(where)
         return f"{prefix}: {self.message}" if prefix else self.message
 
-    def located(self, **where) -> "WorkbenchError":
+    def located(self, **where) -> WorkbenchError:
         """Return a copy of this error with missing location parts filled in."""
         merged = {
             "path": self.path,

@@ -23,8 +23,9 @@ import asyncio
 import os
 import threading
 import time
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any, Callable, Iterable, Iterator, Sequence, TypeVar
+from typing import Any, TypeVar
 
 from joblib import Parallel, delayed
 
@@ -83,7 +84,9 @@ def parallel_map(
         ``[func(item) for item in items]``, in item order.
     """
     return list(
-        parallel_imap(func, items, n_jobs=n_jobs, scheduler=scheduler, desc=desc, batch_size=batch_size)
+        parallel_imap(
+            func, items, n_jobs=n_jobs, scheduler=scheduler, desc=desc, batch_size=batch_size
+        )
     )
 
 
@@ -111,8 +114,14 @@ def parallel_imap(
             if n_jobs == 1 or len(items) < 2:
                 results = map(func, items)
             else:
-                runner = Parallel(n_jobs=n_jobs, backend="loky", return_as="generator", batch_size=batch_size,
-                                  initializer=watch_parent, initargs=(os.getpid(),))
+                runner = Parallel(
+                    n_jobs=n_jobs,
+                    backend="loky",
+                    return_as="generator",
+                    batch_size=batch_size,
+                    initializer=watch_parent,
+                    initargs=(os.getpid(),),
+                )
                 results = runner(delayed(func)(item) for item in items)
         for result in results:
             yield result
@@ -172,7 +181,9 @@ def scheduler_address(scheduler: str | None = None) -> str | None:
     return scheduler or os.environ.get(SCHEDULER_ENV) or None
 
 
-def check_scheduler(scheduler: str | None = None, *, timeout: float = CONNECT_TIMEOUT_S) -> str | None:
+def check_scheduler(
+    scheduler: str | None = None, *, timeout: float = CONNECT_TIMEOUT_S
+) -> str | None:
     """Make sure the Dask scheduler :func:`parallel_map` would use answers, within ``timeout`` seconds.
 
     Parameters
@@ -213,8 +224,10 @@ def check_scheduler(scheduler: str | None = None, *, timeout: float = CONNECT_TI
     try:  # in a thread of its own, so that a caller's running event loop (a notebook) is no obstacle
         with ThreadPoolExecutor(max_workers=1) as thread:
             reply = thread.submit(asyncio.run, asyncio.wait_for(identity(), timeout)).result()
-    except (OSError, asyncio.TimeoutError) as exc:
-        raise SchedulerError(f"no Dask scheduler answers at {address} within {timeout:g} s") from exc
+    except (TimeoutError, OSError) as exc:
+        raise SchedulerError(
+            f"no Dask scheduler answers at {address} within {timeout:g} s"
+        ) from exc
     except Exception as exc:  # a malformed address, or a peer that does not speak the protocol
         raise SchedulerError(f"cannot use {address!r} as a Dask scheduler: {exc}") from exc
     if not (isinstance(reply, dict) and reply.get("type") == "Scheduler"):

@@ -5,10 +5,14 @@ rules each enforces.
 """
 
 from workbench.data.catalog import CATALOG_COLUMNS
-from workbench.data.dataset import SCHEMA_VERSION, AddResult, Dataset, file_sha256, read_recording_file
+from workbench.data.dataset import (
+    SCHEMA_VERSION,
+    AddResult,
+    Dataset,
+    file_sha256,
+    read_recording_file,
+)
 from workbench.data.files import unique_folder, write_atomic
-from workbench.data.recording_id import MAX_TRIAL, check_recording_id, make_recording_id, slug
-from workbench.data.writer_lock import DEFAULT_WAIT_S
 from workbench.data.layout import (
     LAYOUT_COLUMNS,
     TactileLayout,
@@ -25,7 +29,9 @@ from workbench.data.recording import (
     Recording,
     RecordingMeta,
 )
+from workbench.data.recording_id import MAX_TRIAL, check_recording_id, make_recording_id, slug
 from workbench.data.units import KNOWN_UNITS, to_si
+from workbench.data.writer_lock import DEFAULT_WAIT_S
 
 __all__ = [
     "AddResult",

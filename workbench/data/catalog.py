@@ -63,7 +63,9 @@ def empty_catalog() -> pd.DataFrame:
 
 def catalog_table(catalog: pd.DataFrame) -> pa.Table:
     """The catalog's columns as an Arrow table with the catalog schema."""
-    return pa.Table.from_pandas(catalog[list(CATALOG_COLUMNS)], schema=CATALOG_SCHEMA, preserve_index=False)
+    return pa.Table.from_pandas(
+        catalog[list(CATALOG_COLUMNS)], schema=CATALOG_SCHEMA, preserve_index=False
+    )
 
 
 def write_catalog(catalog: pd.DataFrame, file: str | Path) -> None:
@@ -91,7 +93,9 @@ def read_catalog(file: Path) -> pd.DataFrame:
         raise DatasetError(f"cannot read the catalog: {exc}", path=file) from None
     missing = [c for c in CATALOG_COLUMNS if c not in table.column_names]
     if missing:
-        raise DatasetError(f"the catalog lacks column(s) {', '.join(missing)}", path=file, field=missing[0])
+        raise DatasetError(
+            f"the catalog lacks column(s) {', '.join(missing)}", path=file, field=missing[0]
+        )
     columns = []
     for name in CATALOG_COLUMNS:
         column = table.column(name)
@@ -99,14 +103,18 @@ def read_catalog(file: Path) -> pd.DataFrame:
             columns.append(column.cast(_CATALOG_TYPES[name]))
         except (pa.ArrowInvalid, pa.ArrowNotImplementedError, pa.ArrowTypeError):
             raise DatasetError(
-                f"catalog column has type {column.type}, not {_CATALOG_TYPES[name]}", path=file, field=name
+                f"catalog column has type {column.type}, not {_CATALOG_TYPES[name]}",
+                path=file,
+                field=name,
             ) from None
     catalog = _to_pandas(pa.Table.from_arrays(columns, schema=CATALOG_SCHEMA))
     seen: set[str] = set()
     for recording_id in catalog["recording_id"]:
         check_recording_id(recording_id, path=file)
         if recording_id in seen:
-            raise DatasetError(f"recording id {recording_id!r} is listed twice", path=file, field="recording_id")
+            raise DatasetError(
+                f"recording id {recording_id!r} is listed twice", path=file, field="recording_id"
+            )
         seen.add(recording_id)
     return catalog
 

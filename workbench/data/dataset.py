@@ -47,18 +47,25 @@ import hashlib
 import json
 import os
 import shutil
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Final, Iterable, Iterator
+from typing import Any, Final
 
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from workbench.data.catalog import CATALOG_COLUMNS, catalog_table, empty_catalog, read_catalog, write_catalog
+from workbench.data.catalog import (
+    CATALOG_COLUMNS,
+    catalog_table,
+    empty_catalog,
+    read_catalog,
+    write_catalog,
+)
+from workbench.data.files import unique_folder, write_atomic
 from workbench.data.recording import METADATA_FIELDS, Recording, RecordingMeta
 from workbench.data.recording_id import check_recording_id, make_recording_id
-from workbench.data.files import unique_folder, write_atomic
 from workbench.data.writer_lock import DEFAULT_WAIT_S, LOCK_NAME, writer_lock
 from workbench.errors import DatasetError
 
@@ -70,7 +77,13 @@ _INFO: Final[str] = "dataset.json"
 _CATALOG: Final[str] = "catalog.parquet"
 _RECORDINGS: Final[str] = "recordings"
 _STAGING_PREFIX: Final[str] = ".staging-"
-_JSON_KINDS: Final[dict[type, str]] = {list: "an array", str: "a string", int: "a number", float: "a number", bool: "a boolean"}
+_JSON_KINDS: Final[dict[type, str]] = {
+    list: "an array",
+    str: "a string",
+    int: "a number",
+    float: "a number",
+    bool: "a boolean",
+}
 
 
 def file_sha256(path: str | Path) -> str:
@@ -107,7 +120,14 @@ class Dataset:
     >>> ds.filter("modality == 'glove' and subject == 's01'")                   # doctest: +SKIP
     """
 
-    def __init__(self, path: Path, info: dict[str, Any], *, on_disk: bool, catalog: pd.DataFrame | None = None) -> None:
+    def __init__(
+        self,
+        path: Path,
+        info: dict[str, Any],
+        *,
+        on_disk: bool,
+        catalog: pd.DataFrame | None = None,
+    ) -> None:
         self.path = path
         self.info = info
         self._on_disk = on_disk
@@ -124,7 +144,7 @@ class Dataset:
         provenance: dict[str, Any] | None = None,
         exist_ok: bool = False,
         wait_s: float = DEFAULT_WAIT_S,
-    ) -> "Dataset":
+    ) -> Dataset:
         """Create an empty dataset folder (or open it if it exists and ``exist_ok``).
 
         The folder may exist already, but must not hold a ``catalog.parquet``
@@ -140,7 +160,7 @@ class Dataset:
         return dataset
 
     @classmethod
-    def open(cls, path: str | Path) -> "Dataset":
+    def open(cls, path: str | Path) -> Dataset:
         """Open an existing dataset folder, checking ``dataset.json`` and the catalog.
 
         Raises
@@ -163,7 +183,7 @@ class Dataset:
         name: str | None = None,
         description: str = "",
         provenance: dict[str, Any] | None = None,
-    ) -> "Dataset":
+    ) -> Dataset:
         """The dataset in ``path`` if there is one, else a new one that nothing is written for yet.
 
         A new dataset is written by its first :meth:`transaction` when it
@@ -210,7 +230,9 @@ class Dataset:
             try:
                 rows = rows.query(query)
             except Exception as exc:  # pandas raises many kinds for a bad expression
-                raise DatasetError(f"invalid catalog query {query!r}: {exc}", path=self.path) from None
+                raise DatasetError(
+                    f"invalid catalog query {query!r}: {exc}", path=self.path
+                ) from None
         for column, value in equals.items():
             if column not in rows.columns:
                 raise DatasetError("no such catalog column", path=self.path, field=column)
@@ -223,10 +245,14 @@ class Dataset:
             raise DatasetError(f"no recording {recording_id!r}", path=self.path)
         file = self._recording_file(recording_id)
         if file.is_symlink():
-            raise DatasetError("recording file is a symlink; a dataset's files must lie in its folder", path=file)
+            raise DatasetError(
+                "recording file is a symlink; a dataset's files must lie in its folder", path=file
+            )
         return read_recording_file(file)
 
-    def read_many(self, ids: Iterable[str] | None = None, query: str | None = None) -> Iterator[Recording]:
+    def read_many(
+        self, ids: Iterable[str] | None = None, query: str | None = None
+    ) -> Iterator[Recording]:
         """Read recordings by id, by catalog query, or all of them, lazily in catalog order."""
         if ids is None:
             ids = self.filter(query)["recording_id"].tolist()
@@ -263,7 +289,7 @@ class Dataset:
         return tx.result
 
     @contextlib.contextmanager
-    def transaction(self, *, wait_s: float = DEFAULT_WAIT_S) -> Iterator["_Transaction"]:
+    def transaction(self, *, wait_s: float = DEFAULT_WAIT_S) -> Iterator[_Transaction]:
         """Context manager that holds the writer lock and commits the added recordings on a clean exit.
 
         Waits up to ``wait_s`` seconds for another writer, then reads the
@@ -296,7 +322,9 @@ class Dataset:
                 except BaseException:
                     # Still under the lock: a lock file removed after its release could be another writer's.
                     self._on_disk = self._on_disk and not created
-                    _remove_made(created[::-1] + ([] if lock_was_there else [self.path / LOCK_NAME]))
+                    _remove_made(
+                        created[::-1] + ([] if lock_was_there else [self.path / LOCK_NAME])
+                    )
                     raise
         except BaseException:
             _remove_made(made)
@@ -330,14 +358,23 @@ class Dataset:
             recordings.mkdir()
         for name, write in (
             (_CATALOG, lambda f: write_catalog(empty_catalog(), f)),
-            (_INFO, lambda f: Path(f).write_text(json.dumps(self.info, indent=2, sort_keys=True) + "\n")),
+            (
+                _INFO,
+                lambda f: Path(f).write_text(
+                    json.dumps(self.info, indent=2, sort_keys=True) + "\n"
+                ),
+            ),
         ):
             created.append(self.path / name)
             write_atomic(self.path / name, write)
         self._on_disk = True
 
     def _recording_file(self, recording_id: str) -> Path:
-        return self.path / _RECORDINGS / f"{check_recording_id(recording_id, path=self.path / _CATALOG)}.parquet"
+        return (
+            self.path
+            / _RECORDINGS
+            / f"{check_recording_id(recording_id, path=self.path / _CATALOG)}.parquet"
+        )
 
     def _remove_stale(self) -> None:
         """Delete what an ended writer left behind (under the lock; see the module docstring)."""
@@ -346,13 +383,19 @@ class Dataset:
             for entry in entries:
                 if entry.name.startswith(_STAGING_PREFIX) and entry.is_dir(follow_symlinks=False):
                     shutil.rmtree(entry.path, ignore_errors=True)
-                elif entry.name.startswith(atomic_leftovers) and entry.is_file(follow_symlinks=False):
+                elif entry.name.startswith(atomic_leftovers) and entry.is_file(
+                    follow_symlinks=False
+                ):
                     os.unlink(entry.path)
         named = set(self.catalog["recording_id"])
         with os.scandir(self.path / _RECORDINGS) as entries:
             for entry in entries:
                 stem, suffix = os.path.splitext(entry.name)
-                if suffix == ".parquet" and stem not in named and entry.is_file(follow_symlinks=False):
+                if (
+                    suffix == ".parquet"
+                    and stem not in named
+                    and entry.is_file(follow_symlinks=False)
+                ):
                     os.unlink(entry.path)
 
     def __repr__(self) -> str:
@@ -366,7 +409,9 @@ class _Transaction:
     the lock; ``created`` collects what the commit writes for a new one.
     """
 
-    def __init__(self, dataset: Dataset, staging: Path, *, existed: bool, created: list[Path]) -> None:
+    def __init__(
+        self, dataset: Dataset, staging: Path, *, existed: bool, created: list[Path]
+    ) -> None:
         self.dataset = dataset
         self.staging = staging
         self.existed = existed
@@ -375,7 +420,9 @@ class _Transaction:
         self.result = AddResult()
         catalog = dataset.catalog
         self._by_id = dict(zip(catalog["recording_id"], catalog["sha256"]))
-        self._by_sha = {sha: rid for rid, sha in zip(catalog["recording_id"], catalog["sha256"]) if sha}
+        self._by_sha = {
+            sha: rid for rid, sha in zip(catalog["recording_id"], catalog["sha256"]) if sha
+        }
 
     def add(self, recording: Recording) -> str:
         """Stage one recording; return its id."""
@@ -384,7 +431,9 @@ class _Transaction:
         rid = make_recording_id(meta)
         staged = {row["recording_id"] for row in self.rows}
         if rid in staged:
-            raise DatasetError(f"two recordings in one ingest would both be named {rid!r}", path=meta.source_path)
+            raise DatasetError(
+                f"two recordings in one ingest would both be named {rid!r}", path=meta.source_path
+            )
         if rid in self._by_id:
             if meta.sha256 and self._by_id[rid] == meta.sha256:
                 self.result.skipped.append(rid)
@@ -472,7 +521,9 @@ def read_recording_file(file: str | Path) -> Recording:
         raise DatasetError(f"cannot read recording: {exc}", path=file) from None
     raw = (table.schema.metadata or {}).get(_META_KEY)
     if raw is None:
-        raise DatasetError("Parquet file carries no workbench metadata", path=file, field="workbench.meta")
+        raise DatasetError(
+            "Parquet file carries no workbench metadata", path=file, field="workbench.meta"
+        )
     return Recording(table.to_pandas(), RecordingMeta.from_json(raw.decode()))
 
 
@@ -480,7 +531,9 @@ def _read_info(path: Path) -> dict[str, Any]:
     """The checked content of ``dataset.json`` in a dataset folder."""
     for name in (_INFO, _CATALOG, _RECORDINGS):
         if (path / name).is_symlink():
-            raise DatasetError("is a symlink; a dataset's own files must lie in its folder", path=path / name)
+            raise DatasetError(
+                "is a symlink; a dataset's own files must lie in its folder", path=path / name
+            )
     info_file = path / _INFO
     if not info_file.is_file():
         raise DatasetError(f"not a dataset folder (no {_INFO})", path=path)
@@ -491,11 +544,15 @@ def _read_info(path: Path) -> dict[str, Any]:
     except (OSError, UnicodeDecodeError) as exc:
         raise DatasetError(f"cannot read: {exc}", path=info_file) from None
     if not isinstance(info, dict):
-        raise DatasetError(f"must hold a JSON object, not {_JSON_KINDS.get(type(info), 'null')}", path=info_file)
+        raise DatasetError(
+            f"must hold a JSON object, not {_JSON_KINDS.get(type(info), 'null')}", path=info_file
+        )
     version = info.get("schema_version")
     if version != SCHEMA_VERSION:
         raise DatasetError(
-            f"schema version {version!r} is not {SCHEMA_VERSION}", path=info_file, field="schema_version"
+            f"schema version {version!r} is not {SCHEMA_VERSION}",
+            path=info_file,
+            field="schema_version",
         )
     if not (path / _CATALOG).is_file():
         raise DatasetError(f"dataset has no {_CATALOG}", path=path)

@@ -140,7 +140,9 @@ class TactileLayout:
         if not isinstance(self.table, pd.DataFrame):
             raise ValueError("table must be a pandas DataFrame")
         if not isinstance(self.name, str) or self.name.splitlines() != [self.name.strip()]:
-            raise ValueError(f"name must be one non-empty line without surrounding spaces, got {self.name!r}")
+            raise ValueError(
+                f"name must be one non-empty line without surrounding spaces, got {self.name!r}"
+            )
         for field in ("n_rows", "n_cols"):
             value = getattr(self, field)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
@@ -149,7 +151,9 @@ class TactileLayout:
         if self.wrap_u_m is not None:
             wrap = float(self.wrap_u_m)
             if not np.isfinite(wrap) or wrap <= 0:
-                raise ValueError(f"wrap_u_m must be a positive length or None, got {self.wrap_u_m!r}")
+                raise ValueError(
+                    f"wrap_u_m must be a positive length or None, got {self.wrap_u_m!r}"
+                )
             object.__setattr__(self, "wrap_u_m", wrap)
         object.__setattr__(self, "table", self._validated(self.table))
 
@@ -179,15 +183,27 @@ class TactileLayout:
         fail("row", (rows < 0) | (rows >= self.n_rows), f"has a row outside [0, {self.n_rows})")
         fail("col", (cols < 0) | (cols >= self.n_cols), f"has a col outside [0, {self.n_cols})")
         expected = np.array([tactel_name(r, c) for r, c in zip(rows, cols)], dtype=object)
-        fail("tactel", out["tactel"].to_numpy() != expected, "is not named t_<row>_<col> after its cell")
+        fail(
+            "tactel",
+            out["tactel"].to_numpy() != expected,
+            "is not named t_<row>_<col> after its cell",
+        )
         fail("tactel", out["tactel"].duplicated().to_numpy(), "appears more than once")
         length = np.linalg.norm(out[["nx", "ny", "nz"]].to_numpy(), axis=1)
-        fail("nx", np.abs(length - 1.0) > _NORMAL_TOLERANCE, "has a normal (nx, ny, nz) that is not of unit length")
+        fail(
+            "nx",
+            np.abs(length - 1.0) > _NORMAL_TOLERANCE,
+            "has a normal (nx, ny, nz) that is not of unit length",
+        )
         fail("area_m2", out["area_m2"].to_numpy() <= 0, "has a non-positive area")
         fail("face", out["face"].to_numpy() < -1, "has a face id below -1")
         if self.wrap_u_m is not None:
             u = out["u_m"].to_numpy()
-            fail("u_m", (u < 0) | (u >= self.wrap_u_m), f"has u outside [0, wrap_u_m = {self.wrap_u_m})")
+            fail(
+                "u_m",
+                (u < 0) | (u >= self.wrap_u_m),
+                f"has u outside [0, wrap_u_m = {self.wrap_u_m})",
+            )
         return out[list(LAYOUT_COLUMNS)]
 
     def __eq__(self, other: object) -> bool:
@@ -235,7 +251,9 @@ class TactileLayout:
             labels = values.columns if isinstance(values, pd.DataFrame) else values.index
             missing = [t for t in self.tactels if t not in labels]
             if missing:
-                raise ValueError(f"values lack tactel(s) {missing[:5]}{' ...' if len(missing) > 5 else ''}")
+                raise ValueError(
+                    f"values lack tactel(s) {missing[:5]}{' ...' if len(missing) > 5 else ''}"
+                )
             return values[self.tactels].to_numpy(dtype=float)
         array = np.asarray(values, dtype=float)
         if array.ndim == 0 or array.shape[-1] != self.n_tactels:
@@ -244,7 +262,9 @@ class TactileLayout:
             )
         return array
 
-    def to_grid(self, values: np.ndarray | pd.DataFrame | pd.Series, fill: float = np.nan) -> np.ndarray:
+    def to_grid(
+        self, values: np.ndarray | pd.DataFrame | pd.Series, fill: float = np.nan
+    ) -> np.ndarray:
         """Arrange per-tactel values on the grid.
 
         Parameters
@@ -293,7 +313,9 @@ def _header_value(key: str, text: str, path: Path, line: int) -> object:
         if key == "wrap_u_m":
             return None if text.lower() == "none" else float(text)
     except ValueError:
-        raise IngestError(f"cannot read {key} from {text!r}", path=path, line=line, field=key) from None
+        raise IngestError(
+            f"cannot read {key} from {text!r}", path=path, line=line, field=key
+        ) from None
     return text
 
 
@@ -321,7 +343,9 @@ def read_layout(path: str | Path) -> TactileLayout:
     except OSError as error:
         raise IngestError(f"cannot read layout file: {error.strerror}", path=path) from None
     except UnicodeDecodeError as error:
-        raise IngestError(f"layout file is not UTF-8 text (byte {error.start})", path=path) from None
+        raise IngestError(
+            f"layout file is not UTF-8 text (byte {error.start})", path=path
+        ) from None
     lines = text.splitlines(keepends=True)
     meta: dict[str, object] = {}
     n_header = 0
@@ -341,7 +365,9 @@ def read_layout(path: str | Path) -> TactileLayout:
             dtype={"tactel": str},
         )
     except (pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise IngestError(f"cannot parse the tactel table: {error}", path=path, line=n_header + 1) from None
+        raise IngestError(
+            f"cannot parse the tactel table: {error}", path=path, line=n_header + 1
+        ) from None
     try:
         return TactileLayout(
             table=table,
@@ -352,7 +378,9 @@ def read_layout(path: str | Path) -> TactileLayout:
         )
     except ValueError as error:
         column = re.match(r"column '(\w+)'", str(error))
-        raise IngestError(str(error), path=path, field=column.group(1) if column else None) from None
+        raise IngestError(
+            str(error), path=path, field=column.group(1) if column else None
+        ) from None
 
 
 def write_layout(layout: TactileLayout, path: str | Path) -> Path:

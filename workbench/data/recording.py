@@ -23,8 +23,9 @@ from __future__ import annotations
 import dataclasses
 import json
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Final, Mapping
+from typing import Any, Final
 
 import numpy as np
 import pandas as pd
@@ -90,7 +91,7 @@ class RecordingMeta:
     sha256: str | None = None
     extra: Mapping[str, Any] = field(default_factory=dict)
 
-    def replace(self, **changes: Any) -> "RecordingMeta":
+    def replace(self, **changes: Any) -> RecordingMeta:
         """Return a copy with some fields changed."""
         return dataclasses.replace(self, **changes)
 
@@ -99,7 +100,7 @@ class RecordingMeta:
         return json.dumps(dataclasses.asdict(self), sort_keys=True, default=_json_default)
 
     @classmethod
-    def from_json(cls, text: str) -> "RecordingMeta":
+    def from_json(cls, text: str) -> RecordingMeta:
         """Inverse of :meth:`to_json`."""
         fields = json.loads(text)
         return cls(**fields)
@@ -187,11 +188,11 @@ class Recording:
         """The samples of ``columns`` (default: all channels) as a float array."""
         return self._samples[columns or self.channels()].to_numpy(dtype=float)
 
-    def with_meta(self, **changes: Any) -> "Recording":
+    def with_meta(self, **changes: Any) -> Recording:
         """Return the same samples with some metadata fields changed."""
         return Recording(self._samples, self._meta.replace(**changes))
 
-    def equals(self, other: "Recording") -> bool:
+    def equals(self, other: Recording) -> bool:
         """True when samples (values, columns, dtypes) and metadata are equal."""
         return (
             isinstance(other, Recording)
@@ -241,7 +242,9 @@ def _validate_meta(meta: RecordingMeta, where: str | None) -> None:
         raise ValidationError(str(exc), path=where, field="extra") from None
 
 
-def _validate_samples(samples: pd.DataFrame, meta: RecordingMeta, where: str | None) -> pd.DataFrame:
+def _validate_samples(
+    samples: pd.DataFrame, meta: RecordingMeta, where: str | None
+) -> pd.DataFrame:
     if not isinstance(samples, pd.DataFrame):
         raise ValidationError("samples must be a pandas DataFrame", path=where)
     if "time_s" not in samples.columns:
@@ -280,7 +283,9 @@ def _validate_samples(samples: pd.DataFrame, meta: RecordingMeta, where: str | N
     time = samples["time_s"].to_numpy(dtype=float)
     bad = ~np.isfinite(time)
     if bad.any():
-        raise ValidationError("time is not finite", path=where, frame=int(np.argmax(bad)), field="time_s")
+        raise ValidationError(
+            "time is not finite", path=where, frame=int(np.argmax(bad)), field="time_s"
+        )
     if len(time):
         low, high = plausible_range(meta.modality, meta.units["time_s"])
         with np.errstate(over="ignore"):  # a span too large for a double is infinite, and refused
@@ -330,7 +335,11 @@ def _outside(values: np.ndarray, low: float, high: float) -> np.ndarray:
 
 
 def _not_finite(value: float, meta: RecordingMeta, column: str) -> str:
-    return "infinite value" if np.isinf(value) else f"NaN value; the {meta.modality} modality allows no gaps"
+    return (
+        "infinite value"
+        if np.isinf(value)
+        else f"NaN value; the {meta.modality} modality allows no gaps"
+    )
 
 
 def _implausible(value: float, meta: RecordingMeta, column: str) -> str:

@@ -107,7 +107,11 @@ def check_recording_id(recording_id: object, *, path: str | Path | None = None) 
     in parts joined by single ``-``: no separator, no dot, nothing that
     could lead out of ``recordings/``.
     """
-    if not isinstance(recording_id, str) or len(recording_id) > MAX_ID_LENGTH or not _ID.fullmatch(recording_id):
+    if (
+        not isinstance(recording_id, str)
+        or len(recording_id) > MAX_ID_LENGTH
+        or not _ID.fullmatch(recording_id)
+    ):
         raise DatasetError(
             f"invalid recording id {recording_id!r}: ids are at most {MAX_ID_LENGTH} characters of "
             "[a-z0-9_] in parts joined by '-'",

@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import contextlib
 import math
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Final, Iterator
+from typing import Final
 
 import filelock
 
@@ -52,7 +53,9 @@ def writer_lock(folder: Path, wait_s: float = DEFAULT_WAIT_S) -> Iterator[None]:
         If ``wait_s`` is negative or not a number.
     """
     if not isinstance(wait_s, (int, float)) or math.isnan(wait_s) or wait_s < 0:
-        raise UsageError(f"the wait for the dataset lock must be 0 or more seconds, got {wait_s!r}", field="wait")
+        raise UsageError(
+            f"the wait for the dataset lock must be 0 or more seconds, got {wait_s!r}", field="wait"
+        )
     lock_file = folder / LOCK_NAME
     lock = filelock.FileLock(lock_file, timeout=wait_s, thread_local=False)
     try:
@@ -63,7 +66,9 @@ def writer_lock(folder: Path, wait_s: float = DEFAULT_WAIT_S) -> Iterator[None]:
             path=folder,
         ) from None
     except OSError as exc:
-        raise DatasetError(f"cannot take the writer lock: {exc.strerror or exc}", path=lock_file) from None
+        raise DatasetError(
+            f"cannot take the writer lock: {exc.strerror or exc}", path=lock_file
+        ) from None
     try:
         yield
     finally:

@@ -68,7 +68,9 @@ def _canonical(dq: np.ndarray) -> np.ndarray:
 def _to_rigid(dq: np.ndarray) -> RigidTransform:
     flat = dq.reshape(-1, 4)
     zeros = np.zeros(len(flat))
-    eight = np.column_stack([zeros, zeros, flat[:, 1], flat[:, 0], flat[:, 2], flat[:, 3], zeros, zeros])
+    eight = np.column_stack(
+        [zeros, zeros, flat[:, 1], flat[:, 0], flat[:, 2], flat[:, 3], zeros, zeros]
+    )
     return RigidTransform.from_dual_quat(eight)
 
 
@@ -82,7 +84,9 @@ def dq_identity(shape: tuple[int, ...] = ()) -> np.ndarray:
     return np.broadcast_to(np.array([1.0, 0.0, 0.0, 0.0]), tuple(shape) + (4,)).copy()
 
 
-def dq_from_planar(x: np.ndarray | float, y: np.ndarray | float, phi: np.ndarray | float) -> np.ndarray:
+def dq_from_planar(
+    x: np.ndarray | float, y: np.ndarray | float, phi: np.ndarray | float
+) -> np.ndarray:
     """Planar motion ``p -> R(phi) p + (x, y)`` as a 4-value dual quaternion.
 
     Parameters
@@ -175,7 +179,10 @@ def dq_apply(dq: np.ndarray, points_xy: np.ndarray) -> np.ndarray:
         raise ValueError(f"points_xy must have shape (..., 2), got {points.shape}")
     x, y, phi = dq_to_planar(dq)
     c, s = np.cos(phi), np.sin(phi)
-    return np.stack([c * points[..., 0] - s * points[..., 1] + x, s * points[..., 0] + c * points[..., 1] + y], -1)
+    return np.stack(
+        [c * points[..., 0] - s * points[..., 1] + x, s * points[..., 0] + c * points[..., 1] + y],
+        -1,
+    )
 
 
 def dq_to_pose3d(dq: np.ndarray, z: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -197,7 +204,9 @@ def dq_to_pose3d(dq: np.ndarray, z: np.ndarray | float = 0.0) -> tuple[np.ndarra
     """
     x, y, phi = dq_to_planar(dq)
     z = np.broadcast_to(np.asarray(z, dtype=float), x.shape)
-    quaternion = Rotation.from_rotvec(np.stack([np.zeros_like(phi), np.zeros_like(phi), phi], -1).reshape(-1, 3))
+    quaternion = Rotation.from_rotvec(
+        np.stack([np.zeros_like(phi), np.zeros_like(phi), phi], -1).reshape(-1, 3)
+    )
     return np.stack([x, y, z], -1), quaternion.as_quat().reshape(x.shape + (4,))
 
 
@@ -312,7 +321,9 @@ class PlanarPoseDistribution:
             raise ValueError(f"standard deviations must be finite and >= 0, got {tuple(sigmas)}")
         with np.errstate(divide="ignore"):
             kappa = 1.0 / sigmas[2] ** 2
-        return cls(mean_phi=0.0, kappa=kappa, gain=np.zeros((2, 2)), dual_cov=np.diag(sigmas[:2] ** 2) / 4)
+        return cls(
+            mean_phi=0.0, kappa=kappa, gain=np.zeros((2, 2)), dual_cov=np.diag(sigmas[:2] ** 2) / 4
+        )
 
     def parameter_matrix(self) -> np.ndarray:
         """The matrix ``C`` of Eq. 4, up to adding a multiple of the identity to ``C1``.
@@ -329,7 +340,9 @@ class PlanarPoseDistribution:
             ``dual_cov``), which no finite ``C`` represents.
         """
         if not np.isfinite(self.kappa) or np.linalg.eigvalsh(self.dual_cov).min() <= 0:
-            raise ValueError("a degenerate distribution (kappa = inf or singular dual_cov) has no finite C")
+            raise ValueError(
+                "a degenerate distribution (kappa = inf or singular dual_cov) has no finite C"
+            )
         c3 = -0.5 * np.linalg.inv(self.dual_cov)
         c12 = (-c3 @ self.gain).T
         cos_m, sin_m = np.cos(self.mean_phi), np.sin(self.mean_phi)
@@ -362,5 +375,7 @@ class PlanarPoseDistribution:
         else:
             phi = rng.vonmises(self.mean_phi, self.kappa, size=n)
         real = np.column_stack([np.cos(phi / 2), np.sin(phi / 2)])
-        dual = real @ self.gain.T + rng.multivariate_normal(np.zeros(2), self.dual_cov, size=n, method="eigh")
+        dual = real @ self.gain.T + rng.multivariate_normal(
+            np.zeros(2), self.dual_cov, size=n, method="eigh"
+        )
         return _canonical(np.column_stack([real, dual]))

@@ -79,7 +79,9 @@ def _transforms(position: np.ndarray, quaternion: np.ndarray) -> tuple[RigidTran
     return RigidTransform.from_components(safe_p, Rotation.from_quat(safe_q)), valid
 
 
-def _components(transform: RigidTransform, valid: np.ndarray, single: bool) -> tuple[np.ndarray, np.ndarray]:
+def _components(
+    transform: RigidTransform, valid: np.ndarray, single: bool
+) -> tuple[np.ndarray, np.ndarray]:
     translation, rotation = transform.as_components()
     position = np.where(valid[:, None], np.atleast_2d(translation), np.nan)
     quaternion = np.where(valid[:, None], np.atleast_2d(rotation.as_quat()), np.nan)
@@ -124,7 +126,10 @@ def invert_pose(position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarra
 
 
 def compose_poses(
-    position_a: np.ndarray, quaternion_a: np.ndarray, position_b: np.ndarray, quaternion_b: np.ndarray
+    position_a: np.ndarray,
+    quaternion_a: np.ndarray,
+    position_b: np.ndarray,
+    quaternion_b: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Composition ``T_a T_b``: pose ``b`` (given in frame ``a``) expressed in ``a``'s reference.
 
@@ -147,7 +152,10 @@ def compose_poses(
 
 
 def relative_pose(
-    position_a: np.ndarray, quaternion_a: np.ndarray, position_b: np.ndarray, quaternion_b: np.ndarray
+    position_a: np.ndarray,
+    quaternion_a: np.ndarray,
+    position_b: np.ndarray,
+    quaternion_b: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Pose of body A in the frame of body B, ``T_b^-1 T_a``, sample by sample.
 
@@ -181,7 +189,11 @@ def pose_to_matrix(position: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
 
 
 def _apply(
-    position: np.ndarray, quaternion: np.ndarray, vectors: np.ndarray, inverse: bool, translate: bool
+    position: np.ndarray,
+    quaternion: np.ndarray,
+    vectors: np.ndarray,
+    inverse: bool,
+    translate: bool,
 ) -> np.ndarray:
     vectors = np.asarray(vectors, dtype=float)
     if vectors.ndim == 0 or vectors.shape[-1] != 3:
@@ -199,9 +211,13 @@ def _apply(
             raise ValueError(f"{len(vectors)} point sets do not match {len(matrix)} poses")
         paired = vectors
     elif vectors.ndim in (1, 2):
-        paired = np.broadcast_to(vectors.reshape(1, -1, 3), (len(matrix), vectors.reshape(-1, 3).shape[0], 3))
+        paired = np.broadcast_to(
+            vectors.reshape(1, -1, 3), (len(matrix), vectors.reshape(-1, 3).shape[0], 3)
+        )
     else:
-        raise ValueError(f"with a pose batch, points must be (3,), (N, 3) or (T, N, 3), got {vectors.shape}")
+        raise ValueError(
+            f"with a pose batch, points must be (3,), (N, 3) or (T, N, 3), got {vectors.shape}"
+        )
     if inverse:
         moved = np.einsum("tji,tnj->tni", rotation, paired - translation[:, None, :])
     else:

@@ -164,7 +164,10 @@ def shell_uv(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     azimuth = np.mod(np.arctan2(np.where(valid, y, 0.0), np.where(valid, x, 1.0)), 2.0 * np.pi)
     face = np.minimum((azimuth / (2.0 * np.pi) * N_FACES).astype(int), N_FACES - 1)
     edge = _VERTICES_XY[face + 1] - _VERTICES_XY[face]
-    along = np.einsum("...i,...i->...", np.stack([x, y], -1) - _VERTICES_XY[face], edge) / FACE_WIDTH_M**2
+    along = (
+        np.einsum("...i,...i->...", np.stack([x, y], -1) - _VERTICES_XY[face], edge)
+        / FACE_WIDTH_M**2
+    )
     u = np.mod((face + np.clip(along, 0.0, 1.0)) * FACE_WIDTH_M, CIRCUMFERENCE_M)
     return np.where(valid, u, np.nan), np.where(valid, z + HEIGHT_M / 2.0, np.nan)
 
@@ -204,7 +207,9 @@ def iobject_layout() -> TactileLayout:
             "face": np.floor(u / FACE_WIDTH_M).astype(int),
         }
     )
-    return TactileLayout(table=table, name="iobject", n_rows=N_ROWS, n_cols=N_COLS, wrap_u_m=CIRCUMFERENCE_M)
+    return TactileLayout(
+        table=table, name="iobject", n_rows=N_ROWS, n_cols=N_COLS, wrap_u_m=CIRCUMFERENCE_M
+    )
 
 
 def iobject_mesh() -> trimesh.Trimesh:

@@ -17,7 +17,13 @@ import numpy as np
 
 from workbench.geometry import iobject as iobject_geometry
 from workbench.geometry import tools
-from workbench.geometry.primitives import box_mesh, cone_mesh, cylinder_mesh, sphere_mesh, torus_mesh
+from workbench.geometry.primitives import (
+    box_mesh,
+    cone_mesh,
+    cylinder_mesh,
+    sphere_mesh,
+    torus_mesh,
+)
 from workbench.geometry.rigid_object import Part, RigidObject
 from workbench.geometry.superquadric import Superquadric
 
@@ -41,15 +47,23 @@ def box(
     return RigidObject.from_parts("box", [Part("box", box_mesh(np.asarray(extents)), density)])
 
 
-def cylinder(radius: float = 0.035, height: float = 0.12, density: float = DEFAULT_DENSITY_KG_M3) -> RigidObject:
+def cylinder(
+    radius: float = 0.035, height: float = 0.12, density: float = DEFAULT_DENSITY_KG_M3
+) -> RigidObject:
     """Solid cylinder (64-gon prism) centred on the origin; feature ``axis`` (+z)."""
-    return RigidObject.from_parts("cylinder", [Part("cylinder", cylinder_mesh(radius, height), density)], _AXIS)
+    return RigidObject.from_parts(
+        "cylinder", [Part("cylinder", cylinder_mesh(radius, height), density)], _AXIS
+    )
 
 
-def cone(radius: float = 0.04, height: float = 0.10, density: float = DEFAULT_DENSITY_KG_M3) -> RigidObject:
+def cone(
+    radius: float = 0.04, height: float = 0.10, density: float = DEFAULT_DENSITY_KG_M3
+) -> RigidObject:
     """Solid cone, base centre at the origin; features ``axis`` (+z, towards the apex) and ``apex``."""
     features = {**_AXIS, "apex": [0.0, 0.0, height]}
-    return RigidObject.from_parts("cone", [Part("cone", cone_mesh(radius, height), density)], features)
+    return RigidObject.from_parts(
+        "cone", [Part("cone", cone_mesh(radius, height), density)], features
+    )
 
 
 def torus(
@@ -134,5 +148,7 @@ def make_object(name: str, **dims: float) -> RigidObject:
     parameters = inspect.signature(builder).parameters
     unknown = sorted(set(dims) - set(parameters))
     if unknown:
-        raise ValueError(f"object {name!r} has no dimension(s) {unknown}; it accepts {list(parameters)}")
+        raise ValueError(
+            f"object {name!r} has no dimension(s) {unknown}; it accepts {list(parameters)}"
+        )
     return builder(**dims)

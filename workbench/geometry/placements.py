@@ -24,8 +24,9 @@ __all__ = ["region_placements"]
 THUMB_DIRECTIONS = ("around", "along")
 
 
-def region_placements(region, n_along: int, n_around: int, *, thumb: str = "around", margin: float = 0.002
-                      ) -> tuple[np.ndarray, np.ndarray]:
+def region_placements(
+    region, n_along: int, n_around: int, *, thumb: str = "around", margin: float = 0.002
+) -> tuple[np.ndarray, np.ndarray]:
     """Placements on a grid over a box region around the ``z`` axis.
 
     Parameters
@@ -54,14 +55,18 @@ def region_placements(region, n_along: int, n_around: int, *, thumb: str = "arou
     """
     box = np.asarray(region, dtype=float)
     if box.shape != (2, 3) or not np.all(np.isfinite(box)) or np.any(box[0] > box[1]):
-        raise ValueError(f"region must be a finite (2, 3) box with lower <= upper, got {box.tolist()}")
+        raise ValueError(
+            f"region must be a finite (2, 3) box with lower <= upper, got {box.tolist()}"
+        )
     if n_along < 1 or n_around < 1:
         raise ValueError(f"n_along and n_around must be >= 1, got {n_along} and {n_around}")
     if thumb not in THUMB_DIRECTIONS:
         raise ValueError(f"thumb must be one of {THUMB_DIRECTIONS}, got {thumb!r}")
     if not margin >= 0:
         raise ValueError(f"margin must be >= 0, got {margin}")
-    heights = np.linspace(box[0, 2], box[1, 2], n_along) if n_along > 1 else np.array([box[:, 2].mean()])
+    heights = (
+        np.linspace(box[0, 2], box[1, 2], n_along) if n_along > 1 else np.array([box[:, 2].mean()])
+    )
     angles = 2.0 * np.pi * np.arange(n_around) / n_around
     radius = float(np.max(np.abs(box[:, :2]))) + margin
     z, phi = np.meshgrid(heights, angles, indexing="ij")

@@ -83,7 +83,9 @@ def torus_mesh(
     """Torus around the z axis centred on the origin; requires ``minor_radius < major_radius``."""
     _positive(major_radius=major_radius, minor_radius=minor_radius)
     if minor_radius >= major_radius:
-        raise ValueError(f"minor_radius ({minor_radius}) must be smaller than major_radius ({major_radius})")
+        raise ValueError(
+            f"minor_radius ({minor_radius}) must be smaller than major_radius ({major_radius})"
+        )
     return trimesh.creation.torus(
         major_radius=major_radius,
         minor_radius=minor_radius,
@@ -92,11 +94,15 @@ def torus_mesh(
     )
 
 
-def tube_mesh(inner_radius: float, outer_radius: float, height: float, sections: int = 64) -> trimesh.Trimesh:
+def tube_mesh(
+    inner_radius: float, outer_radius: float, height: float, sections: int = 64
+) -> trimesh.Trimesh:
     """Thick-walled tube (annulus extruded along z), centred on the origin."""
     _positive(inner_radius=inner_radius, outer_radius=outer_radius, height=height)
     if inner_radius >= outer_radius:
-        raise ValueError(f"inner_radius ({inner_radius}) must be smaller than outer_radius ({outer_radius})")
+        raise ValueError(
+            f"inner_radius ({inner_radius}) must be smaller than outer_radius ({outer_radius})"
+        )
     return trimesh.creation.annulus(
         r_min=inner_radius, r_max=outer_radius, height=height, sections=_sections(sections)
     )
@@ -122,7 +128,9 @@ def revolved_mesh(profile_rz: np.ndarray, sections: int = 64) -> trimesh.Trimesh
         raise ValueError("profile_rz must have r >= 0 and start and end on the axis (r = 0)")
     mesh = trimesh.creation.revolve(profile, sections=_sections(sections))
     if mesh.volume <= 0:
-        raise ValueError("profile_rz is traversed the wrong way round (the solid has negative volume)")
+        raise ValueError(
+            "profile_rz is traversed the wrong way round (the solid has negative volume)"
+        )
     return mesh
 
 

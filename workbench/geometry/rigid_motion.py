@@ -83,7 +83,9 @@ def inertial_wrench(
     """
     time_s = np.asarray(time_s, dtype=float)
     rotation = Rotation.from_quat(quaternions)
-    com = np.asarray(positions, dtype=float) + rotation.apply(np.asarray(center_of_mass_m, dtype=float))
+    com = np.asarray(positions, dtype=float) + rotation.apply(
+        np.asarray(center_of_mass_m, dtype=float)
+    )
     force = np.tile(-mass_kg * GRAVITY, (len(time_s), 1))
     torque = np.zeros_like(force)
     if include_inertia and len(time_s) > 1:
@@ -92,7 +94,9 @@ def inertial_wrench(
         omega = angular_velocity(rotation, dt, window)
         alpha = time_derivative(omega, dt, 1, window)
         matrices = rotation.as_matrix()
-        inertia_world = matrices @ np.asarray(inertia_kgm2, dtype=float) @ matrices.transpose(0, 2, 1)
+        inertia_world = (
+            matrices @ np.asarray(inertia_kgm2, dtype=float) @ matrices.transpose(0, 2, 1)
+        )
         torque = np.einsum("tij,tj->ti", inertia_world, alpha) + np.cross(
             omega, np.einsum("tij,tj->ti", inertia_world, omega)
         )

@@ -138,7 +138,10 @@ class RigidObject:
             inertia += scaled.moment_inertia_frame(at_center)
         inertia = (inertia + inertia.T) / 2
         components, vectors = trimesh.inertia.principal_axis(inertia)
-        checked = {key: _frozen(value) for key, value in cls._checked_features(name, features or {}).items()}
+        checked = {
+            key: _frozen(value)
+            for key, value in cls._checked_features(name, features or {}).items()
+        }
         return cls(
             name=name,
             mesh=trimesh.util.concatenate([part.mesh for part in parts]),
@@ -157,14 +160,20 @@ class RigidObject:
         for key, value in features.items():
             array = np.asarray(value, dtype=float)
             if not np.all(np.isfinite(array)) or array.shape not in ((3,), (2, 3)):
-                raise ValueError(f"object {name!r}: feature {key!r} must be finite (3,) or (2, 3), got {array.shape}")
+                raise ValueError(
+                    f"object {name!r}: feature {key!r} must be finite (3,) or (2, 3), got {array.shape}"
+                )
             if key.endswith(("_normal", "_axis", "_direction")) or key == "axis":
                 length = np.linalg.norm(array)
                 if array.shape != (3,) or length == 0:
-                    raise ValueError(f"object {name!r}: direction feature {key!r} must be a non-zero (3,) vector")
+                    raise ValueError(
+                        f"object {name!r}: direction feature {key!r} must be a non-zero (3,) vector"
+                    )
                 array = array / length
             if key.endswith("_region") and (array.shape != (2, 3) or np.any(array[0] > array[1])):
-                raise ValueError(f"object {name!r}: region {key!r} must be (2, 3) with lower <= upper corner")
+                raise ValueError(
+                    f"object {name!r}: region {key!r} must be (2, 3) with lower <= upper corner"
+                )
             checked[key] = array
         return checked
 

@@ -99,7 +99,11 @@ class Superquadric:
         norm = np.linalg.norm(quaternion) if quaternion.shape == (4,) else np.nan
         if not np.isfinite(norm) or norm == 0:
             raise ValueError(f"quaternion must be a non-zero (x, y, z, w), got {self.quaternion!r}")
-        for name, value in (("semi_axes", axes), ("position", position), ("quaternion", quaternion / norm)):
+        for name, value in (
+            ("semi_axes", axes),
+            ("position", position),
+            ("quaternion", quaternion / norm),
+        ):
             value.setflags(write=False)
             object.__setattr__(self, name, value)
 
@@ -119,7 +123,16 @@ class Superquadric:
         """
         a1, a2, a3 = self.semi_axes
         b1, b2 = self.beta1, self.beta2
-        return float(2.0 * a1 * a2 * a3 * b1 * b2 * beta_function(b1 / 2 + 1, b1) * beta_function(b2 / 2, b2 / 2))
+        return float(
+            2.0
+            * a1
+            * a2
+            * a3
+            * b1
+            * b2
+            * beta_function(b1 / 2 + 1, b1)
+            * beta_function(b2 / 2, b2 / 2)
+        )
 
     def to_model(self, points: np.ndarray) -> np.ndarray:
         """World points ``(..., 3)`` in model coordinates."""
@@ -148,9 +161,13 @@ class Superquadric:
             Shape ``broadcast(v, u).shape + (3,)``, m.
         """
         v, u = np.broadcast_arrays(np.asarray(v, dtype=float), np.asarray(u, dtype=float))
-        return self.to_world(self._model_surface(np.cos(v) * np.cos(u), np.cos(v) * np.sin(u), np.sin(v)))
+        return self.to_world(
+            self._model_surface(np.cos(v) * np.cos(u), np.cos(v) * np.sin(u), np.sin(v))
+        )
 
-    def _model_surface(self, cos_v_cos_u: np.ndarray, cos_v_sin_u: np.ndarray, sin_v: np.ndarray) -> np.ndarray:
+    def _model_surface(
+        self, cos_v_cos_u: np.ndarray, cos_v_sin_u: np.ndarray, sin_v: np.ndarray
+    ) -> np.ndarray:
         """Eq. 1 in the model frame from the direction cosines of ``(v, u)``."""
         cos_v = np.hypot(cos_v_cos_u, cos_v_sin_u)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -247,9 +264,9 @@ class Superquadric:
         numpy.ndarray
             Same shape, unit vectors in the world frame; NaN at the centre.
         """
-        return self.rotation.apply(self._model_normals(self.to_model(points)).reshape(-1, 3)).reshape(
-            np.shape(points)
-        )
+        return self.rotation.apply(
+            self._model_normals(self.to_model(points)).reshape(-1, 3)
+        ).reshape(np.shape(points))
 
     def mesh(self, n_v: int = 48, n_u: int = 96) -> trimesh.Trimesh:
         """Watertight triangle mesh of the surface in the world frame.
@@ -275,7 +292,10 @@ class Superquadric:
         return trimesh.Trimesh(vertices=self.to_world(local), faces=sphere.faces, process=True)
 
     def sample_surface(
-        self, n: int, seed: int | np.random.Generator | None = None, mesh_resolution: tuple[int, int] = (64, 128)
+        self,
+        n: int,
+        seed: int | np.random.Generator | None = None,
+        mesh_resolution: tuple[int, int] = (64, 128),
     ) -> tuple[np.ndarray, np.ndarray]:
         """Draw roughly area-uniform points on the surface, with their normals.
 

@@ -49,17 +49,19 @@ __all__ = [
 ]
 
 #: Densities of the materials the tools are made of, kg/m^3 (handbook values), read-only.
-DENSITY_KG_M3: Mapping[str, float] = MappingProxyType({
-    "cedar": 450.0,  # incense cedar, pencil wood
-    "pencil_lead": 2100.0,  # graphite-clay core
-    "steel": 7850.0,  # blades, hammer heads, screwdriver shafts
-    "polypropylene": 905.0,  # knife and screwdriver handles
-    "hickory": 830.0,  # hammer handles
-    "glass": 2500.0,  # soda-lime glass: bulb globe and insulator
-    "aluminium": 2700.0,  # lamp base shell
-    "porcelain": 2400.0,  # cup
-    "stoneware": 2300.0,  # mug
-})
+DENSITY_KG_M3: Mapping[str, float] = MappingProxyType(
+    {
+        "cedar": 450.0,  # incense cedar, pencil wood
+        "pencil_lead": 2100.0,  # graphite-clay core
+        "steel": 7850.0,  # blades, hammer heads, screwdriver shafts
+        "polypropylene": 905.0,  # knife and screwdriver handles
+        "hickory": 830.0,  # hammer handles
+        "glass": 2500.0,  # soda-lime glass: bulb globe and insulator
+        "aluminium": 2700.0,  # lamp base shell
+        "porcelain": 2400.0,  # cup
+        "stoneware": 2300.0,  # mug
+    }
+)
 
 
 def _moved(mesh: trimesh.Trimesh, z: float) -> trimesh.Trimesh:
@@ -79,7 +81,10 @@ def _check(condition: bool, message: str) -> None:
 
 
 def pencil(
-    length: float = 0.175, across_flats: float = 0.0074, tip_length: float = 0.018, core_diameter: float = 0.002
+    length: float = 0.175,
+    across_flats: float = 0.0074,
+    tip_length: float = 0.018,
+    core_diameter: float = 0.002,
 ) -> RigidObject:
     """A sharpened hexagonal wooden pencil.
 
@@ -105,7 +110,9 @@ def pencil(
     hex_area = 1.5 * np.sqrt(3.0) * radius**2
     core_area = np.pi * core_diameter**2 / 4
     _check(0 < core_area < hex_area, "core_diameter must be positive and fit inside the hexagon")
-    density = (DENSITY_KG_M3["cedar"] * (hex_area - core_area) + DENSITY_KG_M3["pencil_lead"] * core_area) / hex_area
+    density = (
+        DENSITY_KG_M3["cedar"] * (hex_area - core_area) + DENSITY_KG_M3["pencil_lead"] * core_area
+    ) / hex_area
     body_length = length - tip_length
     body = _moved(cylinder_mesh(radius, body_length, sections=6), z=body_length / 2)
     tip = _moved(cone_mesh(radius, tip_length, sections=6), z=body_length)
@@ -143,15 +150,25 @@ def knife(
         edge moves into the material), ``tip``, ``axis`` (+z),
         ``thumb_region`` (the 40 mm of handle next to the blade).
     """
-    _check(blade_width <= handle_width and blade_thickness <= handle_thickness, "the blade must fit the handle's end")
+    _check(
+        blade_width <= handle_width and blade_thickness <= handle_thickness,
+        "the blade must fit the handle's end",
+    )
     handle = _slab(
-        (-handle_thickness / 2, -handle_width / 2, 0.0), (handle_thickness / 2, handle_width / 2, handle_length)
+        (-handle_thickness / 2, -handle_width / 2, 0.0),
+        (handle_thickness / 2, handle_width / 2, handle_length),
     )
     end = handle_length + blade_length
-    blade = _slab((-blade_thickness / 2, -blade_width / 2, handle_length), (blade_thickness / 2, blade_width / 2, end))
+    blade = _slab(
+        (-blade_thickness / 2, -blade_width / 2, handle_length),
+        (blade_thickness / 2, blade_width / 2, end),
+    )
     return RigidObject.from_parts(
         "knife",
-        [Part("handle", handle, DENSITY_KG_M3["polypropylene"]), Part("blade", blade, DENSITY_KG_M3["steel"])],
+        [
+            Part("handle", handle, DENSITY_KG_M3["polypropylene"]),
+            Part("blade", blade, DENSITY_KG_M3["steel"]),
+        ],
         {
             "edge": [[0.0, -blade_width / 2, handle_length], [0.0, -blade_width / 2, end]],
             "blade_normal": [1.0, 0.0, 0.0],
@@ -188,10 +205,15 @@ def hammer(
     """
     handle = _moved(cylinder_mesh(handle_radius, handle_length), z=handle_length / 2)
     top = handle_length + head_height
-    head = _slab((-head_length / 2, -head_width / 2, handle_length), (head_length / 2, head_width / 2, top))
+    head = _slab(
+        (-head_length / 2, -head_width / 2, handle_length), (head_length / 2, head_width / 2, top)
+    )
     return RigidObject.from_parts(
         "hammer",
-        [Part("handle", handle, DENSITY_KG_M3["hickory"]), Part("head", head, DENSITY_KG_M3["steel"])],
+        [
+            Part("handle", handle, DENSITY_KG_M3["hickory"]),
+            Part("head", head, DENSITY_KG_M3["steel"]),
+        ],
         {
             "head_face_center": [head_length / 2, 0.0, handle_length + head_height / 2],
             "head_face_normal": [1.0, 0.0, 0.0],
@@ -228,8 +250,12 @@ def screwdriver(
     shaft_end = handle_length + shaft_length
     end = shaft_end + tip_length
     handle = _moved(cylinder_mesh(handle_radius, handle_length), z=handle_length / 2)
-    shaft = _moved(cylinder_mesh(shaft_radius, shaft_length, sections=32), z=handle_length + shaft_length / 2)
-    blade = _slab((-tip_thickness / 2, -shaft_radius, shaft_end), (tip_thickness / 2, shaft_radius, end))
+    shaft = _moved(
+        cylinder_mesh(shaft_radius, shaft_length, sections=32), z=handle_length + shaft_length / 2
+    )
+    blade = _slab(
+        (-tip_thickness / 2, -shaft_radius, shaft_end), (tip_thickness / 2, shaft_radius, end)
+    )
     return RigidObject.from_parts(
         "screwdriver",
         [
@@ -241,7 +267,10 @@ def screwdriver(
             "tip": [0.0, 0.0, end],
             "axis": [0.0, 0.0, 1.0],
             "blade_normal": [1.0, 0.0, 0.0],
-            "thumb_region": [[-handle_radius, -handle_radius, 0.0], [handle_radius, handle_radius, handle_length]],
+            "thumb_region": [
+                [-handle_radius, -handle_radius, 0.0],
+                [handle_radius, handle_radius, handle_length],
+            ],
         },
     )
 
@@ -296,15 +325,26 @@ def light_bulb(
     )
 
 
-def _vessel(radius: float, height: float, wall: float, base: float, sections: int) -> trimesh.Trimesh:
+def _vessel(
+    radius: float, height: float, wall: float, base: float, sections: int
+) -> trimesh.Trimesh:
     """Open cylindrical vessel standing on ``z = 0``: base disc and wall, one solid of revolution."""
     _check(0 < wall < radius and 0 < base < height, "wall and base must be thinner than the vessel")
     inner = radius - wall
-    profile = [[0.0, 0.0], [radius, 0.0], [radius, height], [inner, height], [inner, base], [0.0, base]]
+    profile = [
+        [0.0, 0.0],
+        [radius, 0.0],
+        [radius, height],
+        [inner, height],
+        [inner, base],
+        [0.0, base],
+    ]
     return revolved_mesh(np.array(profile), sections=sections)
 
 
-def cup(radius: float = 0.0375, height: float = 0.09, wall: float = 0.003, base: float = 0.005) -> RigidObject:
+def cup(
+    radius: float = 0.0375, height: float = 0.09, wall: float = 0.003, base: float = 0.005
+) -> RigidObject:
     """A porcelain cup without a handle, standing on its base at ``z = 0``.
 
     Returns
@@ -363,7 +403,10 @@ def mug(
     outer = radius + handle_reach
     bottom_bar = _slab((radius, -half, handle_bottom), (outer, half, handle_bottom + handle_bar))
     top_bar = _slab((radius, -half, handle_top - handle_bar), (outer, half, handle_top))
-    upright = _slab((outer - handle_bar, -half, handle_bottom + handle_bar), (outer, half, handle_top - handle_bar))
+    upright = _slab(
+        (outer - handle_bar, -half, handle_bottom + handle_bar),
+        (outer, half, handle_top - handle_bar),
+    )
     density = DENSITY_KG_M3["stoneware"]
     return RigidObject.from_parts(
         "mug",

@@ -16,27 +16,73 @@ the torque scale ``lambda`` explicit; quaternions are (x, y, z, w).
 from .cones import friction_cone_edges, tangent_basis
 from .epsilon import EpsilonQuality, epsilon_quality
 from .hull import WrenchHull
-from .measures import (VOLUME_BUDGET, QualityMeasures, VolumeBudgetError, centroid_distance,
-                       contact_volume, grasp_matrix_singular_values, quality_measures,
-                       quality_measures_batch)
+from .measures import (
+    VOLUME_BUDGET,
+    QualityMeasures,
+    VolumeBudgetError,
+    centroid_distance,
+    contact_volume,
+    grasp_matrix_singular_values,
+    quality_measures,
+    quality_measures_batch,
+)
 from .pose_deviation import deviation_score, pose_deviation, pose_deviation_score
 from .reduction import hull_contacts
 from .skewness import principal_axis, skewness
-from .task import (BARRETT_MAX_FORCE, TaskWrenchSet, coverage_curve, k0, k_max,
-                   task_ball_quality, task_coverage, task_coverage_batch,
-                   task_ellipsoid_quality)
-from .wrench_space import (grasp_epsilon_quality, grasp_wrench_space, grasp_wrenches,
-                           minkowski_sum_vertices)
+from .task import (
+    BARRETT_MAX_FORCE,
+    TaskWrenchSet,
+    coverage_curve,
+    k0,
+    k_max,
+    task_ball_quality,
+    task_coverage,
+    task_coverage_batch,
+    task_ellipsoid_quality,
+)
+from .wrench_space import (
+    grasp_epsilon_quality,
+    grasp_wrench_space,
+    grasp_wrenches,
+    minkowski_sum_vertices,
+)
 from .wrenches import default_torque_scale, grasp_matrix, primitive_wrenches, scale_torques
 
 __all__ = [
-    "BARRETT_MAX_FORCE", "VOLUME_BUDGET", "EpsilonQuality", "QualityMeasures", "TaskWrenchSet",
-    "VolumeBudgetError", "WrenchHull",
-    "centroid_distance", "contact_volume", "coverage_curve", "default_torque_scale",
-    "deviation_score", "epsilon_quality", "friction_cone_edges", "grasp_epsilon_quality",
-    "grasp_matrix", "grasp_matrix_singular_values", "grasp_wrench_space", "grasp_wrenches",
-    "hull_contacts", "k0", "k_max", "minkowski_sum_vertices", "pose_deviation",
-    "pose_deviation_score", "primitive_wrenches", "principal_axis", "quality_measures",
-    "quality_measures_batch", "scale_torques", "skewness", "tangent_basis", "task_ball_quality",
-    "task_coverage", "task_coverage_batch", "task_ellipsoid_quality",
+    "BARRETT_MAX_FORCE",
+    "VOLUME_BUDGET",
+    "EpsilonQuality",
+    "QualityMeasures",
+    "TaskWrenchSet",
+    "VolumeBudgetError",
+    "WrenchHull",
+    "centroid_distance",
+    "contact_volume",
+    "coverage_curve",
+    "default_torque_scale",
+    "deviation_score",
+    "epsilon_quality",
+    "friction_cone_edges",
+    "grasp_epsilon_quality",
+    "grasp_matrix",
+    "grasp_matrix_singular_values",
+    "grasp_wrench_space",
+    "grasp_wrenches",
+    "hull_contacts",
+    "k0",
+    "k_max",
+    "minkowski_sum_vertices",
+    "pose_deviation",
+    "pose_deviation_score",
+    "primitive_wrenches",
+    "principal_axis",
+    "quality_measures",
+    "quality_measures_batch",
+    "scale_torques",
+    "skewness",
+    "tangent_basis",
+    "task_ball_quality",
+    "task_coverage",
+    "task_coverage_batch",
+    "task_ellipsoid_quality",
 ]

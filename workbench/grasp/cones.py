@@ -63,8 +63,9 @@ def tangent_basis(normals, tangents=None) -> tuple[np.ndarray, np.ndarray]:
     return t1, np.cross(n, t1)
 
 
-def friction_cone_edges(normals, mu: float, n_edges: int = 8, unit_edges: bool = False,
-                        *, tangents=None) -> np.ndarray:
+def friction_cone_edges(
+    normals, mu: float, n_edges: int = 8, unit_edges: bool = False, *, tangents=None
+) -> np.ndarray:
     """Edges of the linearised friction cone at each contact.
 
     Parameters
@@ -101,8 +102,10 @@ def friction_cone_edges(normals, mu: float, n_edges: int = 8, unit_edges: bool =
         return np.empty((0, int(n_edges), 3))
     t1, t2 = tangent_basis(n, tangents)
     theta = 2.0 * np.pi * np.arange(int(n_edges)) / int(n_edges)
-    radial = (np.cos(theta)[None, :, None] * t1[:, None, :]
-              + np.sin(theta)[None, :, None] * t2[:, None, :])
+    radial = (
+        np.cos(theta)[None, :, None] * t1[:, None, :]
+        + np.sin(theta)[None, :, None] * t2[:, None, :]
+    )
     edges = n[:, None, :] + mu * radial
     if unit_edges:
         edges /= np.sqrt(1.0 + mu * mu)

@@ -81,13 +81,26 @@ def contact_wrenches(
     if include_inertia and inertia_kgm2 is None:
         raise ValueError("include_inertia needs the tool's inertia tensor")
     _, body = inertial_wrench(
-        time_s, positions, quaternions, mass_kg, center_of_mass_m, inertia, window=window, include_inertia=include_inertia
+        time_s,
+        positions,
+        quaternions,
+        mass_kg,
+        center_of_mass_m,
+        inertia,
+        window=window,
+        include_inertia=include_inertia,
     )
-    return np.hstack([force + rotation.inv().apply(body[:, :3]), torque + rotation.inv().apply(body[:, 3:])])
+    return np.hstack(
+        [force + rotation.inv().apply(body[:, :3]), torque + rotation.inv().apply(body[:, 3:])]
+    )
 
 
 def disturbance_sample(
-    wrenches: np.ndarray, *, max_samples: int | None = None, mask: np.ndarray | None = None, seed: int = 0
+    wrenches: np.ndarray,
+    *,
+    max_samples: int | None = None,
+    mask: np.ndarray | None = None,
+    seed: int = 0,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The task wrench distribution: observations and their weights, optionally subsampled.
 
@@ -111,7 +124,11 @@ def disturbance_sample(
     if mask is not None:
         observations = observations[np.asarray(mask, dtype=bool)]
     if max_samples is not None and len(observations) > max_samples:
-        keep = np.sort(np.random.default_rng(seed).choice(len(observations), max_samples, replace=False))
+        keep = np.sort(
+            np.random.default_rng(seed).choice(len(observations), max_samples, replace=False)
+        )
         observations = observations[keep]
-    weights = np.full(len(observations), 1.0 / len(observations)) if len(observations) else np.empty(0)
+    weights = (
+        np.full(len(observations), 1.0 / len(observations)) if len(observations) else np.empty(0)
+    )
     return observations, weights

@@ -135,14 +135,20 @@ def epsilon_quality(wrenches, *, rtol: float = 1e-9, tol: float | None = None) -
         return _from_full_hull(x, rtol, limit)
     subset, normal, offset = found
     closure = offset > limit
-    return EpsilonQuality(q1=offset if closure else 0.0, force_closure=closure, normal=normal,
-                          offset=offset, subset=np.sort(span.first[subset]))
+    return EpsilonQuality(
+        q1=offset if closure else 0.0,
+        force_closure=closure,
+        normal=normal,
+        offset=offset,
+        subset=np.sort(span.first[subset]),
+    )
 
 
 def _without_interior(dim: int, subset: np.ndarray) -> EpsilonQuality:
     """The answer for a set without a ``d``-dimensional interior."""
-    return EpsilonQuality(q1=0.0, force_closure=False, normal=np.full(dim, np.nan),
-                          offset=-np.inf, subset=subset)
+    return EpsilonQuality(
+        q1=0.0, force_closure=False, normal=np.full(dim, np.nan), offset=-np.inf, subset=subset
+    )
 
 
 def _from_full_hull(x: np.ndarray, rtol: float, tol: float) -> EpsilonQuality:
@@ -151,9 +157,13 @@ def _from_full_hull(x: np.ndarray, rtol: float, tol: float) -> EpsilonQuality:
     if not hull.is_full_dimensional:
         return _without_interior(x.shape[1], hull.vertices)
     nearest = int(np.argmin(hull.offsets))
-    return EpsilonQuality(q1=hull.q1, force_closure=hull.force_closure,
-                          normal=hull.normals[nearest], offset=hull.min_offset,
-                          subset=hull.vertices)
+    return EpsilonQuality(
+        q1=hull.q1,
+        force_closure=hull.force_closure,
+        normal=hull.normals[nearest],
+        offset=hull.min_offset,
+        subset=hull.vertices,
+    )
 
 
 def _spanning_subset(span: AffineSpan, rtol: float) -> np.ndarray | None:

@@ -64,12 +64,38 @@ INSIDE, OUTSIDE, UNDECIDED = 1, 0, -1
 """States returned by :meth:`CentralFan.locate`."""
 
 
-@kernel(array(float64, 2, True), array(float64, 1, True), float64, array(float64, 3, True),
-        array(float64, 1, True), array(boolean, 1, True), array(int64, 2, True),
-        array(float64, 2, True), array(float64, 1, True), float64, float64, float64, int64,
-        array(int8, 1))
-def _walk(x, norms, ball, inverses, residual, degenerate, neighbors, normals, limits, eps, k,
-          slack, max_steps, state):  # pragma: no cover - compiled
+@kernel(
+    array(float64, 2, True),
+    array(float64, 1, True),
+    float64,
+    array(float64, 3, True),
+    array(float64, 1, True),
+    array(boolean, 1, True),
+    array(int64, 2, True),
+    array(float64, 2, True),
+    array(float64, 1, True),
+    float64,
+    float64,
+    float64,
+    int64,
+    array(int8, 1),
+)
+def _walk(
+    x,
+    norms,
+    ball,
+    inverses,
+    residual,
+    degenerate,
+    neighbors,
+    normals,
+    limits,
+    eps,
+    k,
+    slack,
+    max_steps,
+    state,
+):  # pragma: no cover - compiled
     """Walk every point of ``x`` in turn from where the previous one was located; fill ``state``.
 
     ``ball``: norms at most this are inside (the inscribed ball of ``k W``);
@@ -187,8 +213,15 @@ class CentralFan:
     preconditions (full dimension, origin strictly inside).
     """
 
-    def __init__(self, vertices: np.ndarray, neighbors: np.ndarray, normals: np.ndarray,
-                 offsets: np.ndarray, eps: float, tol: float):
+    def __init__(
+        self,
+        vertices: np.ndarray,
+        neighbors: np.ndarray,
+        normals: np.ndarray,
+        offsets: np.ndarray,
+        eps: float,
+        tol: float,
+    ):
         self.vertices = np.ascontiguousarray(vertices, dtype=float)
         self.neighbors = np.ascontiguousarray(neighbors, dtype=np.int64)
         self.normals = np.ascontiguousarray(normals, dtype=float)
@@ -201,8 +234,9 @@ class CentralFan:
         self.residual = np.empty(count)
         _invert(self.vertices, self.inverses, self.degenerate, self.residual)
 
-    def locate(self, x: np.ndarray, norms: np.ndarray, k: float, *, max_steps: int = 64
-               ) -> np.ndarray:
+    def locate(
+        self, x: np.ndarray, norms: np.ndarray, k: float, *, max_steps: int = 64
+    ) -> np.ndarray:
         """Whether each row of ``x`` is in ``k W``: 1 inside, 0 outside, -1 undecided.
 
         Parameters
@@ -223,7 +257,20 @@ class CentralFan:
         limits = facet_limits(self.offsets, self.tol, k)
         state = np.empty(len(x), dtype=np.int8)
         ball = k * self.eps * (1.0 - _MARGIN)
-        _walk(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(norms, dtype=float),
-              ball, self.inverses, self.residual, self.degenerate, self.neighbors, self.normals,
-              limits, self.eps, float(k), _MARGIN * k * self.radius, int(max_steps), state)
+        _walk(
+            np.ascontiguousarray(x, dtype=float),
+            np.ascontiguousarray(norms, dtype=float),
+            ball,
+            self.inverses,
+            self.residual,
+            self.degenerate,
+            self.neighbors,
+            self.normals,
+            limits,
+            self.eps,
+            float(k),
+            _MARGIN * k * self.radius,
+            int(max_steps),
+            state,
+        )
         return state

@@ -62,8 +62,9 @@ RELATIVE_SLACK = 1e-12
 """Relative widening of the facet limits in membership tests (see :meth:`WrenchHull.limits`)."""
 
 
-def check_point_set(points, rtol: float, tol: float | None, name: str
-                    ) -> tuple[np.ndarray, float, float]:
+def check_point_set(
+    points, rtol: float, tol: float | None, name: str
+) -> tuple[np.ndarray, float, float]:
     """Validate a point set and its tolerances as :class:`WrenchHull` takes them.
 
     Returns
@@ -200,7 +201,7 @@ def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
     span = affine_span(x, rtol)
     if span.rank == 0:
         return span.first[:1]
-    inside = span.centred @ span.basis[:span.rank].T
+    inside = span.centred @ span.basis[: span.rank].T
     if span.rank == 1:
         return _segment_ends(span.first, inside[:, 0])
     built = quickhull(inside)
@@ -262,8 +263,13 @@ class WrenchHull:
             self._raw = (np.empty((0, self.dim)), np.empty(0))
             return
         span = affine_span(x, self.rtol)
-        first, center, centred, vt, rank = (span.first, span.center, span.centred, span.basis,
-                                            span.rank)
+        first, center, centred, vt, rank = (
+            span.first,
+            span.center,
+            span.centred,
+            span.basis,
+            span.rank,
+        )
         if rank == self.dim:
             built = self._full(centred, first)
             if built is None:
@@ -306,9 +312,14 @@ class WrenchHull:
             except QhullError:
                 continue
             self.qhull_options = "default" if options is None else options
-            return Triangulation(hull.simplices, hull.neighbors, hull.equations[:, :-1],
-                                 -hull.equations[:, -1], np.sort(hull.vertices),
-                                 float(hull.volume))
+            return Triangulation(
+                hull.simplices,
+                hull.neighbors,
+                hull.equations[:, :-1],
+                -hull.equations[:, -1],
+                np.sort(hull.vertices),
+                float(hull.volume),
+            )
         return None
 
     def _flat(self, centred, first, vt, rank):
@@ -323,8 +334,10 @@ class WrenchHull:
             self.vertices = first[:1]
             lifted, sub_offsets = np.empty((0, self.dim)), np.empty(0)
         equalities = np.concatenate([normal_space, -normal_space])
-        return (np.concatenate([lifted, equalities]),
-                np.concatenate([sub_offsets, np.zeros(len(equalities))]))
+        return (
+            np.concatenate([lifted, equalities]),
+            np.concatenate([sub_offsets, np.zeros(len(equalities))]),
+        )
 
     # --- facets -----------------------------------------------------------------
     @cached_property
@@ -449,9 +462,10 @@ class WrenchHull:
         lo, hi = np.empty(len(q)), np.empty(len(q))
         step = _chunk_rows(len(self.normals))
         for start in range(0, len(q), step):
-            block = q[start:start + step]
-            lo[start:start + len(block)], hi[start:start + len(block)] = scale_interval(
-                self.normals @ block.T, self.offsets + self.tol)
+            block = q[start : start + step]
+            lo[start : start + len(block)], hi[start : start + len(block)] = scale_interval(
+                self.normals @ block.T, self.offsets + self.tol
+            )
         return lo, hi
 
     def gauge(self, x) -> np.ndarray:
@@ -518,9 +532,9 @@ def violation(normals: np.ndarray, limits: np.ndarray, x: np.ndarray) -> np.ndar
         return out
     step = _chunk_rows(len(normals))
     for start in range(0, len(x), step):
-        block = normals @ x[start:start + step].T
+        block = normals @ x[start : start + step].T
         block -= limits[:, None]
-        np.max(block, axis=0, out=out[start:start + step])
+        np.max(block, axis=0, out=out[start : start + step])
     return out
 
 

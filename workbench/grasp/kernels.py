@@ -36,8 +36,8 @@ from __future__ import annotations
 
 import signal
 import threading
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Callable, Iterator
 
 from numba import njit
 from numba.core import types
@@ -45,8 +45,19 @@ from numba.core import types
 __all__ = ["DEFERRED_SIGNALS", "Kernel", "array", "helper", "kernel", "signals_deferred"]
 
 DEFERRED_SIGNALS = tuple(
-    getattr(signal, name) for name in ("SIGINT", "SIGALRM", "SIGVTALRM", "SIGPROF", "SIGHUP",
-                                       "SIGTERM", "SIGUSR1", "SIGUSR2") if hasattr(signal, name))
+    getattr(signal, name)
+    for name in (
+        "SIGINT",
+        "SIGALRM",
+        "SIGVTALRM",
+        "SIGPROF",
+        "SIGHUP",
+        "SIGTERM",
+        "SIGUSR1",
+        "SIGUSR2",
+    )
+    if hasattr(signal, name)
+)
 """Signals held back while a kernel compiles (those a handler may turn into an exception)."""
 
 

@@ -112,8 +112,9 @@ def contact_volume(points) -> float:
     return WrenchHull(p).volume if len(p) >= 4 else 0.0
 
 
-def grasp_matrix_singular_values(points, *, center_of_mass, torque_scale: float | None = None
-                                 ) -> np.ndarray:
+def grasp_matrix_singular_values(
+    points, *, center_of_mass, torque_scale: float | None = None
+) -> np.ndarray:
     """The six singular values of the grasp matrix, largest first, missing ones as 0.
 
     Parameters
@@ -135,16 +136,29 @@ def grasp_matrix_singular_values(points, *, center_of_mass, torque_scale: float 
     values = np.zeros(6)
     if g.shape[1]:
         s = np.linalg.svd(g, compute_uv=False)
-        values[:len(s)] = s
+        values[: len(s)] = s
     return values
 
 
-def quality_measures(points, normals, *, mu: float, n_edges: int = 8, center_of_mass,
-                     torque_scale: float | None = None, surface_points=None,
-                     model: str = "l1", unit_edges: bool = False, soft_finger: bool = False,
-                     torsional_friction: float | None = None, tangents=None,
-                     reduce: bool = True, rtol: float = 1e-9, volume: bool = True,
-                     volume_budget: int = VOLUME_BUDGET) -> QualityMeasures:
+def quality_measures(
+    points,
+    normals,
+    *,
+    mu: float,
+    n_edges: int = 8,
+    center_of_mass,
+    torque_scale: float | None = None,
+    surface_points=None,
+    model: str = "l1",
+    unit_edges: bool = False,
+    soft_finger: bool = False,
+    torsional_friction: float | None = None,
+    tangents=None,
+    reduce: bool = True,
+    rtol: float = 1e-9,
+    volume: bool = True,
+    volume_budget: int = VOLUME_BUDGET,
+) -> QualityMeasures:
     """Q1-Q6 and force closure of one grasp.
 
     Parameters
@@ -194,20 +208,36 @@ def quality_measures(points, normals, *, mu: float, n_edges: int = 8, center_of_
     p = as_points(points, "points")
     c = as_vector(center_of_mass, "center_of_mass")
     if torque_scale is None:
-        lam = (default_torque_scale(c, points=p, surface_points=surface_points)
-               if len(p) or surface_points is not None else 1.0)
+        lam = (
+            default_torque_scale(c, points=p, surface_points=surface_points)
+            if len(p) or surface_points is not None
+            else 1.0
+        )
     else:
         lam = check_positive(torque_scale, "torque_scale")
-    wrenches = grasp_wrenches(p, normals, mu=mu, n_edges=n_edges, center_of_mass=c,
-                              torque_scale=lam, model=model, reduce=reduce, rtol=rtol,
-                              unit_edges=unit_edges, soft_finger=soft_finger,
-                              torsional_friction=torsional_friction, tangents=tangents)
+    wrenches = grasp_wrenches(
+        p,
+        normals,
+        mu=mu,
+        n_edges=n_edges,
+        center_of_mass=c,
+        torque_scale=lam,
+        model=model,
+        reduce=reduce,
+        rtol=rtol,
+        unit_edges=unit_edges,
+        soft_finger=soft_finger,
+        torsional_friction=torsional_friction,
+        tangents=tangents,
+    )
     if volume:
         if len(wrenches) > volume_budget:
             raise VolumeBudgetError(
                 f"Q2 needs the whole hull of {len(wrenches)} wrenches, more than the budget of "
                 f"{volume_budget}; pass volume=False to skip Q2 (Q1 and force closure stay "
-                f"exact) or a larger volume_budget", field="volume_budget")
+                f"exact) or a larger volume_budget",
+                field="volume_budget",
+            )
         hull = WrenchHull(wrenches, rtol=rtol)
         q1, q2, closure = hull.q1, hull.volume, hull.force_closure
     else:
@@ -215,13 +245,22 @@ def quality_measures(points, normals, *, mu: float, n_edges: int = 8, center_of_
         q1, q2, closure = found.q1, float("nan"), found.force_closure
     s = grasp_matrix_singular_values(p, center_of_mass=c, torque_scale=lam)
     q6 = float(s[-1] / s[0]) if s[0] > 0.0 else float("nan")
-    return QualityMeasures(q1=q1, q2=q2, q3=centroid_distance(p, c), q4=contact_volume(p),
-                           q5=float(s[-1]), q6=q6, force_closure=closure, n_contacts=len(p),
-                           torque_scale=lam)
+    return QualityMeasures(
+        q1=q1,
+        q2=q2,
+        q3=centroid_distance(p, c),
+        q4=contact_volume(p),
+        q5=float(s[-1]),
+        q6=q6,
+        force_closure=closure,
+        n_contacts=len(p),
+        torque_scale=lam,
+    )
 
 
-def quality_measures_batch(points, normals, *, center_of_mass, torque_scale=None,
-                           surface_points=None, **options) -> pd.DataFrame:
+def quality_measures_batch(
+    points, normals, *, center_of_mass, torque_scale=None, surface_points=None, **options
+) -> pd.DataFrame:
     """Quality measures of many grasps (or tactile frames), one row per grasp.
 
     Grasps with identical contacts, centre of mass and torque scale are
@@ -254,16 +293,20 @@ def quality_measures_batch(points, normals, *, center_of_mass, torque_scale=None
     centres = np.broadcast_to(centres, (len(points), 3)) if centres.ndim == 1 else centres
     if centres.shape != (len(points), 3):
         raise ValueError(f"center_of_mass must have shape (3,) or ({len(points)}, 3)")
-    scales = ([None] * len(points) if torque_scale is None
-              else np.broadcast_to(np.asarray(torque_scale, dtype=float), (len(points),)))
+    scales = (
+        [None] * len(points)
+        if torque_scale is None
+        else np.broadcast_to(np.asarray(torque_scale, dtype=float), (len(points),))
+    )
     computed: dict[tuple, dict] = {}
     rows = []
     for p, n, c, lam in zip(points, normals, centres, scales):
         p, n = as_points(p, "points"), as_points(n, "normals")
         key = (p.tobytes(), n.tobytes(), c.tobytes(), lam)
         if key not in computed:
-            computed[key] = quality_measures(p, n, center_of_mass=c, torque_scale=lam,
-                                             surface_points=surface_points, **options).as_dict()
+            computed[key] = quality_measures(
+                p, n, center_of_mass=c, torque_scale=lam, surface_points=surface_points, **options
+            ).as_dict()
         rows.append(computed[key])
     columns = list(QualityMeasures.__dataclass_fields__)
     frame = pd.DataFrame(rows, columns=columns)

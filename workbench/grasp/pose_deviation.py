@@ -22,8 +22,9 @@ from scipy.spatial.transform import Rotation
 from ._validation import as_points, check_positive
 
 
-def pose_deviation(position, orientation, reference_position, reference_orientation
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def pose_deviation(
+    position, orientation, reference_position, reference_orientation
+) -> tuple[np.ndarray, np.ndarray]:
     """Position and orientation deviations ``(delta_p, delta_o)`` of paper 002 Eq. 12.
 
     Parameters
@@ -51,11 +52,13 @@ def pose_deviation(position, orientation, reference_position, reference_orientat
     try:
         p, p_ref, q, q_ref = (np.broadcast_to(x, (count, x.shape[1])) for x in (p, p_ref, q, q_ref))
     except ValueError as error:
-        raise ValueError("positions and orientations must have 1 or the same number of rows") \
-            from error
+        raise ValueError(
+            "positions and orientations must have 1 or the same number of rows"
+        ) from error
     delta_p = np.linalg.norm(p - p_ref, axis=1)
-    delta_o = np.atleast_1d((Rotation.from_quat(q_ref).inv() * Rotation.from_quat(q))
-                            .magnitude() / 2.0)
+    delta_o = np.atleast_1d(
+        (Rotation.from_quat(q_ref).inv() * Rotation.from_quat(q)).magnitude() / 2.0
+    )
     return delta_p, delta_o
 
 
@@ -76,9 +79,15 @@ def deviation_score(deviation, limit: float) -> np.ndarray:
     return np.clip(1.0 - d / limit, 0.0, None)
 
 
-def pose_deviation_score(position, orientation, reference_position, reference_orientation, *,
-                         position_limit: float, orientation_limit: float
-                         ) -> tuple[np.ndarray, np.ndarray]:
+def pose_deviation_score(
+    position,
+    orientation,
+    reference_position,
+    reference_orientation,
+    *,
+    position_limit: float,
+    orientation_limit: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """Position and orientation scores of paper 002 Eq. 11-12.
 
     Parameters
@@ -95,6 +104,7 @@ def pose_deviation_score(position, orientation, reference_position, reference_or
     score_p, score_o : numpy.ndarray, shape (n,)
         In [0, 1]; 1 is no deviation.
     """
-    delta_p, delta_o = pose_deviation(position, orientation, reference_position,
-                                      reference_orientation)
+    delta_p, delta_o = pose_deviation(
+        position, orientation, reference_position, reference_orientation
+    )
     return deviation_score(delta_p, position_limit), deviation_score(delta_o, orientation_limit)

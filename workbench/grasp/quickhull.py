@@ -163,19 +163,22 @@ def quickhull(points, tol: float | None = None) -> Triangulation | None:
         return None
     keys, capacity = vertex_keys(n), min(SLOTS_PER_POINT * n + 1024, MAX_FACETS)
     while True:
-        status, topo, geo, alive, count = _build(x, start, normals, offsets, interior, limit,
-                                                 keys, capacity)
+        status, topo, geo, alive, count = _build(
+            x, start, normals, offsets, interior, limit, keys, capacity
+        )
         if status != _FULL or capacity == MAX_FACETS:
             break
         capacity = min(4 * capacity, MAX_FACETS)
     if status != _OK:
         return None
     simplices, neighbors, normals, offsets, is_vertex, volume, ok = _finish(
-        x, topo, geo, alive, count, interior, CHECK_FACTOR * limit)
+        x, topo, geo, alive, count, interior, CHECK_FACTOR * limit
+    )
     if not ok:
         return None
-    return Triangulation(simplices, neighbors, normals, offsets, np.flatnonzero(is_vertex),
-                         float(volume))
+    return Triangulation(
+        simplices, neighbors, normals, offsets, np.flatnonzero(is_vertex), float(volume)
+    )
 
 
 def vertex_keys(n: int) -> np.ndarray:
@@ -188,7 +191,7 @@ def vertex_keys(n: int) -> np.ndarray:
     return _key_table(max(10, int(n - 1).bit_length()))[:n]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _key_table(bits: int) -> np.ndarray:
     """``2**bits`` vertex keys (one table per size class, so a call costs no generator)."""
     keys = np.random.default_rng(KEY_SEED).integers(0, 2**64, size=1 << bits, dtype=np.uint64)
@@ -217,7 +220,7 @@ def _initial_simplex(x, tol):
     n, d = x.shape
     start = np.zeros(d + 1, np.int64)
     normals = np.zeros((d + 1, d))
-    rows = np.zeros((4, d + 1))     # one allocation routine for the vectors (each is compiled)
+    rows = np.zeros((4, d + 1))  # one allocation routine for the vectors (each is compiled)
     offsets, interior, mean, direction = rows[0], rows[1, :d], rows[2, :d], rows[3, :d]
     for q in range(n):
         for c in range(d):
@@ -347,23 +350,68 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
     topo = np.empty((capacity, 2 * d + 4), np.int32)
     geo = np.empty((capacity, d + 2))
     alive = np.empty(capacity, np.bool_)
-    lists = np.empty((5, capacity), np.int64)      # free, queue, visible, created, heap items
-    values = np.empty((2, capacity))               # far, heap keys
-    following = np.full(n, -1, np.int64)           # next point in the same outside set
+    lists = np.empty((5, capacity), np.int64)  # free, queue, visible, created, heap items
+    values = np.empty((2, capacity))  # far, heap keys
+    following = np.full(n, -1, np.int64)  # next point in the same outside set
     corner = np.zeros(n, np.bool_)
     corner[start] = True
-    status, count = _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive,
-                           lists, values, following, corner, np.empty(d, np.int64),
-                           np.empty((d, d)))
+    status, count = _place(
+        x,
+        start,
+        normals0,
+        offsets0,
+        interior,
+        tol,
+        keys,
+        topo,
+        geo,
+        alive,
+        lists,
+        values,
+        following,
+        corner,
+        np.empty(d, np.int64),
+        np.empty((d, d)),
+    )
     return status, topo, geo, alive, count
 
 
-@kernel(_POINTS, array(int64, 1, True), array(float64, 2, True), array(float64, 1, True),
-        array(float64, 1, True), float64, array(uint64, 1, True), array(int32, 2),
-        array(float64, 2), array(boolean, 1), array(int64, 2), array(float64, 2),
-        array(int64, 1), array(boolean, 1, True), array(int64, 1), array(float64, 2))
-def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, lists, values,
-           following, corner, own, work):  # pragma: no cover - compiled
+@kernel(
+    _POINTS,
+    array(int64, 1, True),
+    array(float64, 2, True),
+    array(float64, 1, True),
+    array(float64, 1, True),
+    float64,
+    array(uint64, 1, True),
+    array(int32, 2),
+    array(float64, 2),
+    array(boolean, 1),
+    array(int64, 2),
+    array(float64, 2),
+    array(int64, 1),
+    array(boolean, 1, True),
+    array(int64, 1),
+    array(float64, 2),
+)
+def _place(
+    x,
+    start,
+    normals0,
+    offsets0,
+    interior,
+    tol,
+    keys,
+    topo,
+    geo,
+    alive,
+    lists,
+    values,
+    following,
+    corner,
+    own,
+    work,
+):  # pragma: no cover - compiled
     """The loop of :func:`_build` in the arrays it allocated; returns ``(status, count)``.
 
     ``own`` holds the new simplex over each ridge of a facet, ``work`` is
@@ -376,7 +424,7 @@ def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, 
     far, heap_keys = values[0], values[1]
     table = np.zeros(1 << 14, np.int64).reshape(1 << 12, 4)  # step, key, facet, position
     n_free, count = 0, d + 1
-    n_heap = np.int64(0)                         # not a literal: one compilation of _push, _pop
+    n_heap = np.int64(0)  # not a literal: one compilation of _push, _pop
     for i in range(d + 1):
         k = 0
         for j in range(d + 1):
@@ -423,7 +471,7 @@ def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, 
             visible[n_visible] = f
             n_visible += 1
             for j in range(d):
-                g = np.int64(topo[f, d + j])   # one compilation of _height
+                g = np.int64(topo[f, d + j])  # one compilation of _height
                 mark = geo[g, d + 1]
                 if mark != step and mark != -step:
                     mark = step if _height(geo, g, point, d) > tol else -step
@@ -445,7 +493,7 @@ def _place(x, start, normals0, offsets0, interior, tol, keys, topo, geo, alive, 
         for a in range(n_visible):
             f = visible[a]
             above = _height(geo, f, point, d)
-            total = np.uint64(0)                 # key of f's vertex set
+            total = np.uint64(0)  # key of f's vertex set
             for c in range(d):
                 total += keys[topo[f, c]]
             for j in range(d):
@@ -667,17 +715,54 @@ def _finish(x, topo, geo, alive, count, interior, check_tol):
     normals = np.empty((len(live), d))
     offsets = np.empty(len(live))
     is_vertex = np.zeros(n, np.bool_)
-    volume, ok = _check(x, topo, geo, live, slot, interior, check_tol, simplices, neighbors,
-                        normals, offsets, is_vertex, np.empty((d, d)))
+    volume, ok = _check(
+        x,
+        topo,
+        geo,
+        live,
+        slot,
+        interior,
+        check_tol,
+        simplices,
+        neighbors,
+        normals,
+        offsets,
+        is_vertex,
+        np.empty((d, d)),
+    )
     return simplices, neighbors, normals, offsets, is_vertex, volume, ok
 
 
-@kernel(_POINTS, array(int32, 2, True), array(float64, 2), array(int64, 1, True),
-        array(int64, 1, True), array(float64, 1, True), float64, array(int32, 2),
-        array(int32, 2), array(float64, 2), array(float64, 1), array(boolean, 1),
-        array(float64, 2))
-def _check(x, topo, geo, live, slot, interior, check_tol, simplices, neighbors, normals, offsets,
-           is_vertex, work):  # pragma: no cover - compiled
+@kernel(
+    _POINTS,
+    array(int32, 2, True),
+    array(float64, 2),
+    array(int64, 1, True),
+    array(int64, 1, True),
+    array(float64, 1, True),
+    float64,
+    array(int32, 2),
+    array(int32, 2),
+    array(float64, 2),
+    array(float64, 1),
+    array(boolean, 1),
+    array(float64, 2),
+)
+def _check(
+    x,
+    topo,
+    geo,
+    live,
+    slot,
+    interior,
+    check_tol,
+    simplices,
+    neighbors,
+    normals,
+    offsets,
+    is_vertex,
+    work,
+):  # pragma: no cover - compiled
     """Fill the arrays :func:`_finish` allocated; returns ``(volume, ok)``.
 
     ``live`` are the slots of the live simplices in order, ``slot`` their new
@@ -695,7 +780,7 @@ def _check(x, topo, geo, live, slot, interior, check_tol, simplices, neighbors, 
             if neighbors[s, j] < 0:
                 return 0.0, False
             is_vertex[simplices[s, j]] = True
-    volume, carry = 0.0, 0.0                # Neumaier's compensated sum
+    volume, carry = 0.0, 0.0  # Neumaier's compensated sum
     for s in range(m):
         f = live[s]
         if _height(geo, f, interior, d) >= 0.0:

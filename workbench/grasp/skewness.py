@@ -67,6 +67,9 @@ def skewness(palm_normal, axis) -> float | np.ndarray:
     v, u = np.broadcast_arrays(v, u)
     gamma = np.arccos(np.clip(np.sum(u * v, axis=1), -1.0, 1.0))
     quarter = np.pi / 4.0
-    q = np.select([gamma <= quarter, gamma <= 2 * quarter, gamma <= 3 * quarter],
-                  [gamma, np.pi / 2.0 - gamma, gamma - np.pi / 2.0], np.pi - gamma)
+    q = np.select(
+        [gamma <= quarter, gamma <= 2 * quarter, gamma <= 3 * quarter],
+        [gamma, np.pi / 2.0 - gamma, gamma - np.pi / 2.0],
+        np.pi - gamma,
+    )
     return float(q[0]) if single else q

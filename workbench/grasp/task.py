@@ -119,8 +119,11 @@ class TaskWrenchSet:
         weight = _as_weights(weights, len(w))
         norms = np.linalg.norm(w, axis=1)
         directions = w / np.where(norms > 0.0, norms, 1.0)[:, None]
-        self.order = (cKDTree(directions, leafsize=_LEAF_SIZE).indices.astype(int)
-                      if len(w) else np.empty(0, dtype=int))
+        self.order = (
+            cKDTree(directions, leafsize=_LEAF_SIZE).indices.astype(int)
+            if len(w)
+            else np.empty(0, dtype=int)
+        )
         self.wrenches = np.ascontiguousarray(w[self.order])
         self.weights, self.norms = weight[self.order], norms[self.order]
         self.total_weight = float(weight.sum())
@@ -239,8 +242,9 @@ def k_max(hull_or_wrenches, task_wrenches) -> float:
     return top if top <= float(np.min(hi)) else float("inf")
 
 
-def coverage_curve(hull_or_wrenches, task_wrenches, k=None, weights=None
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def coverage_curve(
+    hull_or_wrenches, task_wrenches, k=None, weights=None
+) -> tuple[np.ndarray, np.ndarray]:
     """The coverage ``Q(k)`` as a function of the scale ``k``.
 
     Parameters

@@ -27,9 +27,9 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import combinations
-from typing import Sequence
 
 import numpy as np
 import pandas as pd
@@ -43,8 +43,17 @@ from .task import TaskWrenchSet
 from .wrench_space import grasp_wrench_space
 from .wrenches import scale_torques
 
-__all__ = ["CoverageScore", "Demonstration", "demonstration", "first_reversal", "gravity_wrenches",
-           "rank_agreement", "required_wrenches", "two_stage_selection", "weighted_selection"]
+__all__ = [
+    "CoverageScore",
+    "Demonstration",
+    "demonstration",
+    "first_reversal",
+    "gravity_wrenches",
+    "rank_agreement",
+    "required_wrenches",
+    "two_stage_selection",
+    "weighted_selection",
+]
 
 
 def gravity_wrenches(quaternions: np.ndarray, mass_kg: float) -> np.ndarray:
@@ -105,8 +114,14 @@ _POSE = ["tool.x_m", "tool.y_m", "tool.z_m"], ["tool.qx", "tool.qy", "tool.qz", 
 _WRENCH = ["fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"]
 
 
-def demonstration(samples: pd.DataFrame, extra: dict, *, inertia_kgm2: np.ndarray | None = None,
-                  include_inertia: bool = False, include_gravity: bool = False) -> Demonstration:
+def demonstration(
+    samples: pd.DataFrame,
+    extra: dict,
+    *,
+    inertia_kgm2: np.ndarray | None = None,
+    include_inertia: bool = False,
+    include_gravity: bool = False,
+) -> Demonstration:
     """The disturbances of one haptic recording (paper 000 Eq. 6 with ``w_n`` compensated).
 
     Parameters
@@ -133,20 +148,34 @@ def demonstration(samples: pd.DataFrame, extra: dict, *, inertia_kgm2: np.ndarra
     ----------
     .. [1] Paper 000, Sec. 2.2 and Eq. 6.
     """
-    missing = [c for c in ["time_s", *_POSE[0], *_POSE[1], *_WRENCH, "contact"] if c not in samples.columns]
+    missing = [
+        c for c in ["time_s", *_POSE[0], *_POSE[1], *_WRENCH, "contact"] if c not in samples.columns
+    ]
     if missing:
         raise ValueError(f"samples lack the columns {missing}")
     tool = extra["tool"]
     time_s = samples["time_s"].to_numpy(dtype=float)
-    positions, quaternions = samples[_POSE[0]].to_numpy(dtype=float), samples[_POSE[1]].to_numpy(dtype=float)
-    disturbances = contact_wrenches(time_s, positions, quaternions, samples[_WRENCH].to_numpy(dtype=float),
-                                    wrench_frame=extra["wrench_frame"],
-                                    wrench_point_m=np.asarray(extra["wrench_point_m"], dtype=float),
-                                    mass_kg=float(tool["mass_kg"]), center_of_mass_m=np.asarray(tool["com_m"], dtype=float),
-                                    inertia_kgm2=inertia_kgm2, include_inertia=include_inertia)
+    positions, quaternions = (
+        samples[_POSE[0]].to_numpy(dtype=float),
+        samples[_POSE[1]].to_numpy(dtype=float),
+    )
+    disturbances = contact_wrenches(
+        time_s,
+        positions,
+        quaternions,
+        samples[_WRENCH].to_numpy(dtype=float),
+        wrench_frame=extra["wrench_frame"],
+        wrench_point_m=np.asarray(extra["wrench_point_m"], dtype=float),
+        mass_kg=float(tool["mass_kg"]),
+        center_of_mass_m=np.asarray(tool["com_m"], dtype=float),
+        inertia_kgm2=inertia_kgm2,
+        include_inertia=include_inertia,
+    )
     if include_gravity:
         disturbances = disturbances + gravity_wrenches(quaternions, float(tool["mass_kg"]))
-    return Demonstration(time_s, positions, quaternions, disturbances, samples["contact"].to_numpy() > 0)
+    return Demonstration(
+        time_s, positions, quaternions, disturbances, samples["contact"].to_numpy() > 0
+    )
 
 
 def required_wrenches(disturbances: np.ndarray, torque_scale: float) -> np.ndarray:
@@ -207,10 +236,14 @@ class CoverageScore:
 
     def hull(self, points: np.ndarray, normals: np.ndarray):
         """The grasp wrench space of the contacts (:class:`~workbench.grasp.hull.WrenchHull`)."""
-        return grasp_wrench_space(np.asarray(points, dtype=float).reshape(-1, 3),
-                                  np.asarray(normals, dtype=float).reshape(-1, 3), mu=self.mu,
-                                  n_edges=self.n_edges, center_of_mass=np.asarray(self.center_of_mass, dtype=float),
-                                  torque_scale=self.torque_scale)
+        return grasp_wrench_space(
+            np.asarray(points, dtype=float).reshape(-1, 3),
+            np.asarray(normals, dtype=float).reshape(-1, 3),
+            mu=self.mu,
+            n_edges=self.n_edges,
+            center_of_mass=np.asarray(self.center_of_mass, dtype=float),
+            torque_scale=self.torque_scale,
+        )
 
     def __call__(self, points: np.ndarray, normals: np.ndarray) -> float:
         if len(np.asarray(points).reshape(-1, 3)) < 2:
@@ -224,8 +257,14 @@ def _check_columns(candidates: pd.DataFrame, columns: Sequence[str]) -> None:
         raise ValueError(f"candidates lack the columns {missing}")
 
 
-def two_stage_selection(candidates: pd.DataFrame, n_candidates: int, *, coverage: str = "q_w",
-                        effort: str = "q_e", feasible: str = "feasible") -> pd.DataFrame:
+def two_stage_selection(
+    candidates: pd.DataFrame,
+    n_candidates: int,
+    *,
+    coverage: str = "q_w",
+    effort: str = "q_e",
+    feasible: str = "feasible",
+) -> pd.DataFrame:
     """Paper 001's sequential rule: the best ``n_candidates`` by coverage, the feasible ones, least effort.
 
     Parameters
@@ -257,14 +296,22 @@ def two_stage_selection(candidates: pd.DataFrame, n_candidates: int, *, coverage
     table = candidates.sort_values(coverage, ascending=False, kind="stable").reset_index(drop=True)
     table["coverage_rank"] = np.arange(1, len(table) + 1)
     table["stage1"] = table["coverage_rank"] <= n_candidates
-    eligible = table["stage1"] & table[feasible].astype(bool) & np.isfinite(table[effort].astype(float))
+    eligible = (
+        table["stage1"] & table[feasible].astype(bool) & np.isfinite(table[effort].astype(float))
+    )
     table["effort_rank"] = table[effort].where(eligible).rank(method="first")
     table["chosen"] = table["effort_rank"] == 1
     return table
 
 
-def weighted_selection(candidates: pd.DataFrame, weight: float, *, coverage: str = "q_w", effort: str = "q_e",
-                       feasible: str = "feasible") -> pd.DataFrame:
+def weighted_selection(
+    candidates: pd.DataFrame,
+    weight: float,
+    *,
+    coverage: str = "q_w",
+    effort: str = "q_e",
+    feasible: str = "feasible",
+) -> pd.DataFrame:
     """The weighted sum of paper 001: ``S = weight * Q_w' + (1 - weight) * (1 - Q_e')``.
 
     ``Q_w'`` and ``Q_e'`` are min-max normalised over the feasible candidates
@@ -300,15 +347,22 @@ def weighted_selection(candidates: pd.DataFrame, weight: float, *, coverage: str
         return (values - values.min()) / span if span > 0 else values * 0.0
 
     table["score"] = weight * normalised(coverage) + (1.0 - weight) * (1.0 - normalised(effort))
-    table = table.sort_values("score", ascending=False, kind="stable", na_position="last").reset_index(drop=True)
+    table = table.sort_values(
+        "score", ascending=False, kind="stable", na_position="last"
+    ).reset_index(drop=True)
     table["chosen"] = False
     if ok.any():
         table.loc[0, "chosen"] = True
     return table
 
 
-def rank_agreement(frame: pd.DataFrame, measures: Sequence[str], *, by: str | None = None,
-                   lower_is_better: Sequence[str] = ()) -> pd.DataFrame:
+def rank_agreement(
+    frame: pd.DataFrame,
+    measures: Sequence[str],
+    *,
+    by: str | None = None,
+    lower_is_better: Sequence[str] = (),
+) -> pd.DataFrame:
     """Spearman and Kendall rank correlation of each pair of measures over the same grasps.
 
     Measures listed in ``lower_is_better`` (an effort) are negated first, so a
@@ -350,10 +404,16 @@ def rank_agreement(frame: pd.DataFrame, measures: Sequence[str], *, by: str | No
             if len(x) >= 3 and np.ptp(x) > 0 and np.ptp(y) > 0:
                 rho, rho_p = spearmanr(x, y)
                 tau, tau_p = kendalltau(x, y)
-                row.update(spearman_rho=float(rho), spearman_p=float(rho_p), kendall_tau=float(tau),
-                           kendall_p=float(tau_p))
+                row.update(
+                    spearman_rho=float(rho),
+                    spearman_p=float(rho_p),
+                    kendall_tau=float(tau),
+                    kendall_p=float(tau_p),
+                )
             else:
-                row.update(spearman_rho=np.nan, spearman_p=np.nan, kendall_tau=np.nan, kendall_p=np.nan)
+                row.update(
+                    spearman_rho=np.nan, spearman_p=np.nan, kendall_tau=np.nan, kendall_p=np.nan
+                )
             rows.append({by: key, **row} if by else row)
     return pd.DataFrame(rows)
 
@@ -392,5 +452,5 @@ def first_reversal(k: np.ndarray, q_a: np.ndarray, q_b: np.ndarray, start: float
     at = int(np.searchsorted(k, start, side="right")) - 1
     if at < 0 or not q_a[at] > q_b[at]:
         return float("nan")
-    later = np.flatnonzero(q_b[at + 1:] > q_a[at + 1:])
+    later = np.flatnonzero(q_b[at + 1 :] > q_a[at + 1 :])
     return float(k[at + 1 + later[0]]) if len(later) else float("nan")

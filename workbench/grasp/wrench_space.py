@@ -50,9 +50,19 @@ def minkowski_sum_vertices(point_sets, *, rtol: float = 1e-9) -> np.ndarray:
     return total
 
 
-def grasp_wrenches(points, normals, *, mu: float, n_edges: int = 8, center_of_mass,
-                   torque_scale: float | None = None, model: str = "l1", reduce: bool = True,
-                   rtol: float = 1e-9, **wrench_options) -> np.ndarray:
+def grasp_wrenches(
+    points,
+    normals,
+    *,
+    mu: float,
+    n_edges: int = 8,
+    center_of_mass,
+    torque_scale: float | None = None,
+    model: str = "l1",
+    reduce: bool = True,
+    rtol: float = 1e-9,
+    **wrench_options,
+) -> np.ndarray:
     """Points whose convex hull is the grasp wrench space of a set of contacts.
 
     Parameters are those of :func:`grasp_wrench_space`.
@@ -77,8 +87,16 @@ def grasp_wrenches(points, normals, *, mu: float, n_edges: int = 8, center_of_ma
         keep = hull_contacts(p, n, tangents)
         p, n = p[keep], n[keep]
         tangents = None if tangents is None else as_points(tangents, "tangents")[keep]
-    wrenches = primitive_wrenches(p, n, mu=mu, n_edges=n_edges, center_of_mass=c,
-                                  torque_scale=lam, tangents=tangents, **wrench_options)
+    wrenches = primitive_wrenches(
+        p,
+        n,
+        mu=mu,
+        n_edges=n_edges,
+        center_of_mass=c,
+        torque_scale=lam,
+        tangents=tangents,
+        **wrench_options,
+    )
     if model == "linf" and len(p):
         per_contact = wrenches.reshape(len(p), -1, 6)
         zero = np.zeros((1, 6))
@@ -86,9 +104,19 @@ def grasp_wrenches(points, normals, *, mu: float, n_edges: int = 8, center_of_ma
     return wrenches
 
 
-def grasp_wrench_space(points, normals, *, mu: float, n_edges: int = 8, center_of_mass,
-                       torque_scale: float | None = None, model: str = "l1",
-                       reduce: bool = True, rtol: float = 1e-9, **wrench_options) -> WrenchHull:
+def grasp_wrench_space(
+    points,
+    normals,
+    *,
+    mu: float,
+    n_edges: int = 8,
+    center_of_mass,
+    torque_scale: float | None = None,
+    model: str = "l1",
+    reduce: bool = True,
+    rtol: float = 1e-9,
+    **wrench_options,
+) -> WrenchHull:
     """Grasp wrench space of a set of contacts.
 
     Parameters
@@ -119,16 +147,36 @@ def grasp_wrench_space(points, normals, *, mu: float, n_edges: int = 8, center_o
     WrenchHull
         The hull of :func:`grasp_wrenches`.
     """
-    return WrenchHull(grasp_wrenches(points, normals, mu=mu, n_edges=n_edges,
-                                     center_of_mass=center_of_mass, torque_scale=torque_scale,
-                                     model=model, reduce=reduce, rtol=rtol, **wrench_options),
-                      rtol=rtol)
+    return WrenchHull(
+        grasp_wrenches(
+            points,
+            normals,
+            mu=mu,
+            n_edges=n_edges,
+            center_of_mass=center_of_mass,
+            torque_scale=torque_scale,
+            model=model,
+            reduce=reduce,
+            rtol=rtol,
+            **wrench_options,
+        ),
+        rtol=rtol,
+    )
 
 
-def grasp_epsilon_quality(points, normals, *, mu: float, n_edges: int = 8, center_of_mass,
-                          torque_scale: float | None = None, model: str = "l1",
-                          reduce: bool = True, rtol: float = 1e-9,
-                          **wrench_options) -> EpsilonQuality:
+def grasp_epsilon_quality(
+    points,
+    normals,
+    *,
+    mu: float,
+    n_edges: int = 8,
+    center_of_mass,
+    torque_scale: float | None = None,
+    model: str = "l1",
+    reduce: bool = True,
+    rtol: float = 1e-9,
+    **wrench_options,
+) -> EpsilonQuality:
     """Q1 and force closure of a set of contacts without building the whole wrench space.
 
     Equal to ``grasp_wrench_space(...).q1`` and ``.force_closure`` (see
@@ -144,8 +192,18 @@ def grasp_epsilon_quality(points, normals, *, mu: float, n_edges: int = 8, cente
     ----------
     .. [1] Paper 004, Eq. 2 (Q1 of a contact region); paper 002, Eq. 9.
     """
-    return epsilon_quality(grasp_wrenches(points, normals, mu=mu, n_edges=n_edges,
-                                          center_of_mass=center_of_mass,
-                                          torque_scale=torque_scale, model=model, reduce=reduce,
-                                          rtol=rtol, **wrench_options),
-                           rtol=rtol)
+    return epsilon_quality(
+        grasp_wrenches(
+            points,
+            normals,
+            mu=mu,
+            n_edges=n_edges,
+            center_of_mass=center_of_mass,
+            torque_scale=torque_scale,
+            model=model,
+            reduce=reduce,
+            rtol=rtol,
+            **wrench_options,
+        ),
+        rtol=rtol,
+    )

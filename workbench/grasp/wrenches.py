@@ -61,10 +61,19 @@ def _torque_scale(center_of_mass, points, torque_scale) -> float:
     return check_positive(torque_scale, "torque_scale")
 
 
-def primitive_wrenches(points, normals, *, mu: float, n_edges: int = 8, center_of_mass,
-                       torque_scale: float | None = None, soft_finger: bool = False,
-                       torsional_friction: float | None = None, unit_edges: bool = False,
-                       tangents=None) -> np.ndarray:
+def primitive_wrenches(
+    points,
+    normals,
+    *,
+    mu: float,
+    n_edges: int = 8,
+    center_of_mass,
+    torque_scale: float | None = None,
+    soft_finger: bool = False,
+    torsional_friction: float | None = None,
+    unit_edges: bool = False,
+    tangents=None,
+) -> np.ndarray:
     """Primitive wrenches of a set of frictional contacts.
 
     Parameters
@@ -120,8 +129,13 @@ def primitive_wrenches(points, normals, *, mu: float, n_edges: int = 8, center_o
         scale = 1.0 / np.sqrt(1.0 + float(mu) ** 2) if unit_edges else 1.0
         twist = gamma * scale * unit_rows(n, "normals") if len(n) else np.empty((0, 3))
         forces = np.concatenate([edges, edges], axis=1)
-        spin = np.concatenate([np.repeat(twist[:, None, :], edges.shape[1], axis=1),
-                               np.repeat(-twist[:, None, :], edges.shape[1], axis=1)], axis=1)
+        spin = np.concatenate(
+            [
+                np.repeat(twist[:, None, :], edges.shape[1], axis=1),
+                np.repeat(-twist[:, None, :], edges.shape[1], axis=1),
+            ],
+            axis=1,
+        )
     else:
         forces, spin = edges, 0.0
     torques = lam * (np.cross((p - c)[:, None, :], forces) + spin)

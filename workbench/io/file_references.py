@@ -20,7 +20,12 @@ __all__ = ["key_line", "referenced_file"]
 
 
 def referenced_file(
-    name: str, base: str | Path, *, field: str, path: str | Path | None = None, line: int | None = None
+    name: str,
+    base: str | Path,
+    *,
+    field: str,
+    path: str | Path | None = None,
+    line: int | None = None,
 ) -> Path:
     """The file that ``name``, read from a file in folder ``base``, refers to.
 
@@ -53,7 +58,9 @@ def referenced_file(
     if not text.strip():
         raise IngestError("names no file", **where)
     if PurePosixPath(text).is_absolute() or PureWindowsPath(text).anchor:
-        raise IngestError(f"{text!r} is an absolute path; a file may only name files in its own folder", **where)
+        raise IngestError(
+            f"{text!r} is an absolute path; a file may only name files in its own folder", **where
+        )
     folder = Path(base).resolve()
     target = Path(base) / text
     try:
@@ -61,15 +68,21 @@ def referenced_file(
     except (OSError, RuntimeError) as exc:  # a loop of links
         raise IngestError(f"{text!r} cannot be resolved: {exc}", **where) from None
     if not resolved.is_relative_to(folder):
-        raise IngestError(f"{text!r} leads outside the folder of the file that names it ({folder})", **where)
+        raise IngestError(
+            f"{text!r} leads outside the folder of the file that names it ({folder})", **where
+        )
     if not resolved.is_file():
-        raise IngestError(f"{text!r} is not a file in the folder of the file that names it", **where)
+        raise IngestError(
+            f"{text!r} is not a file in the folder of the file that names it", **where
+        )
     return target
 
 
 def key_line(text: str, key: str) -> int | None:
     """The 1-based line of ``text`` (a TOML or JSON document) where ``key`` is set first; ``None`` if none is."""
-    pattern = re.compile(rf"""^\s*["']?{re.escape(key)}["']?\s*[=:]|[{{,]\s*["']{re.escape(key)}["']\s*:""")
+    pattern = re.compile(
+        rf"""^\s*["']?{re.escape(key)}["']?\s*[=:]|[{{,]\s*["']{re.escape(key)}["']\s*:"""
+    )
     for number, line in enumerate(text.splitlines(), start=1):
         if pattern.search(line):
             return number

@@ -49,8 +49,9 @@ It cannot be detected from the content and is used only when named.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Final, Mapping, Sequence
+from typing import Any, Final
 
 import numpy as np
 import pandas as pd
@@ -127,25 +128,41 @@ def _parse_header(path: Path) -> dict[str, Any]:
     for number, key in enumerate(_HEADER_KEYS, start=2):
         pair = key_value(lines[number - 1]) if len(lines) >= number else None
         if pair is None or pair[0] != key:
-            raise IngestError(f"expected the header line '# {key}: ...'", path=path, line=number, field=key)
+            raise IngestError(
+                f"expected the header line '# {key}: ...'", path=path, line=number, field=key
+            )
         header[key] = pair[1]
-    allowed = {"hand": ("right", "left"), "time_unit": ("s", "ms", "none"), "values": ("raw", "scaled")}
+    allowed = {
+        "hand": ("right", "left"),
+        "time_unit": ("s", "ms", "none"),
+        "values": ("raw", "scaled"),
+    }
     for number, key in enumerate(_HEADER_KEYS, start=2):
         if key in allowed and header[key] not in allowed[key]:
             raise IngestError(
-                f"{header[key]!r} is not one of {', '.join(allowed[key])}", path=path, line=number, field=key
+                f"{header[key]!r} is not one of {', '.join(allowed[key])}",
+                path=path,
+                line=number,
+                field=key,
             )
     rate = header["sample_rate_hz"]
     try:
         header["sample_rate_hz"] = None if rate == "unknown" else float(rate)
     except ValueError:
-        raise IngestError(f"{rate!r} is not a rate in Hz or 'unknown'", path=path, line=3, field="sample_rate_hz") from None
+        raise IngestError(
+            f"{rate!r} is not a rate in Hz or 'unknown'", path=path, line=3, field="sample_rate_hz"
+        ) from None
     if header["sample_rate_hz"] is not None and not (
         np.isfinite(header["sample_rate_hz"]) and header["sample_rate_hz"] > 0
     ):
         raise IngestError("sample rate must be positive", path=path, line=3, field="sample_rate_hz")
     if header["time_unit"] == "none" and header["sample_rate_hz"] is None:
-        raise IngestError("without a time column the sample rate must be known", path=path, line=3, field="sample_rate_hz")
+        raise IngestError(
+            "without a time column the sample rate must be known",
+            path=path,
+            line=3,
+            field="sample_rate_hz",
+        )
     if len(lines) <= _N_HEADER:
         raise IngestError("missing column header row", path=path, line=_N_HEADER + 1)
     columns = split_fields(lines[_N_HEADER])
@@ -160,7 +177,10 @@ def _parse_header(path: Path) -> dict[str, Any]:
 
 
 def read_glove_5dt(
-    path: str | Path, *, meta: Mapping[str, Any] | None = None, calibration: str | Path | None = None
+    path: str | Path,
+    *,
+    meta: Mapping[str, Any] | None = None,
+    calibration: str | Path | None = None,
 ) -> Recording:
     """Read a 5DT Data Glove 14 log (format ``5dt-csv``, see the module docstring).
 
@@ -206,7 +226,9 @@ def read_glove_5dt(
         device=header["device"],
         calibration=None if calibration is None else str(calibration),
     )
-    return read_glove_columns(path, column_map, format="5dt-csv", labels=meta, extra={"hand": header["hand"]})
+    return read_glove_columns(
+        path, column_map, format="5dt-csv", labels=meta, extra={"hand": header["hand"]}
+    )
 
 
 def write_glove_5dt(
@@ -283,7 +305,10 @@ def write_glove_5dt(
     if not device.startswith(_TITLE) or "\n" in device or "\r" in device:
         raise ValueError(f"device must be one line starting with {_TITLE!r}, got {device!r}")
     if values == "raw" and (
-        not np.isfinite(array).all() or (array != np.round(array)).any() or (array < 0).any() or (array > 4095).any()
+        not np.isfinite(array).all()
+        or (array != np.round(array)).any()
+        or (array < 0).any()
+        or (array > 4095).any()
     ):
         raise ValueError("raw values must be integers in 0 .. 4095")
     if time_s is None and sample_rate_hz is None:
@@ -292,7 +317,10 @@ def write_glove_5dt(
         raise ValueError(f"sample_rate_hz must be positive, got {sample_rate_hz!r}")
 
     columns = list(SENSORS_5DT)
-    table = [[str(int(v)) for v in row] if values == "raw" else [repr(float(v)) for v in row] for row in array]
+    table = [
+        [str(int(v)) for v in row] if values == "raw" else [repr(float(v)) for v in row]
+        for row in array
+    ]
     if time_s is not None:
         time = np.asarray(time_s, dtype=float) * (1000.0 if time_unit == "ms" else 1.0)
         if time.shape != (len(array),):

@@ -27,9 +27,10 @@ optional free-text ``glove``::
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -145,7 +146,9 @@ def session_calibration(raw: np.ndarray, sensors: list[str]) -> GloveCalibration
         raise ValueError(f"raw must have shape (n >= 1, {len(sensors)}), got {raw.shape}")
     lo, hi = raw.min(axis=0), raw.max(axis=0)
     return GloveCalibration(
-        raw_min=dict(zip(sensors, lo.tolist())), raw_max=dict(zip(sensors, hi.tolist())), source="session"
+        raw_min=dict(zip(sensors, lo.tolist())),
+        raw_max=dict(zip(sensors, hi.tolist())),
+        source="session",
     )
 
 
@@ -175,8 +178,14 @@ def read_glove_calibration(path: str | Path) -> GloveCalibration:
         if not isinstance(table, dict):
             raise IngestError(f"calibration file lacks a '{key}' object", path=path, field=key)
         for name, value in table.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
-                raise IngestError(f"{key} of {name!r} is not a finite number", path=path, field=name)
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not np.isfinite(value)
+            ):
+                raise IngestError(
+                    f"{key} of {name!r} is not a finite number", path=path, field=name
+                )
         tables[key] = {str(k): float(v) for k, v in table.items()}
     try:
         return GloveCalibration(**tables, source=str(path), sha256=file_sha256(path))
@@ -184,7 +193,9 @@ def read_glove_calibration(path: str | Path) -> GloveCalibration:
         raise IngestError(str(exc), path=path) from None
 
 
-def write_glove_calibration(calibration: GloveCalibration, path: str | Path, *, glove: str | None = None) -> Path:
+def write_glove_calibration(
+    calibration: GloveCalibration, path: str | Path, *, glove: str | None = None
+) -> Path:
     """Write a calibration file (format in the module docstring), deterministically.
 
     Parameters

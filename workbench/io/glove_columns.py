@@ -44,11 +44,12 @@ Reading
 
 from __future__ import annotations
 
-import re
 import dataclasses
+import re
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -57,7 +58,11 @@ from workbench.data import Recording, to_si
 from workbench.data.units import plausible_range
 from workbench.errors import IngestError
 from workbench.io.file_references import key_line, referenced_file
-from workbench.io.glove_calibration import GloveCalibration, read_glove_calibration, session_calibration
+from workbench.io.glove_calibration import (
+    GloveCalibration,
+    read_glove_calibration,
+    session_calibration,
+)
 from workbench.io.text import (
     build_recording,
     data_row_line,
@@ -155,26 +160,34 @@ class GloveColumnMap:
             si_unit = None
         if si_unit != "s":
             raise ValueError(f"time_unit: {self.time_unit!r} is not a unit of time")
-        if self.sample_rate_hz is not None and not (np.isfinite(self.sample_rate_hz) and self.sample_rate_hz > 0):
+        if self.sample_rate_hz is not None and not (
+            np.isfinite(self.sample_rate_hz) and self.sample_rate_hz > 0
+        ):
             raise ValueError(f"sample_rate_hz: must be positive, got {self.sample_rate_hz!r}")
         if self.values not in ("raw", "scaled"):
             raise ValueError(f"values: must be 'raw' or 'scaled', got {self.values!r}")
         lo, hi = (float(v) for v in self.raw_range)
         if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-            raise ValueError(f"raw_range: must be two finite numbers, low < high, got {self.raw_range!r}")
+            raise ValueError(
+                f"raw_range: must be two finite numbers, low < high, got {self.raw_range!r}"
+            )
         delimiter = _DELIMITERS.get(self.delimiter, self.delimiter)
-        if len(delimiter) != 1 or delimiter in "\r\n\"":
+        if len(delimiter) != 1 or delimiter in '\r\n"':
             raise ValueError(f"delimiter: must be one character, got {self.delimiter!r}")
         if not self.header and not all(isinstance(c, int) for c in columns):
             raise ValueError("sensors: without a header row, columns are given by position")
-        if isinstance(self.skip_lines, bool) or not isinstance(self.skip_lines, int) or self.skip_lines < 0:
+        if (
+            isinstance(self.skip_lines, bool)
+            or not isinstance(self.skip_lines, int)
+            or self.skip_lines < 0
+        ):
             raise ValueError(f"skip_lines: must be a non-negative integer, got {self.skip_lines!r}")
         object.__setattr__(self, "sensors", sensors)
         object.__setattr__(self, "raw_range", (lo, hi))
         object.__setattr__(self, "delimiter", delimiter)
 
     @classmethod
-    def from_dict(cls, document: Mapping[str, Any]) -> "GloveColumnMap":
+    def from_dict(cls, document: Mapping[str, Any]) -> GloveColumnMap:
         """Build a map from a spec document (TOML/JSON fields); unknown keys are a ValueError."""
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(document) - known)
@@ -189,7 +202,11 @@ class GloveColumnMap:
 
 
 def _check_column(column: Any, field_name: str) -> None:
-    if isinstance(column, bool) or not isinstance(column, (str, int)) or (isinstance(column, int) and column < 0):
+    if (
+        isinstance(column, bool)
+        or not isinstance(column, (str, int))
+        or (isinstance(column, int) and column < 0)
+    ):
         raise ValueError(f"{field_name}: {column!r} is neither a column name nor a position")
 
 
@@ -224,7 +241,9 @@ def read_glove_spec(path: str | Path) -> GloveColumnMap:
         return GloveColumnMap.from_dict(document)
     except (ValueError, TypeError) as exc:
         name, _, _ = str(exc).partition(":")
-        raise IngestError(str(exc), path=path, field=name if name in document or name == "sensors" else None) from None
+        raise IngestError(
+            str(exc), path=path, field=name if name in document or name == "sensors" else None
+        ) from None
 
 
 def read_glove_columns(
@@ -269,12 +288,15 @@ def read_glove_columns(
     if cm.header:
         table = read_numeric_table(path, skip_lines=cm.skip_lines, delimiter=cm.delimiter)
     else:
-        first = read_header_lines(path, cm.skip_lines + 1)[cm.skip_lines:]
+        first = read_header_lines(path, cm.skip_lines + 1)[cm.skip_lines :]
         if not first or not first[0].strip():
             raise IngestError("no data rows", path=path, line=first_data_line)
         width = len(split_fields(first[0], cm.delimiter))
         table = read_numeric_table(
-            path, skip_lines=cm.skip_lines, delimiter=cm.delimiter, names=[f"column_{i}" for i in range(width)]
+            path,
+            skip_lines=cm.skip_lines,
+            delimiter=cm.delimiter,
+            names=[f"column_{i}" for i in range(width)],
         )
     names = list(table.columns)
 
@@ -289,7 +311,9 @@ def read_glove_columns(
                 )
             return names[column]
         if column not in names:
-            raise IngestError(f"{role} column is missing", path=path, line=header_line, field=column)
+            raise IngestError(
+                f"{role} column is missing", path=path, line=header_line, field=column
+            )
         return column
 
     def row_line(row: int) -> int:
@@ -341,7 +365,9 @@ def read_glove_columns(
     )
 
 
-def _check_raw_values(values: np.ndarray, columns: list[str], cm: GloveColumnMap, path: Path, row_line) -> None:
+def _check_raw_values(
+    values: np.ndarray, columns: list[str], cm: GloveColumnMap, path: Path, row_line
+) -> None:
     """Refuse NaN and raw readings outside the sensor's range before calibrating, naming the line and field.
 
     Scaled values (read or calibrated) are checked by Recording validation
@@ -356,7 +382,9 @@ def _check_raw_values(values: np.ndarray, columns: list[str], cm: GloveColumnMap
         if mask.any():
             row, col = np.argwhere(mask)[0]
             if message is None:
-                message = f"raw value {values[row, col]:g} is outside the sensor range [{lo:g}, {hi:g}]"
+                message = (
+                    f"raw value {values[row, col]:g} is outside the sensor range [{lo:g}, {hi:g}]"
+                )
             raise IngestError(message, path=path, line=row_line(int(row)), field=columns[col])
 
 
@@ -366,7 +394,9 @@ def _calibration(cm: GloveColumnMap, raw: np.ndarray, sensors: list[str]) -> Glo
     calibration = read_glove_calibration(cm.calibration)
     missing = [s for s in sensors if s not in calibration.raw_min]
     if missing:
-        raise IngestError("sensor is not in the calibration file", path=cm.calibration, field=missing[0])
+        raise IngestError(
+            "sensor is not in the calibration file", path=cm.calibration, field=missing[0]
+        )
     return calibration
 
 
@@ -459,7 +489,11 @@ def read_glove_csv(
         base = spec if isinstance(spec, GloveColumnMap) else read_glove_spec(spec)
         column_map = replace(base, **fields) if fields else base
     return read_glove_columns(
-        path, column_map, format="glove-csv", labels=meta, extra={"column_map": _jsonable(column_map)}
+        path,
+        column_map,
+        format="glove-csv",
+        labels=meta,
+        extra={"column_map": _jsonable(column_map)},
     )
 
 

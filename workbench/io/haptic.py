@@ -77,8 +77,9 @@ distribution. ISRR 2013, Sec. 2.2.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any, Callable, Final, Mapping, Sequence
+from typing import Any, Final
 
 import numpy as np
 import pandas as pd
@@ -101,7 +102,15 @@ from workbench.io.text import (
 )
 
 MAGIC: Final = "# grasp-workbench haptic log v1"
-POSE: Final[tuple[str, ...]] = ("tool.x_m", "tool.y_m", "tool.z_m", "tool.qx", "tool.qy", "tool.qz", "tool.qw")
+POSE: Final[tuple[str, ...]] = (
+    "tool.x_m",
+    "tool.y_m",
+    "tool.z_m",
+    "tool.qx",
+    "tool.qy",
+    "tool.qz",
+    "tool.qw",
+)
 FORCE: Final[tuple[str, ...]] = ("fx_n", "fy_n", "fz_n")
 TORQUE: Final[tuple[str, ...]] = ("tx_nm", "ty_nm", "tz_nm")
 WRENCH: Final[tuple[str, ...]] = FORCE + TORQUE
@@ -117,7 +126,9 @@ UNITS: Final[dict[str, str]] = {
     "contact": "1",
 }
 WRENCH_FRAMES: Final[tuple[str, ...]] = ("world", "tool")
-_REQUIRED_KEYS: Final = frozenset({"wrench_frame", "wrench_point_m", "tool_name", "tool_mass_kg", "tool_com_m"})
+_REQUIRED_KEYS: Final = frozenset(
+    {"wrench_frame", "wrench_point_m", "tool_name", "tool_mass_kg", "tool_com_m"}
+)
 #: How many lines the readers search for the end of a header.
 MAX_HEADER_LINES: Final = 64
 _ATI_AXES: Final = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
@@ -241,7 +252,10 @@ def _finish(
         if wrong.any():
             row = int(np.argmax(wrong))
             raise IngestError(
-                f"contact flag must be 0 or 1, got {flag[row]!r}", path=path, line=row_line(row), field="contact"
+                f"contact flag must be 0 or 1, got {flag[row]!r}",
+                path=path,
+                line=row_line(row),
+                field="contact",
             )
     return build_recording(
         samples.reset_index(drop=True),
@@ -320,7 +334,9 @@ def _haptic_header(path: Path) -> tuple[dict[str, str], list[str], int]:
     for number, line in enumerate(lines[1:], start=2):
         if not line.startswith("#"):
             if not line.strip():
-                raise IngestError("blank line where the column header row belongs", path=path, line=number)
+                raise IngestError(
+                    "blank line where the column header row belongs", path=path, line=number
+                )
             names = split_fields(line)
             missing = sorted(_REQUIRED_KEYS - set(pairs))
             if missing:
@@ -341,7 +357,9 @@ def _haptic_header(path: Path) -> tuple[dict[str, str], list[str], int]:
         if key in pairs:
             raise IngestError("header key appears twice", path=path, line=number, field=key)
         pairs[key] = value
-    raise IngestError(f"no column header row in the first {MAX_HEADER_LINES} lines", path=path, line=len(lines))
+    raise IngestError(
+        f"no column header row in the first {MAX_HEADER_LINES} lines", path=path, line=len(lines)
+    )
 
 
 def read_haptic_csv(path: str | Path, *, meta: Mapping[str, Any] | None = None) -> Recording:
@@ -383,7 +401,9 @@ def read_haptic_csv(path: str | Path, *, meta: Mapping[str, Any] | None = None) 
         extra={
             "wrench_frame": values["wrench_frame"],
             "wrench_point_m": list(values["wrench_point_m"]),
-            "tool": _tool(values["tool_name"] or None, values["tool_mass_kg"], values["tool_com_m"]),
+            "tool": _tool(
+                values["tool_name"] or None, values["tool_mass_kg"], values["tool_com_m"]
+            ),
         },
         row_line=lambda row: data_row_line(path, header_line + 1, row),
     )
@@ -480,7 +500,11 @@ def write_haptic_csv(
     path = Path(path)
     with open(path, "wb") as handle:
         handle.write(("\n".join(header) + "\n").encode("utf-8"))
-        pacsv.write_csv(table, handle, write_options=pacsv.WriteOptions(include_header=False, quoting_style="none"))
+        pacsv.write_csv(
+            table,
+            handle,
+            write_options=pacsv.WriteOptions(include_header=False, quoting_style="none"),
+        )
     return path
 
 
@@ -539,7 +563,9 @@ def _ati_key_values(lines: list[str]) -> tuple[dict[str, str], dict[str, tuple[s
     return sensor, keys
 
 
-def _ati_columns(raw: list[str], path: Path, line: int) -> tuple[dict[str, str], dict[str, str | None]]:
+def _ati_columns(
+    raw: list[str], path: Path, line: int
+) -> tuple[dict[str, str], dict[str, str | None]]:
     """Header cell -> Recording column for Fx .. Tz and Time, and each column's stated unit."""
     targets: dict[str, str] = {}
     units: dict[str, str | None] = {}
@@ -557,7 +583,9 @@ def _ati_columns(raw: list[str], path: Path, line: int) -> tuple[dict[str, str],
     return targets, units
 
 
-def _ati_rate(rate_hz: float | None, keys: Mapping[str, tuple[str, str, int]], path: Path) -> float | None:
+def _ati_rate(
+    rate_hz: float | None, keys: Mapping[str, tuple[str, str, int]], path: Path
+) -> float | None:
     """The sample rate: the option, else the ``Sample Rate`` header line, else None."""
     if rate_hz is not None:
         try:
@@ -624,7 +652,10 @@ def read_ft_csv(
         raise FormatError("file is empty", path=path)
     row = _ati_header_row(lines)
     if row is None:
-        raise FormatError(f"no header row with Fx, Fy, Fz, Tx, Ty, Tz in the first {MAX_HEADER_LINES} lines", path=path)
+        raise FormatError(
+            f"no header row with Fx, Fy, Fz, Tx, Ty, Tz in the first {MAX_HEADER_LINES} lines",
+            path=path,
+        )
     header_line = row + 1
     sensor, keys = _ati_key_values(lines[:row])
     raw = _distinct(split_fields(lines[row]), path, header_line)
@@ -641,14 +672,22 @@ def read_ft_csv(
         factors[quantity] = _si_factor(stated.pop(), quantity, path=path, line=line, field=field)
     rate = _ati_rate(rate_hz, keys, path)
     if "time_s" not in units and rate is None:
-        raise IngestError("no Time column and no sample rate", path=path, line=header_line, field="Time")
+        raise IngestError(
+            "no Time column and no sample rate", path=path, line=header_line, field="Time"
+        )
     ignored = [cell for cell in raw if cell not in targets]
-    samples = read_numeric_table(path, skip_lines=header_line, names=raw).drop(columns=ignored).rename(columns=targets)
+    samples = (
+        read_numeric_table(path, skip_lines=header_line, names=raw)
+        .drop(columns=ignored)
+        .rename(columns=targets)
+    )
     for quantity, columns in (("N", FORCE), ("N*m", TORQUE)):
         samples[list(columns)] *= factors[quantity]
     if "time_s" in units:
         unit = units["time_s"] or "s"
-        samples["time_s"] *= _si_factor(unit, "s", path=path, line=header_line, field=source_of["time_s"])
+        samples["time_s"] *= _si_factor(
+            unit, "s", path=path, line=header_line, field=source_of["time_s"]
+        )
     else:
         samples["time_s"] = np.arange(len(samples)) / rate
     serial = keys.get("serial number", keys.get("serial", (None, None, None)))[1]
@@ -731,7 +770,9 @@ def read_haptic_columns(
     """
     path = Path(path)
     if not columns:
-        raise UsageError("format haptic-columns needs the option columns=<column>=<source name>,...")
+        raise UsageError(
+            "format haptic-columns needs the option columns=<column>=<source name>,..."
+        )
     units = dict(units or {})
     try:
         frame, point = _frame_and_point(wrench_frame, wrench_point_m)
@@ -740,8 +781,10 @@ def read_haptic_columns(
         raise UsageError(f"haptic-columns option: {exc}") from None
     if skip_lines < 0:
         raise UsageError(f"skip_lines must not be negative, got {skip_lines}")
-    if len(delimiter) != 1 or delimiter in "\"\r\n":
-        raise UsageError(f"delimiter must be one character other than a quote or line end, got {delimiter!r}")
+    if len(delimiter) != 1 or delimiter in '"\r\n':
+        raise UsageError(
+            f"delimiter must be one character other than a quote or line end, got {delimiter!r}"
+        )
     targets = list(columns)
     problem = _column_problem(targets)
     if problem is not None:
@@ -765,11 +808,18 @@ def read_haptic_columns(
     for target, source in columns.items():
         if source not in source_names:
             raise IngestError(
-                f"no column {source!r} (for {target}) in the header row", path=path, line=header_line, field=source
+                f"no column {source!r} (for {target}) in the header row",
+                path=path,
+                line=header_line,
+                field=source,
             )
     by_source = {source: target for target, source in columns.items()}
-    samples = read_numeric_table(path, skip_lines=header_line, names=source_names, delimiter=delimiter)
-    samples = samples.drop(columns=[s for s in source_names if s not in by_source]).rename(columns=by_source)
+    samples = read_numeric_table(
+        path, skip_lines=header_line, names=source_names, delimiter=delimiter
+    )
+    samples = samples.drop(columns=[s for s in source_names if s not in by_source]).rename(
+        columns=by_source
+    )
     for target, factor in factors.items():
         samples[target] *= factor
     try:

@@ -14,10 +14,11 @@ file the manifest does not name stops the ingest before it takes the lock.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable, Collection, Mapping, Sequence
+from typing import Any
 
 from workbench.data import DEFAULT_WAIT_S, AddResult, Dataset, Recording
 from workbench.io.metadata import match_manifest, merge_meta, parse_meta_pairs, parse_name_pattern
@@ -71,7 +72,9 @@ def ingest_files(
     """
     jobs = [_Job(Path(p), dict(meta_for(Path(p)) if meta_for else {})) for p in paths]
     reader = partial(_read, modality=modality, format=format, options=dict(options or {}))
-    recordings = parallel_imap(reader, jobs, n_jobs=n_jobs, scheduler=scheduler, desc=f"ingesting {modality}")
+    recordings = parallel_imap(
+        reader, jobs, n_jobs=n_jobs, scheduler=scheduler, desc=f"ingesting {modality}"
+    )
     return dataset.add(recordings, wait_s=wait_s)
 
 

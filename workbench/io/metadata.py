@@ -28,9 +28,10 @@ import functools
 import numbers
 import os
 import re
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Collection, Iterable, Mapping, Sequence
+from typing import Any
 
 from workbench.data import MAX_TRIAL, METADATA_FIELDS
 from workbench.errors import IngestError, UsageError
@@ -183,7 +184,9 @@ def parse_name_pattern(
         stem = Path(path).stem
         splits = _splits(stem, tuple(literals), tuple(keys), {})
         if not splits:
-            raise IngestError(f"file name {stem!r} does not match the pattern {pattern!r}", path=path)
+            raise IngestError(
+                f"file name {stem!r} does not match the pattern {pattern!r}", path=path
+            )
         if len(splits) > 1 and known:
             splits = _splits(stem, tuple(literals), tuple(keys), known) or splits
         if len(splits) > 1:
@@ -230,8 +233,12 @@ def _fits(key: str, value: str, known: Mapping[str, frozenset[str]]) -> bool:
     return key not in known or value in known[key]
 
 
-def _ambiguity(stem: str, pattern: str, splits: list[dict[str, str]], known: Mapping[str, frozenset[str]]) -> str:
-    shown = " or ".join("(" + ", ".join(f"{k}={v!r}" for k, v in split.items()) + ")" for split in splits)
+def _ambiguity(
+    stem: str, pattern: str, splits: list[dict[str, str]], known: Mapping[str, frozenset[str]]
+) -> str:
+    shown = " or ".join(
+        "(" + ", ".join(f"{k}={v!r}" for k, v in split.items()) + ")" for split in splits
+    )
     settled = f"; known {' and '.join(known)} values do not settle it" if known else ""
     return (
         f"file name {stem!r} matches the pattern {pattern!r} in more than one way: {shown}{settled}; "
@@ -307,9 +314,13 @@ def manifest_rows(path: str | Path) -> list[ManifestRow]:
         if not name:
             raise IngestError("empty file name", path=path, line=number, field="file")
         if name in manifest:
-            raise IngestError(f"file {name!r} is listed twice", path=path, line=number, field="file")
+            raise IngestError(
+                f"file {name!r} is listed twice", path=path, line=number, field="file"
+            )
         try:
-            manifest[name] = ManifestRow(number, name, {k: _typed(k, v) for k, v in cells.items() if v})
+            manifest[name] = ManifestRow(
+                number, name, {k: _typed(k, v) for k, v in cells.items() if v}
+            )
         except UsageError as exc:
             raise IngestError(exc.message, path=path, line=number, field=exc.field) from None
     return list(manifest.values())
@@ -368,9 +379,17 @@ def match_manifest(path: str | Path, files: Sequence[str | Path]) -> ManifestMat
     unmatched = []
     for row in rows:
         key = Path(row.file)
-        places = {_resolved(key)} if key.is_absolute() else {_resolved(path.parent / key), _resolved(Path.cwd() / key)}
+        places = (
+            {_resolved(key)}
+            if key.is_absolute()
+            else {_resolved(path.parent / key), _resolved(Path.cwd() / key)}
+        )
         bare = len(key.parts) == 1
-        matched = [file for file, real in resolved.items() if real in places or (bare and file.name == row.file)]
+        matched = [
+            file
+            for file, real in resolved.items()
+            if real in places or (bare and file.name == row.file)
+        ]
         if len(matched) > 1:
             raise IngestError(
                 f"row {row.file!r} matches {len(matched)} of the files given ({matched[0]}, {matched[1]}); "
@@ -385,12 +404,17 @@ def match_manifest(path: str | Path, files: Sequence[str | Path]) -> ManifestMat
         file = matched[0]
         if file in labels:
             raise IngestError(
-                f"the file {file} is also matched by the row on line {line_of[file]}", path=path, line=row.line, field="file"
+                f"the file {file} is also matched by the row on line {line_of[file]}",
+                path=path,
+                line=row.line,
+                field="file",
             )
         labels[file], line_of[file] = row.labels, row.line
     missing = [file for file in resolved if file not in labels]
     if missing:
-        shown = ", ".join(str(file) for file in missing[:3]) + (f" and {len(missing) - 3} more" if len(missing) > 3 else "")
+        shown = ", ".join(str(file) for file in missing[:3]) + (
+            f" and {len(missing) - 3} more" if len(missing) > 3 else ""
+        )
         raise IngestError(
             f"no row names {len(missing)} of the files given: {shown} (a row names a file by its name, or by its "
             "path relative to the manifest's folder or the current folder)",
@@ -424,4 +448,3 @@ def merge_meta(*sources: Mapping[str, Any] | None) -> dict[str, Any]:
     for source in sources:
         merged.update(recording_labels(source))
     return merged
-

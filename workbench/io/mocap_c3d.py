@@ -22,8 +22,9 @@ from __future__ import annotations
 
 import io
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Final, Mapping
+from typing import Any, Final
 
 import c3d
 import numpy as np
@@ -60,17 +61,23 @@ def _points(path: Path) -> tuple[list[str], np.ndarray, float, int, str]:
             units = units_param.string_value.strip() if units_param is not None else "mm"
             rate = float(reader.point_rate)
             first = int(reader.first_frame)
-            frames = [points[:, :4].astype(np.float64) for _, points, _ in reader.read_frames(copy=True)]
+            frames = [
+                points[:, :4].astype(np.float64) for _, points, _ in reader.read_frames(copy=True)
+            ]
     except OSError as exc:
         raise IngestError(f"cannot read file: {exc.strerror}", path=path) from None
     except Exception as exc:  # the c3d package signals corrupt input with many exception types
-        raise IngestError(f"not a readable C3D file ({type(exc).__name__}: {exc})", path=path) from None
+        raise IngestError(
+            f"not a readable C3D file ({type(exc).__name__}: {exc})", path=path
+        ) from None
     if not frames:
         raise IngestError("C3D file has no frames", path=path)
     points = np.stack(frames)
     if points.shape[1] != len(labels):
         raise IngestError(
-            f"{points.shape[1]} points per frame but {len(labels)} labels", path=path, field="POINT:LABELS"
+            f"{points.shape[1]} points per frame but {len(labels)} labels",
+            path=path,
+            field="POINT:LABELS",
         )
     return labels, points, rate, first, units
 
@@ -103,9 +110,13 @@ def read_c3d(path: str | Path, *, meta: Mapping[str, Any] | None = None) -> Reco
     except KeyError:
         si, factor = "", 0.0
     if si != "m":
-        raise IngestError(f"unknown point unit {units!r}; expected mm, cm or m", path=path, field="POINT:UNITS")
+        raise IngestError(
+            f"unknown point unit {units!r}; expected mm, cm or m", path=path, field="POINT:UNITS"
+        )
     if not (np.isfinite(rate) and rate > 0):
-        raise IngestError(f"point rate must be positive, got {rate!r}", path=path, field="POINT:RATE")
+        raise IngestError(
+            f"point rate must be positive, got {rate!r}", path=path, field="POINT:RATE"
+        )
     xyz = np.where(points[:, :, 3:4] < 0, np.nan, points[:, :, :3] * factor)
     prefixes = unique_prefixes(labels, fallback="point")
     columns = {"time_s": np.arange(len(points)) / rate}
@@ -179,7 +190,9 @@ def write_c3d(
             raise ValueError("give frame_rate_hz for fewer than two samples")
         rate = 1.0 / float(np.median(np.diff(time)))
     names = extra.get("names", {})
-    xyz = np.stack([samples[[f"{m}.{f}" for f in POSITION]].to_numpy(dtype=float) for m in markers], axis=1)
+    xyz = np.stack(
+        [samples[[f"{m}.{f}" for f in POSITION]].to_numpy(dtype=float) for m in markers], axis=1
+    )
     seen = np.isfinite(xyz).all(axis=2)
     points = np.zeros(xyz.shape[:2] + (5,), dtype=np.float32)
     points[:, :, :3] = np.where(seen[:, :, None], xyz / to_si(point_units)[1], 0.0)

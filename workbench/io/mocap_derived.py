@@ -58,7 +58,9 @@ class ThumbPlacement:
 def _body_pose(recording: Recording, body: str) -> tuple[np.ndarray, np.ndarray]:
     bodies, _ = entities(recording.samples.columns)
     if body not in bodies:
-        raise ValueError(f"{body!r} is not a rigid body of the recording; bodies: {', '.join(bodies) or 'none'}")
+        raise ValueError(
+            f"{body!r} is not a rigid body of the recording; bodies: {', '.join(bodies) or 'none'}"
+        )
     samples = recording.samples
     position = samples[[f"{body}.{f}" for f in POSITION]].to_numpy(dtype=float)
     quaternion = samples[[f"{body}.{f}" for f in QUATERNION]].to_numpy(dtype=float)
@@ -90,9 +92,12 @@ def body_in_frame(recording: Recording, body: str, frame_body: str) -> pd.DataFr
     ValueError
         If either name is not a rigid body of the recording.
     """
-    position, quaternion = relative_pose(*_body_pose(recording, body), *_body_pose(recording, frame_body))
+    position, quaternion = relative_pose(
+        *_body_pose(recording, body), *_body_pose(recording, frame_body)
+    )
     return pd.DataFrame(
-        np.column_stack([recording.time_s, position, quaternion]), columns=["time_s", *POSITION, *QUATERNION]
+        np.column_stack([recording.time_s, position, quaternion]),
+        columns=["time_s", *POSITION, *QUATERNION],
     )
 
 
@@ -163,7 +168,9 @@ def thumb_placement(
         nan = np.full(3, np.nan)
         return ThumbPlacement(point_m=nan, direction=nan.copy(), time_s=float("nan"))
     time = relative["time_s"].to_numpy()
-    row = tracked[-1] if at_time_s is None else tracked[np.argmin(np.abs(time[tracked] - at_time_s))]
+    row = (
+        tracked[-1] if at_time_s is None else tracked[np.argmin(np.abs(time[tracked] - at_time_s))]
+    )
     position = relative.loc[row, list(POSITION)].to_numpy(dtype=float)
     quaternion = relative.loc[row, list(QUATERNION)].to_numpy(dtype=float)
     return ThumbPlacement(

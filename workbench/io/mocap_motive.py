@@ -53,8 +53,9 @@ from __future__ import annotations
 
 import csv
 import io
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Final, Mapping
+from typing import Any, Final
 
 import numpy as np
 import pandas as pd
@@ -105,7 +106,9 @@ def sniff_motive_csv(head: bytes, path: Path) -> bool:
 
 def _key_values(cells: list[str], path: Path) -> dict[str, str]:
     if len(cells) < 2 or cells[0] != "Format Version":
-        raise FormatError("line 1 is not a Motive header (it must start with 'Format Version')", path=path, line=1)
+        raise FormatError(
+            "line 1 is not a Motive header (it must start with 'Format Version')", path=path, line=1
+        )
     pairs: dict[str, str] = {}
     for key, value in zip(cells[0::2], cells[1::2]):
         if key in pairs:
@@ -146,7 +149,10 @@ def _header_rows(path: Path) -> tuple[dict[str, str], list[list[str]]]:
         )
     if len(lines) < HEADER_LINES + 1:
         raise IngestError(
-            f"file ends after {len(lines)} lines, inside the header", path=path, line=len(lines), field=None
+            f"file ends after {len(lines)} lines, inside the header",
+            path=path,
+            line=len(lines),
+            field=None,
         )
     if lines[1].strip(", \t"):
         raise IngestError("line 2 must be blank", path=path, line=2)
@@ -154,21 +160,30 @@ def _header_rows(path: Path) -> tuple[dict[str, str], list[list[str]]]:
     for number, position, label in _ROW_LABELS:
         cells = rows[number - 3]
         if len(cells) <= position or cells[position] != label or any(cells[:position]):
-            raise IngestError(f"header row '{label}' missing or out of order", path=path, line=number, field=label)
+            raise IngestError(
+                f"header row '{label}' missing or out of order", path=path, line=number, field=label
+            )
     if any(rows[3][:2]):
         raise IngestError("the property row must start with two blank cells", path=path, line=6)
     if rows[4][:1] != ["Frame"] or len(rows[4]) < 2 or not rows[4][1].startswith("Time"):
         raise IngestError(
-            "header row 'Frame,Time (Seconds),...' missing or out of order", path=path, line=7, field="Frame"
+            "header row 'Frame,Time (Seconds),...' missing or out of order",
+            path=path,
+            line=7,
+            field="Frame",
         )
     width = len(rows[4])
     for number, cells in enumerate(rows, start=3):
         if len(cells) != width:
-            raise IngestError(f"header row has {len(cells)} cells, the axis row {width}", path=path, line=number)
+            raise IngestError(
+                f"header row has {len(cells)} cells, the axis row {width}", path=path, line=number
+            )
     return header, rows
 
 
-def _rotation_spec(header: Mapping[str, str], euler: str | None, path: Path) -> tuple[str, str | None]:
+def _rotation_spec(
+    header: Mapping[str, str], euler: str | None, path: Path
+) -> tuple[str, str | None]:
     """The rotation type and, for Euler types, scipy's axis sequence."""
     rotation_type = header.get("Rotation Type", "")
     if rotation_type == "Quaternion":
@@ -216,15 +231,21 @@ def _columns(
         members.append(len(groups) - 1)
     for kind, _, _ in groups:
         if kind not in BODY_TYPES | MARKER_TYPES:
-            raise IngestError(f"unknown asset type {kind!r}", path=path, line=3, field=kind or "Type")
+            raise IngestError(
+                f"unknown asset type {kind!r}", path=path, line=3, field=kind or "Type"
+            )
     prefixes = unique_prefixes([name for _, name, _ in groups])
     quaternion = rotation_type == "Quaternion"
-    rotation = {a: (f"q{a.lower()}" if quaternion else f"euler_{a.lower()}") for a in ("XYZW" if quaternion else "XYZ")}
+    rotation = {
+        a: (f"q{a.lower()}" if quaternion else f"euler_{a.lower()}")
+        for a in ("XYZW" if quaternion else "XYZ")
+    }
     known = {
         "body": {("Rotation", a): f for a, f in rotation.items()}
         | {("Position", a): f"{a.lower()}_m" for a in "XYZ"}
         | {("Mean Marker Error", ""): "marker_error_m"},
-        "marker": {("Position", a): f"{a.lower()}_m" for a in "XYZ"} | {("Marker Quality", ""): "marker_quality"},
+        "marker": {("Position", a): f"{a.lower()}_m" for a in "XYZ"}
+        | {("Marker Quality", ""): "marker_quality"},
     }
     required = {"body": set(rotation.values()) | set(POSITION), "marker": set(POSITION)}
     column_names = []
@@ -248,10 +269,13 @@ def _columns(
         entity = "body" if kind in BODY_TYPES else "marker"
         missing = sorted(required[entity] - present)
         if missing:
-            raise IngestError(f"{kind} {name!r} has no {', '.join(missing)} column", path=path, line=6, field=name)
+            raise IngestError(
+                f"{kind} {name!r} has no {', '.join(missing)} column", path=path, line=6, field=name
+            )
         (bodies if entity == "body" else markers).append(prefix)
     described = {
-        prefix: {"name": name, "type": kind, "id": asset_id} for prefix, (kind, name, asset_id) in zip(prefixes, groups)
+        prefix: {"name": name, "type": kind, "id": asset_id}
+        for prefix, (kind, name, asset_id) in zip(prefixes, groups)
     }
     return column_names, described, bodies, markers
 
@@ -275,7 +299,9 @@ def _euler_to_quaternion(samples: pd.DataFrame, bodies: list[str], sequence: str
             order += [f"{prefix}.{q}" for q in QUATERNION]
         elif not field.startswith("euler_"):
             order.append(column)
-    return pd.concat([samples.drop(columns=euler), pd.DataFrame(converted, index=samples.index)], axis=1)[order]
+    return pd.concat(
+        [samples.drop(columns=euler), pd.DataFrame(converted, index=samples.index)], axis=1
+    )[order]
 
 
 def _check_quaternions(samples: pd.DataFrame, bodies: list[str], path: Path) -> None:
@@ -283,7 +309,12 @@ def _check_quaternions(samples: pd.DataFrame, bodies: list[str], path: Path) -> 
         bad = first_bad_quaternion(samples[[f"{body}.{q}" for q in QUATERNION]].to_numpy())
         if bad is not None:
             row, reason = bad
-            raise IngestError(reason, path=path, line=data_row_line(path, HEADER_LINES + 1, row), field=f"{body}.qw")
+            raise IngestError(
+                reason,
+                path=path,
+                line=data_row_line(path, HEADER_LINES + 1, row),
+                field=f"{body}.qw",
+            )
 
 
 def read_motive_csv(
@@ -396,7 +427,11 @@ def _header_line(
     }
     header = dict(existing) if existing else defaults
     header.update(
-        {"Total Exported Frames": str(n_frames), "Rotation Type": "Quaternion", "Length Units": length_units}
+        {
+            "Total Exported Frames": str(n_frames),
+            "Rotation Type": "Quaternion",
+            "Length Units": length_units,
+        }
     )
     return header
 
@@ -453,7 +488,9 @@ def write_motive_csv(
     bodies, markers = entities(samples.columns)
     length_units = length_units or source_header.get("Length Units") or "Meters"
     if length_units not in LENGTH_UNITS:
-        raise ValueError(f"length_units must be one of {', '.join(LENGTH_UNITS)}, got {length_units!r}")
+        raise ValueError(
+            f"length_units must be one of {', '.join(LENGTH_UNITS)}, got {length_units!r}"
+        )
     rate = frame_rate_hz or (data.meta.sample_rate_hz if isinstance(data, Recording) else None)
     time = samples["time_s"].to_numpy(dtype=float)
     if rate is None:
@@ -462,7 +499,11 @@ def write_motive_csv(
         rate = 1.0 / float(np.median(np.diff(time)))
     path = Path(path)
     header = _header_line(
-        source_header, len(samples), rate, length_units, take_name or extra.get("take_name") or path.stem
+        source_header,
+        len(samples),
+        rate,
+        length_units,
+        take_name or extra.get("take_name") or path.stem,
     )
     if take_name:
         header["Take Name"] = take_name
@@ -478,19 +519,30 @@ def write_motive_csv(
         "frame": pa.array(np.arange(len(samples), dtype=np.int64)),
         "time": pa.array(time),
     }
-    ordered = [p for p in dict.fromkeys(c.rpartition(".")[0] for c in samples.columns if c != "time_s")]
+    ordered = [
+        p for p in dict.fromkeys(c.rpartition(".")[0] for c in samples.columns if c != "time_s")
+    ]
     for number, prefix in enumerate(ordered, start=1):
         is_body = prefix in bodies
         described = names.get(prefix, {})
         kind = described.get("type", "Rigid Body" if is_body else "Marker")
         fields = [("Rotation", a, f"q{a.lower()}") for a in "XYZW"] if is_body else []
         fields += [("Position", a, f"{a.lower()}_m") for a in "XYZ"]
-        fields += [("Mean Marker Error", "", "marker_error_m"), ("Marker Quality", "", "marker_quality")]
+        fields += [
+            ("Mean Marker Error", "", "marker_error_m"),
+            ("Marker Quality", "", "marker_quality"),
+        ]
         for prop, axis, field in fields:
             column = f"{prefix}.{field}"
             if column not in samples.columns:
                 continue
-            cells = (kind, described.get("name", prefix), described.get("id", str(number)), prop, axis)
+            cells = (
+                kind,
+                described.get("name", prefix),
+                described.get("id", str(number)),
+                prop,
+                axis,
+            )
             for row, cell in zip(rows, cells):
                 row.append(cell)
             values = samples[column].to_numpy(dtype=float)
@@ -508,7 +560,9 @@ def write_motive_csv(
         pacsv.write_csv(
             pa.table(columns),
             handle,
-            write_options=pacsv.WriteOptions(include_header=False, eol="\r\n", quoting_style="none"),
+            write_options=pacsv.WriteOptions(
+                include_header=False, eol="\r\n", quoting_style="none"
+            ),
         )
     return path
 
@@ -531,4 +585,3 @@ MOTIVE_CSV = register_format(
         extensions=(".csv",),
     )
 )
-

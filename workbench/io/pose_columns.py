@@ -20,7 +20,8 @@ the original names in ``extra["names"]``.
 
 from __future__ import annotations
 
-from typing import Final, Iterable, Sequence
+from collections.abc import Iterable, Sequence
+from typing import Final
 
 import numpy as np
 
@@ -112,11 +113,19 @@ def entities(columns: Iterable[str]) -> tuple[list[str], list[str]]:
             continue
         prefix, _, field = column.rpartition(".")
         if not prefix or field not in FIELD_UNITS:
-            raise ValueError(f"column {column!r} is not <body or marker>.<field> with a known field")
+            raise ValueError(
+                f"column {column!r} is not <body or marker>.<field> with a known field"
+            )
         fields.setdefault(prefix, set()).add(field)
     bodies, markers = [], []
     for prefix, present in fields.items():
-        kind = "body" if present >= set(BODY_FIELDS) else "marker" if present >= set(MARKER_FIELDS) else None
+        kind = (
+            "body"
+            if present >= set(BODY_FIELDS)
+            else "marker"
+            if present >= set(MARKER_FIELDS)
+            else None
+        )
         required = set(BODY_FIELDS if kind == "body" else MARKER_FIELDS)
         extra = present - required
         if kind is None or any(OPTIONAL_FIELDS.get(f) != kind for f in extra):
@@ -156,4 +165,6 @@ def first_bad_quaternion(
     if not bad.any():
         return None
     row = int(np.argmax(bad))
-    return row, "rotation partly missing" if partial[row] else f"rotation quaternion has norm {norm[row]:.6g}, not 1"
+    return row, "rotation partly missing" if partial[
+        row
+    ] else f"rotation quaternion has norm {norm[row]:.6g}, not 1"

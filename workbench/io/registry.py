@@ -14,9 +14,10 @@ file that is not what ``format`` says, and adds the caller's metadata labels.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any
 
 from workbench.data import MODALITIES, Recording
 from workbench.errors import FormatError, UsageError
@@ -87,7 +88,11 @@ def get_format(format_id: str, modality: str | None = None) -> Format:
     fmt = _FORMATS.get(format_id)
     if fmt is None or (modality is not None and fmt.modality != modality):
         valid = ", ".join(f.id for f in formats(modality))
-        raise UsageError(f"unknown {modality or ''} format {format_id!r}; valid formats: {valid}".replace("  ", " "))
+        raise UsageError(
+            f"unknown {modality or ''} format {format_id!r}; valid formats: {valid}".replace(
+                "  ", " "
+            )
+        )
     return fmt
 
 
@@ -146,7 +151,9 @@ def read_recording(
         fmt = get_format(format, modality)
         head = _head(path)
         if not fmt.sniff(head, path):
-            others = [f.id for f in formats() if f is not fmt and f.detectable and f.sniff(head, path)]
+            others = [
+                f.id for f in formats() if f is not fmt and f.detectable and f.sniff(head, path)
+            ]
             hint = f" (it looks like {others[0]})" if others else ""
             raise FormatError(f"file is not {fmt.id}{hint}", path=path)
     unknown = set(options) - set(fmt.options)
@@ -162,7 +169,9 @@ def parse_options(fmt: Format, pairs: Mapping[str, str]) -> dict[str, Any]:
     parsed = {}
     for key, text in pairs.items():
         if key not in fmt.options:
-            raise UsageError(f"format {fmt.id} has no option {key!r}; options: {', '.join(fmt.options) or 'none'}")
+            raise UsageError(
+                f"format {fmt.id} has no option {key!r}; options: {', '.join(fmt.options) or 'none'}"
+            )
         try:
             parsed[key] = fmt.options[key](text)
         except ValueError as exc:

@@ -72,8 +72,9 @@ import tokenize
 import warnings
 import zipfile
 import zlib
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Final, Mapping
+from typing import Any, Final
 
 import numpy as np
 import pandas as pd
@@ -81,11 +82,20 @@ import pyarrow as pa
 import pyarrow.csv as pacsv
 
 from workbench.data import Recording, file_sha256, to_si
-from workbench.data.layout import TactileLayout, builtin_layout_names, load_builtin_layout, read_layout
+from workbench.data.layout import (
+    TactileLayout,
+    builtin_layout_names,
+    load_builtin_layout,
+    read_layout,
+)
 from workbench.errors import IngestError
 from workbench.io.file_references import referenced_file
 from workbench.io.registry import Format, register_format
-from workbench.io.tactile_calibration import DEFAULT_CALIBRATION, TactileCalibration, read_tactile_calibration
+from workbench.io.tactile_calibration import (
+    DEFAULT_CALIBRATION,
+    TactileCalibration,
+    read_tactile_calibration,
+)
 from workbench.io.text import (
     build_recording,
     data_row_line,
@@ -142,7 +152,9 @@ _NPZ_ERRORS = (
 )
 
 
-def resolve_layout(layout: str | Path | TactileLayout, base: Path | None = None) -> tuple[TactileLayout, dict[str, Any]]:
+def resolve_layout(
+    layout: str | Path | TactileLayout, base: Path | None = None
+) -> tuple[TactileLayout, dict[str, Any]]:
     """The layout a file or an option names, and how to record it.
 
     Parameters
@@ -177,7 +189,9 @@ def resolve_layout(layout: str | Path | TactileLayout, base: Path | None = None)
             path = referenced_file(str(layout), base, field="layout")
         except IngestError as exc:
             builtin = ", ".join(builtin_layout_names())
-            raise IngestError(f"not a built-in layout ({builtin}) and {exc.message}", field="layout") from None
+            raise IngestError(
+                f"not a built-in layout ({builtin}) and {exc.message}", field="layout"
+            ) from None
     else:
         path = Path(layout)
         if not path.is_file():
@@ -244,7 +258,11 @@ def sniff_iobject_npy(head: bytes, path: Path) -> bool:
 
 def _npy_header(handle) -> tuple[tuple[int, ...], np.dtype]:
     version = np.lib.format.read_magic(handle)
-    read = np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
+    read = (
+        np.lib.format.read_array_header_1_0
+        if version == (1, 0)
+        else np.lib.format.read_array_header_2_0
+    )
     shape, _, dtype = read(handle)
     return shape, dtype
 
@@ -264,7 +282,11 @@ def _load_npy(handle, size: int, path: Path, member: str, max_bytes: int) -> np.
         count = int(np.prod(shape, dtype=object))
         claimed = dtype.itemsize * count
         if claimed > size:
-            raise IngestError(f"array header claims {claimed} bytes, the file holds {size}", path=path, field=member)
+            raise IngestError(
+                f"array header claims {claimed} bytes, the file holds {size}",
+                path=path,
+                field=member,
+            )
         if count * _FLOAT_BYTES > max_bytes:
             raise IngestError(
                 f"array of shape {tuple(shape)} would take {count * _FLOAT_BYTES:,} bytes as float64, above the "
@@ -319,25 +341,41 @@ def _parse_csv_header(path: Path) -> dict[str, Any]:
     for number, key in enumerate(_HEADER_KEYS, start=2):
         pair = key_value(lines[number - 1]) if len(lines) >= number else None
         if pair is None or pair[0] != key:
-            raise IngestError(f"expected the header line '# {key}: ...'", path=path, line=number, field=key)
+            raise IngestError(
+                f"expected the header line '# {key}: ...'", path=path, line=number, field=key
+            )
         header[key] = pair[1]
     try:
         header["sample_rate_hz"] = float(header["sample_rate_hz"])
     except ValueError:
         header["sample_rate_hz"] = float("nan")
     if not (np.isfinite(header["sample_rate_hz"]) and header["sample_rate_hz"] > 0):
-        raise IngestError("sample rate must be a positive number of Hz", path=path, line=3, field="sample_rate_hz")
+        raise IngestError(
+            "sample rate must be a positive number of Hz", path=path, line=3, field="sample_rate_hz"
+        )
     if header["time_unit"] not in ("s", "ms", "none"):
-        raise IngestError(f"{header['time_unit']!r} is not one of s, ms, none", path=path, line=4, field="time_unit")
+        raise IngestError(
+            f"{header['time_unit']!r} is not one of s, ms, none",
+            path=path,
+            line=4,
+            field="time_unit",
+        )
     if header["values"] not in _VALUES:
-        raise IngestError(f"{header['values']!r} is not one of {', '.join(_VALUES)}", path=path, line=5, field="values")
+        raise IngestError(
+            f"{header['values']!r} is not one of {', '.join(_VALUES)}",
+            path=path,
+            line=5,
+            field="values",
+        )
     if len(lines) <= _N_HEADER:
         raise IngestError("missing column header row", path=path, line=_N_HEADER + 1)
     header["columns"] = split_fields(lines[_N_HEADER])
     return header
 
 
-def _tactel_count_error(path: Path, layout: TactileLayout, present: list[str], **where: Any) -> IngestError:
+def _tactel_count_error(
+    path: Path, layout: TactileLayout, present: list[str], **where: Any
+) -> IngestError:
     missing = [t for t in layout.tactels if t not in present]
     return IngestError(
         f"wrong number of tactels for the layout: the file has {len(present)}, "
@@ -396,7 +434,9 @@ def read_iobject_csv(
     for column in columns:
         if column not in expected:
             if column.startswith("t_"):
-                raise _tactel_count_error(path, found, [c for c in columns if c.startswith("t_")], line=header_line)
+                raise _tactel_count_error(
+                    path, found, [c for c in columns if c.startswith("t_")], line=header_line
+                )
             raise IngestError("unknown column", path=path, line=header_line, field=column)
     for column in ("frame", "time") if timed else ("frame",):
         if column not in columns:
@@ -406,7 +446,9 @@ def read_iobject_csv(
         raise _tactel_count_error(path, found, tactels, line=header_line)
     table = read_numeric_arrow(path, skip_lines=_N_HEADER)
 
-    data = np.empty((table.num_rows, 1 + found.n_tactels), order="F")  # one contiguous run per column
+    data = np.empty(
+        (table.num_rows, 1 + found.n_tactels), order="F"
+    )  # one contiguous run per column
     for j, name in enumerate(found.tactels, start=1):
         _copy_column(table.column(name), data[:, j])
     frame = table.column("frame").to_numpy()
@@ -485,7 +527,9 @@ def _tactile_recording(
                 message = f"negative {'count' if values == 'counts' else 'pressure'} {value:g}"
             else:
                 message = f"count {value:g} is above the ADC maximum {limit:g}"
-            raise IngestError(message, path=path, field=layout.tactels[start + col], **where(int(row)))
+            raise IngestError(
+                message, path=path, field=layout.tactels[start + col], **where(int(row))
+            )
         if values == "counts":
             calibration.to_pressure(block, layout.tactels[start : start + step], out=block)
     dropped = 0
@@ -494,12 +538,18 @@ def _tactile_recording(
         bad = ~(np.abs(frame) <= _MAX_EXACT_INTEGER) | (frame != np.round(frame))
         if bad.any():
             raise IngestError(
-                "frame number is not an integer (within +-2**53)", path=path, field="frame", **where(int(np.argmax(bad)))
+                "frame number is not an integer (within +-2**53)",
+                path=path,
+                field="frame",
+                **where(int(np.argmax(bad))),
             )
         steps = np.diff(frame)  # exact: the frame numbers are integers within +-2**53
         if (steps <= 0).any():
             raise IngestError(
-                "frame number does not increase", path=path, field="frame", **where(int(np.argmax(steps <= 0)) + 1)
+                "frame number does not increase",
+                path=path,
+                field="frame",
+                **where(int(np.argmax(steps <= 0)) + 1),
             )
         first_frame = int(frame[0])
         dropped = int((steps - 1).sum())
@@ -547,8 +597,16 @@ def _grid_readings(path: Path, grid: np.ndarray, layout: TactileLayout, member: 
 
 
 def _scalar(value: np.ndarray, kind: str, path: Path, member: str) -> Any:
-    if value.shape != () or (kind == "str" and value.dtype.kind != "U") or (kind == "float" and value.dtype.kind not in "iuf"):
-        raise IngestError(f"{member} must be a single {'string' if kind == 'str' else 'number'}", path=path, field=member)
+    if (
+        value.shape != ()
+        or (kind == "str" and value.dtype.kind != "U")
+        or (kind == "float" and value.dtype.kind not in "iuf")
+    ):
+        raise IngestError(
+            f"{member} must be a single {'string' if kind == 'str' else 'number'}",
+            path=path,
+            field=member,
+        )
     return str(value) if kind == "str" else float(value)
 
 
@@ -597,16 +655,26 @@ def read_iobject_npz(
     for name in ("time_s", grid_name):
         if name not in members:
             raise IngestError("archive member is missing", path=path, field=name)
-    layout_name = _scalar(members["layout"], "str", path, "layout") if "layout" in members else "iobject"
+    layout_name = (
+        _scalar(members["layout"], "str", path, "layout") if "layout" in members else "iobject"
+    )
     found, layout_info = _layout_for(path, layout_name, layout)
-    rate = _scalar(members["sample_rate_hz"], "float", path, "sample_rate_hz") if "sample_rate_hz" in members else IOBJECT_SAMPLE_RATE_HZ
+    rate = (
+        _scalar(members["sample_rate_hz"], "float", path, "sample_rate_hz")
+        if "sample_rate_hz" in members
+        else IOBJECT_SAMPLE_RATE_HZ
+    )
     device = _scalar(members["device"], "str", path, "device") if "device" in members else _DEVICE
     if not (np.isfinite(rate) and rate > 0):
         raise IngestError("sample rate must be positive", path=path, field="sample_rate_hz")
     data = _grid_readings(path, members.pop(grid_name), found, grid_name)
     for name in ("time_s", "frame"):
-        if name in members and (members[name].shape != (len(data),) or members[name].dtype.kind not in "iuf"):
-            raise IngestError(f"{name} must be a numeric array of {len(data)} entries", path=path, field=name)
+        if name in members and (
+            members[name].shape != (len(data),) or members[name].dtype.kind not in "iuf"
+        ):
+            raise IngestError(
+                f"{name} must be a numeric array of {len(data)} entries", path=path, field=name
+            )
     data[:, 0] = members["time_s"]
     return _tactile_recording(
         path,
@@ -714,7 +782,9 @@ def _writer_inputs(
         raise ValueError(str(exc)) from None
     grid = np.asarray(grid)
     if grid.ndim != 3 or grid.shape[1:] != found.grid_shape:
-        raise ValueError(f"frames must have shape (T, {found.n_rows}, {found.n_cols}), got {grid.shape}")
+        raise ValueError(
+            f"frames must have shape (T, {found.n_rows}, {found.n_cols}), got {grid.shape}"
+        )
     if grid.dtype.kind not in "iuf" or not np.isfinite(grid).all() or (grid < 0).any():
         raise ValueError("frames must be finite and non-negative")
     if values == "counts" and (grid != np.round(grid)).any():
@@ -768,7 +838,9 @@ def write_iobject_csv(
     pathlib.Path
     """
     path = Path(path)
-    time_s, grid, frame, found = _writer_inputs(time_s, counts, frame, layout, values, sample_rate_hz, path)
+    time_s, grid, frame, found = _writer_inputs(
+        time_s, counts, frame, layout, values, sample_rate_hz, path
+    )
     readings = found.from_grid(grid)
     if values == "counts":
         readings = readings.astype(np.int64)
@@ -786,7 +858,9 @@ def write_iobject_csv(
     ]
     with open(path, "wb") as handle:
         handle.write(("\n".join(header) + "\n").encode("utf-8"))
-        pacsv.write_csv(pa.table(columns), handle, write_options=pacsv.WriteOptions(include_header=False))
+        pacsv.write_csv(
+            pa.table(columns), handle, write_options=pacsv.WriteOptions(include_header=False)
+        )
     return path
 
 
@@ -825,9 +899,13 @@ def write_iobject_npz(
     if time_s is None:
         raise ValueError("time_s is required in an iobject-npz archive")
     path = Path(path)
-    time_s, grid, frame, _ = _writer_inputs(time_s, counts, frame, layout, values, sample_rate_hz, path)
+    time_s, grid, frame, _ = _writer_inputs(
+        time_s, counts, frame, layout, values, sample_rate_hz, path
+    )
     if values == "counts":
-        grid = grid.astype(np.uint16 if grid.max(initial=0) <= np.iinfo(np.uint16).max else np.int64)
+        grid = grid.astype(
+            np.uint16 if grid.max(initial=0) <= np.iinfo(np.uint16).max else np.int64
+        )
     members = {
         "counts" if values == "counts" else "pressure_kpa": grid,
         "time_s": time_s,
@@ -845,7 +923,9 @@ def write_iobject_npz(
     return path
 
 
-def write_iobject_npy(counts: np.ndarray, path: str | Path, *, layout: str | Path = "iobject") -> Path:
+def write_iobject_npy(
+    counts: np.ndarray, path: str | Path, *, layout: str | Path = "iobject"
+) -> Path:
     """Write tactile frames as ``iobject-npy``: the ``(T, n_rows, n_cols)`` integer counts (uint16).
 
     Parameters
@@ -862,7 +942,9 @@ def write_iobject_npy(counts: np.ndarray, path: str | Path, *, layout: str | Pat
     pathlib.Path
     """
     path = Path(path)
-    _, grid, _, _ = _writer_inputs(None, counts, None, layout, "counts", IOBJECT_SAMPLE_RATE_HZ, path)
+    _, grid, _, _ = _writer_inputs(
+        None, counts, None, layout, "counts", IOBJECT_SAMPLE_RATE_HZ, path
+    )
     if grid.max(initial=0) > np.iinfo(np.uint16).max:
         raise ValueError("counts above 65535 do not fit a uint16 .npy array")
     with open(path, "wb") as handle:
@@ -901,7 +983,13 @@ register_format(
         read=read_iobject_npy,
         sniff=sniff_iobject_npy,
         description="iObject tactile frames as a .npy array of counts (frames x rows x columns) at a stated rate",
-        options={"layout": str, "calibration": str, "sample_rate_hz": float, "values": str, "max_bytes": _byte_count},
+        options={
+            "layout": str,
+            "calibration": str,
+            "sample_rate_hz": float,
+            "values": str,
+            "max_bytes": _byte_count,
+        },
         extensions=(".npy",),
     )
 )

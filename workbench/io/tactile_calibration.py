@@ -40,9 +40,10 @@ one number for every tactel or an object mapping every tactel of the layout
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -58,11 +59,23 @@ __all__ = [
 ]
 
 _MODEL = "hyperbolic"
-_FILE_FIELDS = ("p_half_kpa", "full_scale_count", "adc_max_count", "noise_floor_kpa", "p_max_kpa", "gain", "offset_count")
+_FILE_FIELDS = (
+    "p_half_kpa",
+    "full_scale_count",
+    "adc_max_count",
+    "noise_floor_kpa",
+    "p_max_kpa",
+    "gain",
+    "offset_count",
+)
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) and np.isfinite(value)
+    return (
+        isinstance(value, (int, float, np.integer, np.floating))
+        and not isinstance(value, bool)
+        and np.isfinite(value)
+    )
 
 
 @dataclass(frozen=True)
@@ -115,13 +128,17 @@ class TactileCalibration:
             if not _is_number(value) or not value > 0:
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
         if not _is_number(self.noise_floor_kpa) or not 0 <= self.noise_floor_kpa < self.p_max_kpa:
-            raise ValueError(f"noise_floor_kpa must be in [0, p_max_kpa), got {self.noise_floor_kpa!r}")
+            raise ValueError(
+                f"noise_floor_kpa must be in [0, p_max_kpa), got {self.noise_floor_kpa!r}"
+            )
         for name in ("gain", "offset_count"):
             value = getattr(self, name)
             entries = value.values() if isinstance(value, Mapping) else [value]
             for entry in entries:
                 if not _is_number(entry) or (name == "gain" and not entry > 0):
-                    raise ValueError(f"{name} entries must be {'positive ' if name == 'gain' else ''}numbers, got {entry!r}")
+                    raise ValueError(
+                        f"{name} entries must be {'positive ' if name == 'gain' else ''}numbers, got {entry!r}"
+                    )
 
     def per_tactel(self, name: str, tactels: Sequence[str]) -> np.ndarray:
         """``gain`` or ``offset_count`` for each of ``tactels``, as an array.
@@ -144,7 +161,9 @@ class TactileCalibration:
         """``P / (P + p_half)`` at ``p_max_kpa``: the reading fraction of saturation."""
         return self.p_max_kpa / (self.p_max_kpa + self.p_half_kpa)
 
-    def to_pressure(self, counts: np.ndarray, tactels: Sequence[str], *, out: np.ndarray | None = None) -> np.ndarray:
+    def to_pressure(
+        self, counts: np.ndarray, tactels: Sequence[str], *, out: np.ndarray | None = None
+    ) -> np.ndarray:
         """Pressures in kPa of ADC readings (module docstring, Eq. 2).
 
         Parameters
@@ -172,7 +191,9 @@ class TactileCalibration:
         np.copyto(y, 0.0, where=y < self.noise_floor_kpa)
         return y
 
-    def to_counts(self, pressure_kpa: np.ndarray, tactels: Sequence[str], *, exact: bool = False) -> np.ndarray:
+    def to_counts(
+        self, pressure_kpa: np.ndarray, tactels: Sequence[str], *, exact: bool = False
+    ) -> np.ndarray:
         """ADC readings of pressures (module docstring, Eq. 1).
 
         Parameters
@@ -201,7 +222,9 @@ class TactileCalibration:
             raise ValueError("pressures must be finite and non-negative")
         pressure = np.minimum(pressure, self.p_max_kpa)
         gain = self.per_tactel("gain", tactels) * self.full_scale_count
-        counts = self.per_tactel("offset_count", tactels) + gain * pressure / (pressure + self.p_half_kpa)
+        counts = self.per_tactel("offset_count", tactels) + gain * pressure / (
+            pressure + self.p_half_kpa
+        )
         if exact:
             return counts
         return np.clip(np.rint(counts), 0, self.adc_max_count).astype(np.int64)
@@ -211,7 +234,11 @@ class TactileCalibration:
         document = {"model": _MODEL, **asdict(self)}
         for name in ("gain", "offset_count"):
             value = getattr(self, name)
-            document[name] = {k: float(v) for k, v in value.items()} if isinstance(value, Mapping) else float(value)
+            document[name] = (
+                {k: float(v) for k, v in value.items()}
+                if isinstance(value, Mapping)
+                else float(value)
+            )
         return document
 
 
@@ -240,7 +267,11 @@ def read_tactile_calibration(path: str | Path) -> TactileCalibration:
     """
     document = read_fields_file(path, "calibration file")
     if document.get("model", _MODEL) != _MODEL:
-        raise IngestError(f"unknown calibration model {document['model']!r}; expected {_MODEL!r}", path=path, field="model")
+        raise IngestError(
+            f"unknown calibration model {document['model']!r}; expected {_MODEL!r}",
+            path=path,
+            field="model",
+        )
     unknown = sorted(set(document) - set(_FILE_FIELDS) - {"model"})
     if unknown:
         raise IngestError("unknown calibration field", path=path, field=unknown[0])
@@ -249,7 +280,9 @@ def read_tactile_calibration(path: str | Path) -> TactileCalibration:
         return TactileCalibration(**values, source=str(path), sha256=file_sha256(path))
     except (ValueError, TypeError) as exc:
         name = str(exc).split(" ")[0]
-        raise IngestError(str(exc), path=path, field=name if name in _FILE_FIELDS else None) from None
+        raise IngestError(
+            str(exc), path=path, field=name if name in _FILE_FIELDS else None
+        ) from None
 
 
 def write_tactile_calibration(calibration: TactileCalibration, path: str | Path) -> Path:

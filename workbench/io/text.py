@@ -32,9 +32,10 @@ import csv
 import json
 import re
 import tomllib
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Any, Callable, Iterator, Mapping
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -257,13 +258,19 @@ def read_numeric_arrow(
 
 
 def _block_start(
-    path: str | Path, skip_lines: int, names: list[str] | None, delimiter: str, first_line_number: int | None
+    path: str | Path,
+    skip_lines: int,
+    names: list[str] | None,
+    delimiter: str,
+    first_line_number: int | None,
 ) -> tuple[Path, int, int, list[str]]:
     """Check the arguments; the byte offset and 1-based line of the first data line, and the column names."""
     if skip_lines < 0:
         raise ValueError(f"skip_lines must be non-negative, got {skip_lines}")
-    if len(delimiter) != 1 or delimiter in "\r\n\"":
-        raise ValueError(f"delimiter must be one character other than a quote or line end, got {delimiter!r}")
+    if len(delimiter) != 1 or delimiter in '\r\n"':
+        raise ValueError(
+            f"delimiter must be one character other than a quote or line end, got {delimiter!r}"
+        )
     path = Path(path)
     line = skip_lines + 1 if first_line_number is None else first_line_number
     offset = _offset_after_lines(path, skip_lines)
@@ -271,7 +278,12 @@ def _block_start(
         names, offset = _header_row(path, offset, line, delimiter)
         duplicated = pd.Index(names).duplicated()
         if duplicated.any():
-            raise IngestError("column name appears twice", path=path, line=line, field=names[int(np.argmax(duplicated))])
+            raise IngestError(
+                "column name appears twice",
+                path=path,
+                line=line,
+                field=names[int(np.argmax(duplicated))],
+            )
         line += 1
     else:
         names = list(names)
@@ -281,7 +293,13 @@ def _block_start(
 
 
 def _parse_or_locate(
-    parse: Callable[..., Any], path: Path, offset: int, line: int, names: list[str], delimiter: str, allow_missing: bool
+    parse: Callable[..., Any],
+    path: Path,
+    offset: int,
+    line: int,
+    names: list[str],
+    delimiter: str,
+    allow_missing: bool,
 ) -> Any:
     """``parse(text, offset, ...)`` on the mapped file; when pyarrow refuses the block, an IngestError at the fault.
 
@@ -438,7 +456,9 @@ def build_recording(
     except ValidationError as exc:
         field = (file_fields or {}).get(exc.field, exc.field)
         if exc.frame is not None and row_line is not None:
-            raise IngestError(exc.message, path=path, line=row_line(exc.frame), field=field) from None
+            raise IngestError(
+                exc.message, path=path, line=row_line(exc.frame), field=field
+            ) from None
         raise IngestError(exc.message, path=path, frame=exc.frame, field=field) from None
 
 
@@ -500,14 +520,18 @@ def _csv_options(
     )
 
 
-def _fast_parse(text: pa.Buffer, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> pa.Table:
+def _fast_parse(
+    text: pa.Buffer, offset: int, names: list[str], delimiter: str, allow_missing: bool
+) -> pa.Table:
     """The block of ``text`` from ``offset``, parsed in one go."""
     read, parse, convert = _csv_options(names, delimiter, allow_missing)
     source = pa.BufferReader(text.slice(offset))
     return pacsv.read_csv(source, read_options=read, parse_options=parse, convert_options=convert)
 
 
-def _stream_parse(text: pa.Buffer, offset: int, names: list[str], delimiter: str, allow_missing: bool) -> np.ndarray:
+def _stream_parse(
+    text: pa.Buffer, offset: int, names: list[str], delimiter: str, allow_missing: bool
+) -> np.ndarray:
     """The block of ``text`` from ``offset`` as ``(len(names), n_rows)`` float64, batch by batch into one array.
 
     A large block is cut after line ends into one piece per CPU, streamed side
@@ -594,7 +618,9 @@ def _fill(
         start, end = pieces[piece]
         base, capacity, rows = starts[piece], capacities[piece], 0
         reader = pa.BufferReader(text.slice(start, end - start))
-        for batch in pacsv.open_csv(reader, read_options=read, parse_options=parse, convert_options=convert):
+        for batch in pacsv.open_csv(
+            reader, read_options=read, parse_options=parse, convert_options=convert
+        ):
             stop = rows + batch.num_rows
             if stop > capacity:
                 if not grow:
@@ -635,7 +661,9 @@ def _line_ends(text: pa.Buffer, start: int, end: int) -> tuple[int, int]:
         ends = np.flatnonzero(bytes_[at : min(at + _COUNT_CHUNK, end)] == ord("\n"))
         if len(ends):
             count += len(ends)
-            longest = max(longest, at + int(ends[0]) + 1 - line_start, int(np.diff(ends).max(initial=0)))
+            longest = max(
+                longest, at + int(ends[0]) + 1 - line_start, int(np.diff(ends).max(initial=0))
+            )
             line_start = at + int(ends[-1]) + 1
     if end > line_start:
         count += 1
@@ -669,7 +697,9 @@ def _locate_problem(
     """Scan the data block line by line and raise an IngestError at the first bad row or cell."""
     with _open(path) as handle:
         handle.seek(offset)
-        text = ("\n" if _is_blank(raw) else _decode(raw, path, line + i) for i, raw in enumerate(handle))
+        text = (
+            "\n" if _is_blank(raw) else _decode(raw, path, line + i) for i, raw in enumerate(handle)
+        )
         reader = csv.reader(text, delimiter=delimiter)
         rows = 0
         try:
@@ -680,21 +710,29 @@ def _locate_problem(
                 rows += 1
                 if len(cells) != len(names):
                     few = len(cells) < len(names)
+                    why = (
+                        f"the file may be cut off, or the delimiter is not {delimiter!r}"
+                        if few
+                        else "too many cells"
+                    )
                     raise IngestError(
-                        f"row has {len(cells)} cells, expected {len(names)} "
-                        f"({'the file may be cut off, or the delimiter is not ' + repr(delimiter) if few else 'too many cells'})",
+                        f"row has {len(cells)} cells, expected {len(names)} ({why})",
                         path=path,
                         line=number,
                         field=names[len(cells)] if few else None,
                     )
                 _check_cells(cells, names, allow_missing, path, number)
         except csv.Error as exc:
-            raise IngestError(f"malformed row: {exc}", path=path, line=line + reader.line_num - 1) from None
+            raise IngestError(
+                f"malformed row: {exc}", path=path, line=line + reader.line_num - 1
+            ) from None
     if rows == 0:
         raise IngestError("no data rows", path=path, line=line)
 
 
-def _check_cells(cells: list[str], names: list[str], allow_missing: bool, path: Path, line: int) -> None:
+def _check_cells(
+    cells: list[str], names: list[str], allow_missing: bool, path: Path, line: int
+) -> None:
     stripped = [cell.strip(_BLANKS) for cell in cells]
     values = pa.array(stripped, pa.string())
     if allow_missing:
@@ -706,12 +744,16 @@ def _check_cells(cells: list[str], names: list[str], allow_missing: bool, path: 
         pass
     for name, cell in zip(names, stripped):
         if cell == "" and not allow_missing:
-            raise IngestError("blank cell; this format allows no gaps", path=path, line=line, field=name)
+            raise IngestError(
+                "blank cell; this format allows no gaps", path=path, line=line, field=name
+            )
         if cell != "":
             try:
                 pc.cast(pa.array([cell], pa.string()), pa.float64())
             except pa.ArrowInvalid:
-                raise IngestError(f"not a number: {cell[:40]!r}", path=path, line=line, field=name) from None
+                raise IngestError(
+                    f"not a number: {cell[:40]!r}", path=path, line=line, field=name
+                ) from None
 
 
 def read_fields_file(path: str | Path, what: str, *, toml: bool = False) -> dict[str, Any]:
@@ -739,7 +781,9 @@ def read_fields_file(path: str | Path, what: str, *, toml: bool = False) -> dict
     except OSError as exc:
         raise IngestError(f"cannot read {what}: {exc.strerror}", path=path) from None
     except (UnicodeDecodeError, json.JSONDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise IngestError(f"{what} is not {'TOML' if as_toml else 'JSON'}: {exc}", path=path) from None
+        raise IngestError(
+            f"{what} is not {'TOML' if as_toml else 'JSON'}: {exc}", path=path
+        ) from None
     if not isinstance(document, dict):
         raise IngestError(f"{what} must hold a table of fields", path=path)
     return document

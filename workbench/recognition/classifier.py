@@ -69,7 +69,9 @@ class _NearestTrajectories(ClassifierMixin, BaseEstimator):
         for :class:`FinalPoseLDAClassifier`.
         """
         check_is_fitted(self)
-        return self._embed(check_trajectories(X, n_features=self.n_features_in_, estimator=type(self).__name__))
+        return self._embed(
+            check_trajectories(X, n_features=self.n_features_in_, estimator=type(self).__name__)
+        )
 
     def kneighbors(self, X, n_neighbors: int | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Distances to and indices of the nearest training trajectories, nearest first.
@@ -210,11 +212,15 @@ class TrajectoryClassifier(_NearestTrajectories):
         pool = data.pooled()
         self.sensor_mean_, variance = data.sample_moments()
         scale = np.sqrt(variance)
-        self.sensor_scale_ = np.where(scale > _CONSTANT * np.maximum(np.abs(self.sensor_mean_), 1.0), scale, 1.0)
+        self.sensor_scale_ = np.where(
+            scale > _CONSTANT * np.maximum(np.abs(self.sensor_mean_), 1.0), scale, 1.0
+        )
         graph_points = pool.points
         if self.max_graph_points is not None and len(graph_points) > self.max_graph_points:
             rng = check_random_state(self.random_state)
-            graph_points = graph_points[np.sort(rng.choice(len(graph_points), self.max_graph_points, replace=False))]
+            graph_points = graph_points[
+                np.sort(rng.choice(len(graph_points), self.max_graph_points, replace=False))
+            ]
         n_dims = self.n_features_in_ if self.pca_components is None else self.pca_components
         self.lpp_ = LocalityPreservingProjection(
             min(self.n_components, n_dims),
@@ -225,7 +231,9 @@ class TrajectoryClassifier(_NearestTrajectories):
         ).fit((graph_points - self.sensor_mean_) / self.sensor_scale_)
         # standardisation and projection folded into one affine map: z = x @ projection_ + offset_
         self.projection_ = (self.lpp_.components_ / self.sensor_scale_).T
-        self.offset_ = -(self.sensor_mean_ / self.sensor_scale_ + self.lpp_.mean_) @ self.lpp_.components_.T
+        self.offset_ = (
+            -(self.sensor_mean_ / self.sensor_scale_ + self.lpp_.mean_) @ self.lpp_.components_.T
+        )
         self.embedding_ = pool.split(pool.points @ self.projection_ + self.offset_)
         return self
 
@@ -296,7 +304,9 @@ class FinalPoseLDAClassifier(_NearestTrajectories):
         n_components = min(self.n_components, len(self.classes_) - 1, self.n_features_in_)
         self.lda_ = None
         if n_components > 0:
-            self.lda_ = LinearDiscriminantAnalysis(n_components=n_components).fit(poses, self.train_labels_)
+            self.lda_ = LinearDiscriminantAnalysis(n_components=n_components).fit(
+                poses, self.train_labels_
+            )
         self.embedding_ = self._embed(trajectories)
         return self
 

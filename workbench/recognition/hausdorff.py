@@ -39,7 +39,12 @@ __all__ = [
 ]
 
 Metric = Literal["hausdorff", "directed_hausdorff", "modified_hausdorff", "mean_pairwise"]
-METRICS: tuple[str, ...] = ("hausdorff", "directed_hausdorff", "modified_hausdorff", "mean_pairwise")
+METRICS: tuple[str, ...] = (
+    "hausdorff",
+    "directed_hausdorff",
+    "modified_hausdorff",
+    "mean_pairwise",
+)
 
 # relative slack on the block bounds, far above the rounding error of the distances that form them
 _BOUND_SLACK = 1e-12
@@ -57,10 +62,14 @@ _BLOCK_VALUES = 1 << 21
 class _Level:
     """One level of the cover hierarchy: blocks of consecutive samples of every set."""
 
-    landmarks: np.ndarray  # (n_nodes, D) the middle sample of each block: its distance to a target is exact
+    landmarks: (
+        np.ndarray
+    )  # (n_nodes, D) the middle sample of each block: its distance to a target is exact
     radius: np.ndarray  # (n_nodes,) largest distance from the landmark to a sample of the block
     owner: np.ndarray  # (n_nodes,) set of each block
-    child_start: np.ndarray  # (n_nodes,) first child block in the next level (first sample for the last level)
+    child_start: (
+        np.ndarray
+    )  # (n_nodes,) first child block in the next level (first sample for the last level)
     child_count: np.ndarray  # (n_nodes,)
 
 
@@ -117,13 +126,18 @@ def _cover(pool: PooledTrajectories, branching: int) -> _Cover:
         child_start = child_first[owner] + index_in_set * ratio
         child_count = -(-length // sizes[depth + 1])
         landmark = pool.points[start + length // 2]
-        reach = np.linalg.norm(child.landmarks - np.repeat(landmark, child_count, axis=0), axis=1) + child.radius
+        reach = (
+            np.linalg.norm(child.landmarks - np.repeat(landmark, child_count, axis=0), axis=1)
+            + child.radius
+        )
         radius = np.maximum.reduceat(reach, child_start)
         levels.insert(0, _Level(landmark, radius, owner, child_start, child_count))
     return _Cover(pool.n_sets, levels, pool.points, pool.owner)
 
 
-def _directed_to(tree: cKDTree, cover: _Cover, floor: np.ndarray, top: np.ndarray | None = None) -> np.ndarray:
+def _directed_to(
+    tree: cKDTree, cover: _Cover, floor: np.ndarray, top: np.ndarray | None = None
+) -> np.ndarray:
     """Directed Hausdorff distance from every covered set to the tree's set.
 
     The cover is descended level by level: a node is opened only if its landmark distance plus its
@@ -184,8 +198,12 @@ def _directed_matrix(
 
     def fill(columns: range) -> None:
         for b in columns:
-            column_floor = np.full(sources.n_sets, -np.inf) if floor is None else np.array(floor[:, b])
-            out[:, b] = _directed_to(trees[b], sources, column_floor, None if top is None else top[:, b])
+            column_floor = (
+                np.full(sources.n_sets, -np.inf) if floor is None else np.array(floor[:, b])
+            )
+            out[:, b] = _directed_to(
+                trees[b], sources, column_floor, None if top is None else top[:, b]
+            )
 
     n_workers = max(1, min(effective_n_jobs(n_jobs), len(trees)))
     Parallel(n_jobs=n_workers, prefer="threads")(
@@ -194,7 +212,9 @@ def _directed_matrix(
     return out
 
 
-def _mean_to_targets(pool: PooledTrajectories, targets: list[np.ndarray], *, nearest: bool) -> np.ndarray:
+def _mean_to_targets(
+    pool: PooledTrajectories, targets: list[np.ndarray], *, nearest: bool
+) -> np.ndarray:
     """Mean over each source set's points of the nearest (or the mean) distance to each target set."""
     out = np.empty((pool.n_sets, len(targets)))
     for b, target in enumerate(targets):
@@ -203,14 +223,22 @@ def _mean_to_targets(pool: PooledTrajectories, targets: list[np.ndarray], *, nea
         else:
             rows = max(1, _BLOCK_VALUES // len(target))
             per_point = np.concatenate(
-                [cdist(pool.points[i : i + rows], target).mean(axis=1) for i in range(0, len(pool.points), rows)]
+                [
+                    cdist(pool.points[i : i + rows], target).mean(axis=1)
+                    for i in range(0, len(pool.points), rows)
+                ]
             )
         out[:, b] = np.bincount(pool.owner, weights=per_point, minlength=pool.n_sets) / pool.lengths
     return out
 
 
 def pairwise_hausdorff(
-    X, Y=None, *, metric: Metric = "hausdorff", branching: int = _BRANCHING, n_jobs: int | None = None
+    X,
+    Y=None,
+    *,
+    metric: Metric = "hausdorff",
+    branching: int = _BRANCHING,
+    n_jobs: int | None = None,
 ) -> np.ndarray:
     """Distances between every trajectory of ``X`` and every trajectory of ``Y``, as point sets.
 
@@ -255,7 +283,11 @@ def pairwise_hausdorff(
 
 
 def _pairwise(
-    xs: list[np.ndarray], ys: list[np.ndarray] | None, metric: str, branching: int, n_jobs: int | None
+    xs: list[np.ndarray],
+    ys: list[np.ndarray] | None,
+    metric: str,
+    branching: int,
+    n_jobs: int | None,
 ) -> np.ndarray:
     """:func:`pairwise_hausdorff` on validated trajectories (``ys=None``: ``xs`` against itself)."""
     same = ys is None
@@ -280,11 +312,15 @@ def _pairwise(
     cover_y, trees_x = _cover(pool_y, branching), _trees(xs)
     top, bounds = _top_distances(cover_y, trees_x)
     forward = _directed_matrix(cover_x, trees_y, bounds.T, np.empty((len(xs), len(ys))), n_jobs)
-    backward = _directed_matrix(cover_y, trees_x, forward.T, np.empty((len(ys), len(xs))), n_jobs, top)
+    backward = _directed_matrix(
+        cover_y, trees_x, forward.T, np.empty((len(ys), len(xs))), n_jobs, top
+    )
     return np.maximum(forward, backward.T)
 
 
-def hausdorff_neighbors(X, Y, k: int = 5, *, n_jobs: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+def hausdorff_neighbors(
+    X, Y, k: int = 5, *, n_jobs: int | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """The ``k`` trajectories of ``Y`` nearest to each trajectory of ``X`` under the Hausdorff distance.
 
     Exactly what sorting the full matrix ``pairwise_hausdorff(X, Y)`` would give (equal distances

@@ -24,7 +24,12 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
-from sklearn.base import BaseEstimator, ClassNamePrefixFeaturesOutMixin, TransformerMixin, _fit_context
+from sklearn.base import (
+    BaseEstimator,
+    ClassNamePrefixFeaturesOutMixin,
+    TransformerMixin,
+    _fit_context,
+)
 from sklearn.decomposition import PCA
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions
@@ -96,7 +101,9 @@ def adjacency_graph(
     return graph.maximum(graph.T).tocsr()
 
 
-class LocalityPreservingProjection(ClassNamePrefixFeaturesOutMixin, TransformerMixin, BaseEstimator):
+class LocalityPreservingProjection(
+    ClassNamePrefixFeaturesOutMixin, TransformerMixin, BaseEstimator
+):
     """Linear embedding that preserves the neighbourhood graph of the training points.
 
     Parameters
@@ -206,7 +213,9 @@ class LocalityPreservingProjection(ClassNamePrefixFeaturesOutMixin, TransformerM
             X = self.pca_.transform(X)
             basis = self.pca_.components_
         if self.n_components > X.shape[1]:
-            raise ValueError(f"n_components={self.n_components} exceeds the {X.shape[1]} dimensions available")
+            raise ValueError(
+                f"n_components={self.n_components} exceeds the {X.shape[1]} dimensions available"
+            )
         graph = adjacency_graph(
             X,
             n_neighbors=self.n_neighbors,
@@ -238,7 +247,11 @@ class LocalityPreservingProjection(ClassNamePrefixFeaturesOutMixin, TransformerM
     def _ridge(self, scale: np.ndarray) -> np.ndarray:
         """The regulariser added to ``XᵀDX``: ``regularization · tr(XᵀDX)/d · I`` (``d = 1`` if zero)."""
         mean_eigenvalue = np.trace(scale) / len(scale)
-        return self.regularization * (mean_eigenvalue if mean_eigenvalue > 0 else 1.0) * np.eye(len(scale))
+        return (
+            self.regularization
+            * (mean_eigenvalue if mean_eigenvalue > 0 else 1.0)
+            * np.eye(len(scale))
+        )
 
     def transform(self, X):
         """Project the rows of ``X``: ``(X - mean_) @ components_.T``.

@@ -27,7 +27,12 @@ import scipy.stats
 from joblib import effective_n_jobs, parallel_config
 from sklearn.base import BaseEstimator
 from sklearn.metrics import confusion_matrix
-from sklearn.model_selection import BaseCrossValidator, LeaveOneGroupOut, LeaveOneOut, cross_val_predict
+from sklearn.model_selection import (
+    BaseCrossValidator,
+    LeaveOneGroupOut,
+    LeaveOneOut,
+    cross_val_predict,
+)
 from threadpoolctl import threadpool_limits
 
 from .trajectories import TrajectorySet
@@ -96,7 +101,9 @@ class ProtocolResult:
 
     def relabel(self, mapping: Callable[[np.ndarray], np.ndarray]) -> ProtocolResult:
         """The same predictions with both label arrays mapped, e.g. by ``to_robot_types``."""
-        return replace(self, y_true=np.asarray(mapping(self.y_true)), y_pred=np.asarray(mapping(self.y_pred)))
+        return replace(
+            self, y_true=np.asarray(mapping(self.y_true)), y_pred=np.asarray(mapping(self.y_pred))
+        )
 
 
 def evaluate_protocol(
@@ -153,7 +160,10 @@ def evaluate_protocol(
         fold[test] = index
     # folds share the data in threads; one BLAS thread each keeps them from oversubscribing the cores
     blas_threads = None if effective_n_jobs(n_jobs) == 1 else 1
-    with parallel_config(backend="threading"), threadpool_limits(limits=blas_threads, user_api="blas"):
+    with (
+        parallel_config(backend="threading"),
+        threadpool_limits(limits=blas_threads, user_api="blas"),
+    ):
         predicted = cross_val_predict(estimator, X, y, groups=groups, cv=splitter, n_jobs=n_jobs)
     return ProtocolResult(protocol, y, np.asarray(predicted), fold)
 
@@ -181,7 +191,12 @@ class RateEstimate:
 
 
 def recognition_rate(
-    y_true, y_pred, *, confidence: float = 0.95, n_resamples: int = 2000, seed: int | np.random.Generator = 0
+    y_true,
+    y_pred,
+    *,
+    confidence: float = 0.95,
+    n_resamples: int = 2000,
+    seed: int | np.random.Generator = 0,
 ) -> RateEstimate:
     """Recognition rate and its bootstrap interval over trajectories.
 
@@ -204,7 +219,9 @@ def recognition_rate(
     """
     y_true, y_pred = np.asarray(y_true), np.asarray(y_pred)
     if y_true.shape != y_pred.shape or y_true.ndim != 1:
-        raise ValueError(f"y_true and y_pred must be 1-D of one length; got {y_true.shape} and {y_pred.shape}")
+        raise ValueError(
+            f"y_true and y_pred must be 1-D of one length; got {y_true.shape} and {y_pred.shape}"
+        )
     if not 0 < confidence < 1:
         raise ValueError(f"confidence must lie in (0, 1); got {confidence}")
     if len(y_true) == 0:
@@ -242,13 +259,17 @@ def per_class_rates(y_true, y_pred, labels: Sequence | None = None) -> pd.DataFr
     labels = np.unique(y_true) if labels is None else np.asarray(labels)
     frame = pd.DataFrame({"label": y_true, "correct": y_true == y_pred})
     counts = frame.groupby("label")["correct"].agg(["size", "sum"]).reindex(labels, fill_value=0)
-    table = pd.DataFrame({"n": counts["size"].astype(int), "correct": counts["sum"].astype(int)}, index=labels)
+    table = pd.DataFrame(
+        {"n": counts["size"].astype(int), "correct": counts["sum"].astype(int)}, index=labels
+    )
     table.index.name = "label"
     table["rate"] = table["correct"] / table["n"].where(table["n"] > 0)
     return table
 
 
-def confusion_table(y_true, y_pred, labels: Sequence | None = None, *, normalize: str | None = None) -> pd.DataFrame:
+def confusion_table(
+    y_true, y_pred, labels: Sequence | None = None, *, normalize: str | None = None
+) -> pd.DataFrame:
     """Confusion matrix with true classes as rows and predicted classes as columns.
 
     Parameters
@@ -295,7 +316,11 @@ def rate_table(
     for method, method_results in results.items():
         for result in method_results:
             estimate = recognition_rate(
-                result.y_true, result.y_pred, confidence=confidence, n_resamples=n_resamples, seed=seed
+                result.y_true,
+                result.y_pred,
+                confidence=confidence,
+                n_resamples=n_resamples,
+                seed=seed,
             )
             rows.append(
                 {

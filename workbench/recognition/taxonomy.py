@@ -104,5 +104,7 @@ def to_robot_types(human_types) -> np.ndarray:
     values = np.asarray(human_types, dtype=object)
     unknown = sorted({str(v) for v in values.ravel()} - set(HUMAN_TO_ROBOT))
     if unknown:
-        raise ValueError(f"unknown human grasp types {unknown}; expected ids from {HUMAN_GRASP_TYPES}")
+        raise ValueError(
+            f"unknown human grasp types {unknown}; expected ids from {HUMAN_GRASP_TYPES}"
+        )
     return np.vectorize(HUMAN_TO_ROBOT.__getitem__, otypes=[object])(values).astype(str)

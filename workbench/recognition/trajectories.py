@@ -54,7 +54,11 @@ def check_trajectories(
         return items
     if isinstance(X, Sequence) and not isinstance(X, str) and len(X) and np.ndim(X[0]) == 1:
         X = np.asarray(X)  # rows of a matrix
-    elif not isinstance(X, (Sequence, np.ndarray)) and hasattr(X, "__array__") and not hasattr(X, "columns"):
+    elif (
+        not isinstance(X, (Sequence, np.ndarray))
+        and hasattr(X, "__array__")
+        and not hasattr(X, "columns")
+    ):
         X = np.asarray(X)
     if getattr(X, "ndim", None) == 2:  # a matrix (ndarray or DataFrame): one-sample trajectories
         X = check_array(X, dtype=np.float64, input_name=name)
@@ -88,10 +92,14 @@ def check_trajectories(
         out.append(arr)
     dims = {a.shape[1] for a in out}
     if len(dims) > 1:
-        raise ValueError(f"the trajectories in {name} differ in their number of values per sample: {sorted(dims)}")
+        raise ValueError(
+            f"the trajectories in {name} differ in their number of values per sample: {sorted(dims)}"
+        )
     (dim,) = dims
     if n_features is not None and dim != n_features:
-        raise ValueError(f"{name} has {dim} features, but {estimator} is expecting {n_features} features as input")
+        raise ValueError(
+            f"{name} has {dim} features, but {estimator} is expecting {n_features} features as input"
+        )
     return out
 
 
@@ -204,7 +212,9 @@ class TrajectorySet(Sequence):
 
     def pooled(self) -> PooledTrajectories:
         """The samples of the trajectories of this set, pooled."""
-        if len(self._index) == self._pool.n_sets and np.array_equal(self._index, np.arange(self._pool.n_sets)):
+        if len(self._index) == self._pool.n_sets and np.array_equal(
+            self._index, np.arange(self._pool.n_sets)
+        ):
             return self._pool
         lengths = self._pool.lengths[self._index]
         points = self._pool.points[_ragged_rows(self._pool.starts[self._index], lengths)]
@@ -227,5 +237,7 @@ class TrajectorySet(Sequence):
         counts = self._pool.lengths[self._index].astype(float)[:, None]
         means = self._means[self._index]
         mean = (counts * means).sum(axis=0) / counts.sum()
-        squares = self._squares[self._index].sum(axis=0) + (counts * (means - mean) ** 2).sum(axis=0)
+        squares = self._squares[self._index].sum(axis=0) + (counts * (means - mean) ** 2).sum(
+            axis=0
+        )
         return mean, squares / counts.sum()

@@ -52,23 +52,34 @@ def build_report(reports_dir: str | Path, *, title: str = "grasp-workbench resul
         The written ``index.html``.
     """
     reports_dir = Path(reports_dir)
-    manifests = {path.parent.name: _read_json(path) for path in sorted(reports_dir.glob("*/manifest.json"))}
-    failures = {path.name.removesuffix(".failed.json"): _read_json(path)
-                for path in sorted(reports_dir.glob("*.failed.json"))}
+    manifests = {
+        path.parent.name: _read_json(path) for path in sorted(reports_dir.glob("*/manifest.json"))
+    }
+    failures = {
+        path.name.removesuffix(".failed.json"): _read_json(path)
+        for path in sorted(reports_dir.glob("*.failed.json"))
+    }
     studies = sorted(set(manifests) | set(failures))
-    titles = {study: str((manifests.get(study) or failures[study]).get("title", study)) for study in studies}
+    titles = {
+        study: str((manifests.get(study) or failures[study]).get("title", study))
+        for study in studies
+    }
     nav = " ".join(
         f'<a href="#{html.escape(study)}">{html.escape(titles[study])}{" (failed)" if study in failures else ""}</a>'
         for study in studies
     )
     sections = "\n".join(
-        _section(reports_dir / study, study, titles[study], manifests.get(study), failures.get(study))
+        _section(
+            reports_dir / study, study, titles[study], manifests.get(study), failures.get(study)
+        )
         for study in studies
     )
     if not studies:
-        sections = "<p>No study has been run yet: <code>workbench reproduce</code> runs them all.</p>"
+        sections = (
+            "<p>No study has been run yet: <code>workbench reproduce</code> runs them all.</p>"
+        )
     page = (
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         f"<title>{html.escape(title)}</title><style>{_STYLE}</style></head><body>"
         f"<h1>{html.escape(title)}</h1><p>grasp-workbench {html.escape(__version__)}. "
         "Published values from the papers are shaded.</p>"
@@ -90,13 +101,22 @@ def _read_json(path: Path) -> dict[str, Any]:
     return record
 
 
-def _section(folder: Path, study: str, title: str, manifest: dict[str, Any] | None,
-             failure: dict[str, Any] | None) -> str:
+def _section(
+    folder: Path,
+    study: str,
+    title: str,
+    manifest: dict[str, Any] | None,
+    failure: dict[str, Any] | None,
+) -> str:
     parts = [f'<section id="{html.escape(study)}"><h2>{html.escape(title)}</h2>']
     if failure is not None:
-        before = " The results below are those of its last run that went through." if manifest else ""
-        parts.append(f'<p class="failed"><strong>The last run failed:</strong> '
-                     f'<code>{html.escape(str(failure.get("error", "")))}</code>.{before}</p>')
+        before = (
+            " The results below are those of its last run that went through." if manifest else ""
+        )
+        parts.append(
+            f'<p class="failed"><strong>The last run failed:</strong> '
+            f"<code>{html.escape(str(failure.get('error', '')))}</code>.{before}</p>"
+        )
     if manifest is not None:
         parts += _results(folder, manifest)
     parts.append("</section>")
@@ -150,7 +170,11 @@ def table_html(frame: pd.DataFrame, caption: str, *, file_name: str = "") -> str
         if show_index:
             cells = f'<td class="text">{html.escape(str(label))}</td>' + cells
         rows.append(f"<tr>{cells}</tr>")
-    source = f' (<a href="{html.escape(file_name)}"><code>{html.escape(file_name)}</code></a>)' if file_name else ""
+    source = (
+        f' (<a href="{html.escape(file_name)}"><code>{html.escape(file_name)}</code></a>)'
+        if file_name
+        else ""
+    )
     if n_rows > MAX_ROWS:
         source += f", first {MAX_ROWS} of {n_rows} rows"
     return (

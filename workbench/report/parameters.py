@@ -10,14 +10,22 @@ value of the wrong type, out of bounds or not among the choices, naming the expe
 from __future__ import annotations
 
 import operator
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from workbench.errors import StudyUsageError
 
 #: How an expected type is named in messages (``--set`` values are read as JSON).
-_TYPE_NAMES = {bool: "a bool (true or false)", int: "an int", float: "a float", str: "a str",
-               list: "a list", tuple: "a list", dict: "a dict (a JSON object)"}
+_TYPE_NAMES = {
+    bool: "a bool (true or false)",
+    int: "an int",
+    float: "a float",
+    str: "a str",
+    list: "a list",
+    tuple: "a list",
+    dict: "a dict (a JSON object)",
+}
 
 
 @dataclass(frozen=True)
@@ -72,9 +80,17 @@ class Parameter:
             value = tuple(value)
         typed = isinstance(value, expected) and (expected is bool or not isinstance(value, bool))
         chosen = self.choices is None or (typed and value in self.choices)
-        bounded = not typed or expected not in (int, float) or (value == value and all(  # NaN is never accepted
-            bound is None or compare(value, bound) for (_, bound), compare in zip(self._bounds(), _COMPARE)
-        ))
+        bounded = (
+            not typed
+            or expected not in (int, float)
+            or (
+                value == value
+                and all(  # NaN is never accepted
+                    bound is None or compare(value, bound)
+                    for (_, bound), compare in zip(self._bounds(), _COMPARE)
+                )
+            )
+        )
         if not (typed and chosen and bounded):
             raise ValueError(f"{value!r} is not {self.describe()}")
         return value
@@ -91,7 +107,9 @@ def parameter_defaults(declared: Mapping[str, Any]) -> dict[str, Any]:
     return {key: _spec(value).default for key, value in declared.items()}
 
 
-def resolve_parameters(study: str, declared: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+def resolve_parameters(
+    study: str, declared: Mapping[str, Any], overrides: Mapping[str, Any]
+) -> dict[str, Any]:
     """The parameters of one run: the declared defaults with the overrides, each checked.
 
     Parameters
@@ -116,12 +134,16 @@ def resolve_parameters(study: str, declared: Mapping[str, Any], overrides: Mappi
     merged = parameter_defaults(declared)
     for key, value in overrides.items():
         if key not in declared:
-            raise StudyUsageError(f"study {study} has no parameter {key!r}; parameters: {', '.join(declared) or 'none'}")
+            raise StudyUsageError(
+                f"study {study} has no parameter {key!r}; parameters: {', '.join(declared) or 'none'}"
+            )
         spec = _spec(declared[key])
         try:
             merged[key] = spec.accept(value)
         except ValueError:
-            raise StudyUsageError(f"parameter {key} of study {study} must be {spec.describe()}, got {value!r}") from None
+            raise StudyUsageError(
+                f"parameter {key} of study {study} must be {spec.describe()}, got {value!r}"
+            ) from None
     return merged
 
 

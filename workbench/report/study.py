@@ -29,10 +29,11 @@ import json
 import os
 import shutil
 import sys
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any
 
 import pandas as pd
 
@@ -66,7 +67,11 @@ def available_studies(root: Path | None = None) -> list[str]:
     folder = (root or project_root()) / "analyses"
     names = []
     for script in sorted(folder.glob("*.py")):
-        if script.stem.isidentifier() and not script.name.startswith("_") and "def run(" in script.read_text():
+        if (
+            script.stem.isidentifier()
+            and not script.name.startswith("_")
+            and "def run(" in script.read_text()
+        ):
             names.append(script.stem)
     return names
 
@@ -98,7 +103,13 @@ class StudyContext:
     manifest: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        self.manifest = {"study": self.name, "title": self.name, "text": [], "tables": [], "figures": []}
+        self.manifest = {
+            "study": self.name,
+            "title": self.name,
+            "text": [],
+            "tables": [],
+            "figures": [],
+        }
         self.staging: Path | None = None
 
     # -- inputs -----------------------------------------------------------------
@@ -114,7 +125,9 @@ class StudyContext:
     def out_dir(self) -> Path:
         """Where the study writes while it runs (moved to ``reports/<name>`` at the end)."""
         if self.staging is None:
-            raise StudyError(f"study {self.name} writes outputs only while it runs (through run_study)")
+            raise StudyError(
+                f"study {self.name} writes outputs only while it runs (through run_study)"
+            )
         return self.staging
 
     def dataset(self, name: str) -> Dataset:
@@ -122,7 +135,8 @@ class StudyContext:
         path = self.datasets_dir / name
         if not (path / "dataset.json").exists():
             raise StudyError(
-                f"study {self.name} needs dataset {name!r}; make it with `workbench datasets make`", path=path
+                f"study {self.name} needs dataset {name!r}; make it with `workbench datasets make`",
+                path=path,
             )
         return Dataset.open(path)
 
@@ -168,7 +182,9 @@ class StudyContext:
         """Save a table as ``<name>.csv`` and list it in the report."""
         path = self.out_dir / f"{name}.csv"
         frame.to_csv(path, index=index, float_format="%.6g")
-        self.manifest["tables"].append({"name": name, "file": path.name, "caption": caption, "index": index})
+        self.manifest["tables"].append(
+            {"name": name, "file": path.name, "caption": caption, "index": index}
+        )
         return path
 
     def figure(self, name: str, figure: Any, caption: str) -> Path:
@@ -233,7 +249,11 @@ class StudyContext:
             shutil.rmtree(self.staging, ignore_errors=True)
             self.staging = None
         if isinstance(error, Exception):  # not an interruption
-            record = {"study": self.name, "title": self.manifest["title"], "error": error_line(error)}
+            record = {
+                "study": self.name,
+                "title": self.manifest["title"],
+                "error": error_line(error),
+            }
             text = json.dumps(record, indent=2) + "\n"
             write_atomic(self.failure_file, lambda tmp: Path(tmp).write_text(text))
 
@@ -260,8 +280,14 @@ def study_script(name: str, root: Path | None = None) -> Path:
     root = root or project_root()
     known = available_studies(root)
     if name not in known:
-        what = f"no study named {name!r}" if name.isidentifier() else (
-            f"{name!r} is not a study name: a study is named by its script in analyses/, an identifier without a path")
+        what = (
+            f"no study named {name!r}"
+            if name.isidentifier()
+            else (
+                f"{name!r} is not a study name: a study is named by its script in analyses/, "
+                "an identifier without a path"
+            )
+        )
         raise StudyUsageError(f"{what} (known studies: {', '.join(known) or 'none'})")
     return root / "analyses" / f"{name}.py"
 
@@ -318,7 +344,12 @@ def run_study(
     root = root or project_root()
     module = load_study_module(name, root)
     ctx = StudyContext(
-        name=name, root=root, seed=seed, n_jobs=n_jobs, scheduler=scheduler, overrides=dict(overrides or {})
+        name=name,
+        root=root,
+        seed=seed,
+        n_jobs=n_jobs,
+        scheduler=scheduler,
+        overrides=dict(overrides or {}),
     )
     resolve_parameters(name, getattr(module, "PARAMETERS", {}), ctx.overrides)
     check_scheduler(scheduler)

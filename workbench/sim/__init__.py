@@ -20,29 +20,89 @@ Modules, from the description of the hand to the studies' building blocks:
 """
 
 from workbench.sim.baseline import UNCONSTRAINED, approach_directions, unconstrained_search
-from workbench.sim.closing import ClosedGrasp, Contacts, approach_until_contact, close_finger, close_hand
+from workbench.sim.closing import (
+    ClosedGrasp,
+    Contacts,
+    approach_until_contact,
+    close_finger,
+    close_hand,
+)
 from workbench.sim.decomposition import convex_pieces, reduce_hull
 from workbench.sim.dynamics import CoupledDriver, DynamicsSettings, DynamicWorld, dynamic_close
 from workbench.sim.grasp_types import GRASP_TYPES, HUMAN_TO_ROBOT, GraspType, grasp_type
 from workbench.sim.hand_spec import BARRETT_BH8, FingerSpec, HandSpec
-from workbench.sim.kinematics import (finger_frames, hand_link_poses, placement_frame, thumb_tip_transform,
-                                      wrist_from_thumb)
+from workbench.sim.kinematics import (
+    finger_frames,
+    hand_link_poses,
+    placement_frame,
+    thumb_tip_transform,
+    wrist_from_thumb,
+)
 from workbench.sim.planned import PlannedGrasp
 from workbench.sim.robustness import size_robustness, thumb_position_robustness
 from workbench.sim.scoring import QualitySettings, grasp_quality, grasp_record
 from workbench.sim.surface import surface_points_normals
-from workbench.sim.thumb_search import SearchGrid, SearchResult, search_placement, thumb_constrained_search
-from workbench.sim.uncertainty import DynamicGrasp, Thresholds, UncertaintyResult, pose_uncertainty, simulate_grasp
+from workbench.sim.thumb_search import (
+    SearchGrid,
+    SearchResult,
+    search_placement,
+    thumb_constrained_search,
+)
+from workbench.sim.uncertainty import (
+    DynamicGrasp,
+    Thresholds,
+    UncertaintyResult,
+    pose_uncertainty,
+    simulate_grasp,
+)
 from workbench.sim.urdf import hand_urdf, hand_urdf_path
 from workbench.sim.world import GraspWorld, SimObject
 
 __all__ = [
-    "BARRETT_BH8", "GRASP_TYPES", "HUMAN_TO_ROBOT", "UNCONSTRAINED", "ClosedGrasp", "Contacts", "CoupledDriver",
-    "DynamicGrasp", "DynamicWorld", "DynamicsSettings", "FingerSpec", "GraspType", "GraspWorld", "HandSpec",
-    "PlannedGrasp", "QualitySettings", "SearchGrid", "SearchResult", "SimObject", "Thresholds",
-    "UncertaintyResult", "approach_directions", "approach_until_contact", "close_finger", "close_hand",
-    "convex_pieces", "dynamic_close", "finger_frames", "grasp_quality", "grasp_record", "grasp_type", "hand_link_poses",
-    "hand_urdf", "hand_urdf_path", "placement_frame", "pose_uncertainty", "reduce_hull", "search_placement",
-    "simulate_grasp", "size_robustness", "surface_points_normals", "thumb_constrained_search",
-    "thumb_position_robustness", "thumb_tip_transform", "unconstrained_search", "wrist_from_thumb",
+    "BARRETT_BH8",
+    "GRASP_TYPES",
+    "HUMAN_TO_ROBOT",
+    "UNCONSTRAINED",
+    "ClosedGrasp",
+    "Contacts",
+    "CoupledDriver",
+    "DynamicGrasp",
+    "DynamicWorld",
+    "DynamicsSettings",
+    "FingerSpec",
+    "GraspType",
+    "GraspWorld",
+    "HandSpec",
+    "PlannedGrasp",
+    "QualitySettings",
+    "SearchGrid",
+    "SearchResult",
+    "SimObject",
+    "Thresholds",
+    "UncertaintyResult",
+    "approach_directions",
+    "approach_until_contact",
+    "close_finger",
+    "close_hand",
+    "convex_pieces",
+    "dynamic_close",
+    "finger_frames",
+    "grasp_quality",
+    "grasp_record",
+    "grasp_type",
+    "hand_link_poses",
+    "hand_urdf",
+    "hand_urdf_path",
+    "placement_frame",
+    "pose_uncertainty",
+    "reduce_hull",
+    "search_placement",
+    "simulate_grasp",
+    "size_robustness",
+    "surface_points_normals",
+    "thumb_constrained_search",
+    "thumb_position_robustness",
+    "thumb_tip_transform",
+    "unconstrained_search",
+    "wrist_from_thumb",
 ]

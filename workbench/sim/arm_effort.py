@@ -13,9 +13,9 @@ are Eq. 3 of paper 001,
 with the arm's own dynamics from pybullet's inverse dynamics, and ``f`` the
 wrench the end effector applies to the tool at the tool's centre of mass:
 Newton-Euler for the tool as payload (:func:`workbench.geometry.rigid_motion.inertial_wrench`)
-less the task wrench, ``F = m (a - g) - F_task`` and ``N = I α + ω × I ω - N_task``, where ``(F_task, N_task)`` is the task wrench the
-environment applies to the tool (about its centre of mass). The efficiency is
-Eq. 4, ``Q_e = ∫ τᵀ τ dt`` (trapezoidal rule).
+less the task wrench, ``F = m (a - g) - F_task`` and ``N = I α + ω × I ω - N_task``, where
+``(F_task, N_task)`` is the task wrench the environment applies to the tool (about its centre
+of mass). The efficiency is Eq. 4, ``Q_e = ∫ τᵀ τ dt`` (trapezoidal rule).
 
 The arm is pybullet_data's xArm6 (``xarm/xarm6_robot.urdf``), a 6-DOF stand-in
 for the paper's FANUC LR Mate 200iC; any fixed-base URDF with a serial chain of
@@ -117,11 +117,16 @@ class Arm(PybulletClient):
         pybullet.setGravity(*GRAVITY, physicsClientId=self.client)
         self.body = pybullet.loadURDF(self.urdf, useFixedBase=True, physicsClientId=self.client)
         n_joints = pybullet.getNumJoints(self.body, physicsClientId=self.client)
-        joints = [pybullet.getJointInfo(self.body, j, physicsClientId=self.client) for j in range(n_joints)]
+        joints = [
+            pybullet.getJointInfo(self.body, j, physicsClientId=self.client)
+            for j in range(n_joints)
+        ]
         self.joints = [info[0] for info in joints if info[2] == pybullet.JOINT_REVOLUTE]
         self.lower = np.array([joints[j][8] for j in self.joints])
         self.upper = np.array([joints[j][9] for j in self.joints])
-        self.end_effector = self.joints[-1] if self._end_effector_link is None else self._end_effector_link
+        self.end_effector = (
+            self.joints[-1] if self._end_effector_link is None else self._end_effector_link
+        )
 
     # -- kinematics -------------------------------------------------------------
     def set_joints(self, q: np.ndarray) -> None:
@@ -132,7 +137,9 @@ class Arm(PybulletClient):
     def end_effector_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Forward kinematics: end-effector link frame position and scalar-last quaternion."""
         self.set_joints(q)
-        state = pybullet.getLinkState(self.body, self.end_effector, computeForwardKinematics=True, physicsClientId=self.client)
+        state = pybullet.getLinkState(
+            self.body, self.end_effector, computeForwardKinematics=True, physicsClientId=self.client
+        )
         return np.array(state[4]), np.array(state[5])
 
     def inverse_kinematics(
@@ -178,20 +185,30 @@ class Arm(PybulletClient):
                 )
             )
             candidate = (q, *self._pose_error(q, position, quaternion))
-            if candidate[1] + candidate[2] * self._length_scale < best[1] + best[2] * self._length_scale:
+            if (
+                candidate[1] + candidate[2] * self._length_scale
+                < best[1] + best[2] * self._length_scale
+            ):
                 best = candidate
             if best[1] <= self.position_tolerance_m and best[2] <= self.orientation_tolerance_rad:
                 break
         return best
 
-    def _pose_error(self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray) -> tuple[float, float]:
+    def _pose_error(
+        self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray
+    ) -> tuple[float, float]:
         reached_p, reached_q = self.end_effector_pose(q)
         angle = (Rotation.from_quat(reached_q) * Rotation.from_quat(quaternion).inv()).magnitude()
         return float(np.linalg.norm(reached_p - np.asarray(position))), float(angle)
 
     # -- dynamics ---------------------------------------------------------------
     def joint_torques(
-        self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, point_m: np.ndarray, wrench: np.ndarray
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        qdd: np.ndarray,
+        point_m: np.ndarray,
+        wrench: np.ndarray,
     ) -> np.ndarray:
         """τ = ID(q, q̇, q̈) + Jᵀ f for a wrench ``f = [F, N]`` applied by the end effector at a world point."""
         self.set_joints(q)
@@ -200,18 +217,29 @@ class Arm(PybulletClient):
                 self.body, q.tolist(), qd.tolist(), qdd.tolist(), physicsClientId=self.client
             )
         )
-        state = pybullet.getLinkState(self.body, self.end_effector, computeForwardKinematics=True, physicsClientId=self.client)
+        state = pybullet.getLinkState(
+            self.body, self.end_effector, computeForwardKinematics=True, physicsClientId=self.client
+        )
         local = Rotation.from_quat(state[5]).inv().apply(np.asarray(point_m) - np.array(state[4]))
         zeros = [0.0] * len(self.joints)
         linear, angular = pybullet.calculateJacobian(
-            self.body, self.end_effector, local.tolist(), q.tolist(), zeros, zeros, physicsClientId=self.client
+            self.body,
+            self.end_effector,
+            local.tolist(),
+            q.tolist(),
+            zeros,
+            zeros,
+            physicsClientId=self.client,
         )
         jacobian = np.vstack([np.array(linear), np.array(angular)])
         return tau + jacobian.T @ wrench
 
 
 def end_effector_trajectory(
-    tool_positions: np.ndarray, tool_quaternions: np.ndarray, grasp_position: np.ndarray, grasp_quaternion: np.ndarray
+    tool_positions: np.ndarray,
+    tool_quaternions: np.ndarray,
+    grasp_position: np.ndarray,
+    grasp_quaternion: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """``T_ee = T_tool T_grasp⁻¹``: end-effector poses that hold the tool at the grasp.
 
@@ -255,7 +283,12 @@ def payload_wrench(
         Centre-of-mass positions (T, 3) and the wrenches ``[F, N]`` (T, 6).
     """
     com, wrench = inertial_wrench(
-        time_s, tool_positions, tool_quaternions, payload.mass_kg, payload.center_of_mass_m, payload.inertia_kgm2,
+        time_s,
+        tool_positions,
+        tool_quaternions,
+        payload.mass_kg,
+        payload.center_of_mass_m,
+        payload.inertia_kgm2,
         window=window,
     )
     if task_wrench_tool is not None:
@@ -302,14 +335,23 @@ def manipulator_effort(
     ArmEffort
     """
     time_s = np.asarray(time_s, dtype=float)
-    ee_p, ee_q = end_effector_trajectory(tool_positions, tool_quaternions, grasp_position, grasp_quaternion)
+    ee_p, ee_q = end_effector_trajectory(
+        tool_positions, tool_quaternions, grasp_position, grasp_quaternion
+    )
     q = np.empty((len(time_s), len(arm.joints)))
-    seed = np.clip(np.zeros(len(arm.joints)) if initial_q is None else initial_q, arm.lower, arm.upper)
+    seed = np.clip(
+        np.zeros(len(arm.joints)) if initial_q is None else initial_q, arm.lower, arm.upper
+    )
     empty = np.empty((0, len(arm.joints)))
     for i, (p, quat) in enumerate(zip(ee_p, ee_q)):
-        q[i], p_err, o_err = arm.inverse_kinematics(p, quat, seed, iterations=500 if i == 0 else 100)
+        q[i], p_err, o_err = arm.inverse_kinematics(
+            p, quat, seed, iterations=500 if i == 0 else 100
+        )
         if p_err > arm.position_tolerance_m or o_err > arm.orientation_tolerance_rad:
-            reason = f"sample {i} (t = {time_s[i]:.3f} s) unreachable: {p_err * 1e3:.1f} mm, {np.rad2deg(o_err):.1f} deg off"
+            reason = (
+                f"sample {i} (t = {time_s[i]:.3f} s) unreachable: "
+                f"{p_err * 1e3:.1f} mm, {np.rad2deg(o_err):.1f} deg off"
+            )
             return ArmEffort(False, reason, float("nan"), time_s, q[:i], empty, empty, empty)
         outside = (q[i] < arm.lower - 1e-9) | (q[i] > arm.upper + 1e-9)
         if outside.any():
@@ -319,7 +361,11 @@ def manipulator_effort(
     dt = float(np.mean(np.diff(time_s)))
     qd = time_derivative(q, dt, 1, window)
     qdd = time_derivative(q, dt, 2, window)
-    com, wrench = payload_wrench(time_s, tool_positions, tool_quaternions, payload, task_wrench_tool, window=window)
-    tau = np.array([arm.joint_torques(q[i], qd[i], qdd[i], com[i], wrench[i]) for i in range(len(time_s))])
+    com, wrench = payload_wrench(
+        time_s, tool_positions, tool_quaternions, payload, task_wrench_tool, window=window
+    )
+    tau = np.array(
+        [arm.joint_torques(q[i], qd[i], qdd[i], com[i], wrench[i]) for i in range(len(time_s))]
+    )
     q_e = float(np.trapezoid(np.sum(tau**2, axis=1), time_s))
     return ArmEffort(True, "", q_e, time_s, q, qd, qdd, tau)

@@ -81,7 +81,10 @@ def approach_directions(n: int) -> np.ndarray:
 
 def _reach(hand: HandSpec) -> float:
     """Radius of a ball about the wrist containing the open hand, m."""
-    tips = [np.linalg.norm(finger_frames(hand, f.name, theta=hand.theta_limits[0]).tip[:3, 3]) for f in hand.fingers]
+    tips = [
+        np.linalg.norm(finger_frames(hand, f.name, theta=hand.theta_limits[0]).tip[:3, 3])
+        for f in hand.fingers
+    ]
     return max(max(tips), np.hypot(hand.palm_radius, hand.palm_height)) + hand.link_radius
 
 
@@ -103,8 +106,14 @@ def approach_start(hand: HandSpec, obj: SimObject, direction, roll: float) -> np
     return pose
 
 
-def _table_start(hand: HandSpec, obj: SimObject, start: np.ndarray, spread: float, clearance: float,
-                 max_travel: float) -> tuple[np.ndarray, float]:
+def _table_start(
+    hand: HandSpec,
+    obj: SimObject,
+    start: np.ndarray,
+    spread: float,
+    clearance: float,
+    max_travel: float,
+) -> tuple[np.ndarray, float]:
     """Start pose raised until the open hand clears the table, and the travel that keeps it clear.
 
     Returns the start and the longest travel along the wrist's ``z`` axis
@@ -112,7 +121,9 @@ def _table_start(hand: HandSpec, obj: SimObject, start: np.ndarray, spread: floa
     cannot move at all).
     """
     start = start.copy()
-    start[2, 3] += max(0.0, clearance - table_clearance(obj, start, spread=spread, thetas={}, hand=hand))
+    start[2, 3] += max(
+        0.0, clearance - table_clearance(obj, start, spread=spread, thetas={}, hand=hand)
+    )
     descent = -start[2, 2]
     if descent > 0:
         margin = table_clearance(obj, start, spread=spread, thetas={}, hand=hand) - clearance
@@ -120,9 +131,19 @@ def _table_start(hand: HandSpec, obj: SimObject, start: np.ndarray, spread: floa
     return start, max_travel
 
 
-def _baseline_item(item, *, hand: HandSpec, obj: SimObject, gtype: GraspType, rolls: np.ndarray,
-                   spreads: np.ndarray, standoffs: np.ndarray, settings: QualitySettings, thumb_point,
-                   min_clearance: float | None) -> pd.DataFrame:
+def _baseline_item(
+    item,
+    *,
+    hand: HandSpec,
+    obj: SimObject,
+    gtype: GraspType,
+    rolls: np.ndarray,
+    spreads: np.ndarray,
+    standoffs: np.ndarray,
+    settings: QualitySettings,
+    thumb_point,
+    min_clearance: float | None,
+) -> pd.DataFrame:
     index, direction = item
     rows = []
     thumb = gtype.thumb_finger(hand)
@@ -140,26 +161,57 @@ def _baseline_item(item, *, hand: HandSpec, obj: SimObject, gtype: GraspType, ro
                 for standoff in standoffs:
                     wrist = touching.copy()
                     wrist[:3, 3] -= standoff * wrist[:3, 2]
-                    closed = close_hand(world, wrist, spread=spread, preshape={},
-                                        closing=(thumb, *gtype.closing_fingers(hand)),
-                                        palm_tol=settings.palm_tol, penetration_tol=settings.penetration_tol)
-                    record = grasp_record(closed, gtype, obj, settings, thumb=thumb, thumb_point=thumb_point)
+                    closed = close_hand(
+                        world,
+                        wrist,
+                        spread=spread,
+                        preshape={},
+                        closing=(thumb, *gtype.closing_fingers(hand)),
+                        palm_tol=settings.palm_tol,
+                        penetration_tol=settings.penetration_tol,
+                    )
+                    record = grasp_record(
+                        closed, gtype, obj, settings, thumb=thumb, thumb_point=thumb_point
+                    )
                     if min_clearance is not None:
-                        clearance = table_clearance(obj, wrist, spread=spread, thetas=closed.thetas, hand=hand)
+                        clearance = table_clearance(
+                            obj, wrist, spread=spread, thetas=closed.thetas, hand=hand
+                        )
                         record["table_clearance_m"] = clearance
                         if clearance < min_clearance:
-                            record.update(status="table", epsilon=0.0, volume=0.0, force_closure=False,
-                                          stable=False)
-                    rows.append({**record, "direction": index, "roll_deg": float(np.degrees(roll)),
-                                 "standoff_m": float(standoff)})
+                            record.update(
+                                status="table",
+                                epsilon=0.0,
+                                volume=0.0,
+                                force_closure=False,
+                                stable=False,
+                            )
+                    rows.append(
+                        {
+                            **record,
+                            "direction": index,
+                            "roll_deg": float(np.degrees(roll)),
+                            "standoff_m": float(standoff),
+                        }
+                    )
     return pd.DataFrame(rows)
 
 
-def unconstrained_search(obj: SimObject, *, hand: HandSpec = BARRETT_BH8, n_directions: int = 26,
-                         n_rolls: int = 8, spreads_deg=(0.0,), standoffs_m=(0.0,),
-                         min_table_clearance_m: float | None = None, gtype: str | GraspType = UNCONSTRAINED,
-                         thumb_point=None, settings: QualitySettings = QualitySettings(),
-                         n_jobs: int | None = 1, scheduler: str | None = None) -> SearchResult:
+def unconstrained_search(
+    obj: SimObject,
+    *,
+    hand: HandSpec = BARRETT_BH8,
+    n_directions: int = 26,
+    n_rolls: int = 8,
+    spreads_deg=(0.0,),
+    standoffs_m=(0.0,),
+    min_table_clearance_m: float | None = None,
+    gtype: str | GraspType = UNCONSTRAINED,
+    thumb_point=None,
+    settings: QualitySettings = QualitySettings(),
+    n_jobs: int | None = 1,
+    scheduler: str | None = None,
+) -> SearchResult:
     """Baseline search over approach directions and rolls; the best epsilon wins.
 
     Parameters
@@ -196,19 +248,34 @@ def unconstrained_search(obj: SimObject, *, hand: HandSpec = BARRETT_BH8, n_dire
         the hand missed the object are not candidates.
     """
     if min_table_clearance_m is not None and not np.isfinite(min_table_clearance_m):
-        raise ValueError(f"min_table_clearance_m must be finite or None, got {min_table_clearance_m!r}")
+        raise ValueError(
+            f"min_table_clearance_m must be finite or None, got {min_table_clearance_m!r}"
+        )
     standoffs = np.asarray(standoffs_m, dtype=float).reshape(-1)
     if not len(standoffs) or not np.all(np.isfinite(standoffs)) or (standoffs < 0).any():
         raise ValueError(f"standoffs_m must be non-empty, finite and >= 0, got {standoffs_m!r}")
     gtype = grasp_type(gtype)
     rolls = np.radians(np.arange(n_rolls) * 360.0 / n_rolls)
-    work = partial(_baseline_item, hand=hand, obj=obj, gtype=gtype, rolls=rolls,
-                   spreads=np.radians(np.asarray(spreads_deg, dtype=float)), standoffs=standoffs,
-                   settings=settings, thumb_point=None if thumb_point is None else np.asarray(thumb_point, dtype=float),
-                   min_clearance=None if min_table_clearance_m is None else float(min_table_clearance_m))
+    work = partial(
+        _baseline_item,
+        hand=hand,
+        obj=obj,
+        gtype=gtype,
+        rolls=rolls,
+        spreads=np.radians(np.asarray(spreads_deg, dtype=float)),
+        standoffs=standoffs,
+        settings=settings,
+        thumb_point=None if thumb_point is None else np.asarray(thumb_point, dtype=float),
+        min_clearance=None if min_table_clearance_m is None else float(min_table_clearance_m),
+    )
     start = time.perf_counter()
-    frames = parallel_map(work, list(enumerate(approach_directions(n_directions))), n_jobs=n_jobs,
-                          scheduler=scheduler, desc="unconstrained search")
+    frames = parallel_map(
+        work,
+        list(enumerate(approach_directions(n_directions))),
+        n_jobs=n_jobs,
+        scheduler=scheduler,
+        desc="unconstrained search",
+    )
     elapsed = time.perf_counter() - start
     frame = pd.concat(frames, ignore_index=True)
     return SearchResult(rank_candidates(frame), gtype.name, elapsed)

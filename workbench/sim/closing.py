@@ -30,16 +30,24 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
 
 import numpy as np
 
 from workbench.sim.hand_spec import HandSpec
 from workbench.sim.world import PALM_LINK, GraspWorld
 
-__all__ = ["ClosedGrasp", "Contacts", "approach_until_contact", "close_finger", "close_hand", "finger_speed_bound",
-           "hand_contacts", "penetration_depth"]
+__all__ = [
+    "ClosedGrasp",
+    "Contacts",
+    "approach_until_contact",
+    "close_finger",
+    "close_hand",
+    "finger_speed_bound",
+    "hand_contacts",
+    "penetration_depth",
+]
 
 #: Distance within which a finger counts as touching, m.
 TOUCH_TOL = 5e-4
@@ -121,8 +129,14 @@ def finger_speed_bound(hand: HandSpec, finger: str) -> float:
     return a * (spec.proximal_length + spec.distal_length + r) + b * (spec.distal_length + r)
 
 
-def close_finger(world: GraspWorld, finger: str, *, tol: float = TOUCH_TOL,
-                 min_step: float = np.radians(1.0), max_steps: int = 200) -> tuple[float, bool]:
+def close_finger(
+    world: GraspWorld,
+    finger: str,
+    *,
+    tol: float = TOUCH_TOL,
+    min_step: float = np.radians(1.0),
+    max_steps: int = 200,
+) -> tuple[float, bool]:
     """Close one finger from its current motor value until contact or its joint limit.
 
     Parameters
@@ -177,7 +191,9 @@ def close_finger(world: GraspWorld, finger: str, *, tol: float = TOUCH_TOL,
     return theta, d <= tol
 
 
-def hand_contacts(world: GraspWorld, contact_tol: float = CONTACT_TOL, palm_tol: float = PALM_TOL) -> Contacts:
+def hand_contacts(
+    world: GraspWorld, contact_tol: float = CONTACT_TOL, palm_tol: float = PALM_TOL
+) -> Contacts:
     """Closest points within ``contact_tol`` (the palm: ``palm_tol``) between every hand link and the object.
 
     Returns
@@ -185,15 +201,22 @@ def hand_contacts(world: GraspWorld, contact_tol: float = CONTACT_TOL, palm_tol:
     Contacts
         Points on the object and inward normals, in the world frame.
     """
-    rows = [r for r in world.closest(max(contact_tol, palm_tol))
-            if r[8] <= (palm_tol if r[3] == PALM_LINK else contact_tol)]
+    rows = [
+        r
+        for r in world.closest(max(contact_tol, palm_tol))
+        if r[8] <= (palm_tol if r[3] == PALM_LINK else contact_tol)
+    ]
     names = world.hand.links
     points = np.array([r[6] for r in rows], dtype=float).reshape(-1, 3)
     normals = -np.array([r[7] for r in rows], dtype=float).reshape(-1, 3)
     links = tuple("palm" if r[3] == PALM_LINK else "_".join(names[r[3]]) for r in rows)
     keep = np.linalg.norm(normals, axis=1) > 0.5
-    return Contacts(points[keep], normals[keep], tuple(n for n, k in zip(links, keep) if k),
-                    np.array([r[8] for r in rows], dtype=float)[keep])
+    return Contacts(
+        points[keep],
+        normals[keep],
+        tuple(n for n, k in zip(links, keep) if k),
+        np.array([r[8] for r in rows], dtype=float)[keep],
+    )
 
 
 def penetration_depth(world: GraspWorld) -> float:
@@ -201,9 +224,17 @@ def penetration_depth(world: GraspWorld) -> float:
     return max(0.0, -world.distance(0.0))
 
 
-def close_hand(world: GraspWorld, wrist: np.ndarray, *, spread: float, preshape: Mapping[str, float],
-               closing: Sequence[str], contact_tol: float = CONTACT_TOL, palm_tol: float = PALM_TOL,
-               penetration_tol: float = PENETRATION_TOL) -> ClosedGrasp:
+def close_hand(
+    world: GraspWorld,
+    wrist: np.ndarray,
+    *,
+    spread: float,
+    preshape: Mapping[str, float],
+    closing: Sequence[str],
+    contact_tol: float = CONTACT_TOL,
+    palm_tol: float = PALM_TOL,
+    penetration_tol: float = PENETRATION_TOL,
+) -> ClosedGrasp:
     """Place the hand, preshape it, and close the given fingers one after another.
 
     The fingers do not collide with each other (self-collision is off), so the
@@ -231,19 +262,35 @@ def close_hand(world: GraspWorld, wrist: np.ndarray, *, spread: float, preshape:
     """
     world.hand.set_pose(wrist)
     world.hand.set_configuration(spread, preshape)
-    thetas = {f: float(preshape.get(f, world.hand_spec.theta_limits[0])) for f in world.hand_spec.finger_names}
+    thetas = {
+        f: float(preshape.get(f, world.hand_spec.theta_limits[0]))
+        for f in world.hand_spec.finger_names
+    }
     touched: dict[str, bool] = {}
     if penetration_depth(world) <= penetration_tol:
         for finger in closing:
             thetas[finger], touched[finger] = close_finger(world, finger)
     contacts = hand_contacts(world, contact_tol, palm_tol)
     depth = max(0.0, -float(contacts.distances.min())) if len(contacts) else 0.0
-    return ClosedGrasp(wrist=np.array(wrist, dtype=float), spread=float(spread), thetas=thetas,
-                       touched=touched, contacts=contacts, penetration=depth)
+    return ClosedGrasp(
+        wrist=np.array(wrist, dtype=float),
+        spread=float(spread),
+        thetas=thetas,
+        touched=touched,
+        contacts=contacts,
+        penetration=depth,
+    )
 
 
-def approach_until_contact(world: GraspWorld, start: np.ndarray, *, max_travel: float, direction=None,
-                           tol: float = TOUCH_TOL, max_steps: int = 200) -> tuple[np.ndarray, bool]:
+def approach_until_contact(
+    world: GraspWorld,
+    start: np.ndarray,
+    *,
+    max_travel: float,
+    direction=None,
+    tol: float = TOUCH_TOL,
+    max_steps: int = 200,
+) -> tuple[np.ndarray, bool]:
     """Move the (preshaped) hand along an approach direction until it touches the object.
 
     A translation by the current clearance ``d`` cannot pass through the
@@ -274,7 +321,11 @@ def approach_until_contact(world: GraspWorld, start: np.ndarray, *, max_travel: 
         Whether the hand stopped on the object (False: it travelled ``max_travel``).
     """
     wrist = np.array(start, dtype=float)
-    direction = wrist[:3, 2].copy() if direction is None else np.asarray(direction, float) / np.linalg.norm(direction)
+    direction = (
+        wrist[:3, 2].copy()
+        if direction is None
+        else np.asarray(direction, float) / np.linalg.norm(direction)
+    )
     travelled = 0.0
     for _ in range(max_steps):
         world.hand.set_pose(wrist)

@@ -48,8 +48,14 @@ __all__ = ["METHODS", "convex_pieces", "reduce_hull"]
 METHODS = ("auto", "hull", "sectors", "vhacd")
 
 
-def convex_pieces(mesh: trimesh.Trimesh, *, method: str = "auto", sectors: int = 32,
-                  axis=(0.0, 0.0, 1.0), axis_point=(0.0, 0.0, 0.0)) -> list[trimesh.Trimesh]:
+def convex_pieces(
+    mesh: trimesh.Trimesh,
+    *,
+    method: str = "auto",
+    sectors: int = 32,
+    axis=(0.0, 0.0, 1.0),
+    axis_point=(0.0, 0.0, 0.0),
+) -> list[trimesh.Trimesh]:
     """Convex pieces whose union approximates ``mesh``.
 
     Parameters
@@ -78,7 +84,9 @@ def convex_pieces(mesh: trimesh.Trimesh, *, method: str = "auto", sectors: int =
     if method == "hull":
         return [mesh.convex_hull]
     if method == "sectors":
-        return _sector_pieces(mesh, int(sectors), np.asarray(axis, float), np.asarray(axis_point, float))
+        return _sector_pieces(
+            mesh, int(sectors), np.asarray(axis, float), np.asarray(axis_point, float)
+        )
     return _vhacd_pieces(mesh)
 
 
@@ -93,8 +101,9 @@ def _auto(part: trimesh.Trimesh, sectors: int) -> list[trimesh.Trimesh]:
     return _vhacd_pieces(part)
 
 
-def _sector_pieces(mesh: trimesh.Trimesh, sectors: int, axis: np.ndarray, origin: np.ndarray
-                   ) -> list[trimesh.Trimesh]:
+def _sector_pieces(
+    mesh: trimesh.Trimesh, sectors: int, axis: np.ndarray, origin: np.ndarray
+) -> list[trimesh.Trimesh]:
     if sectors < 3:
         raise ValueError(f"sectors must be >= 3, got {sectors}")
     length = np.linalg.norm(axis)
@@ -199,5 +208,8 @@ def reduce_hull(piece: trimesh.Trimesh, max_vertices: int) -> tuple[trimesh.Trim
         chosen.append(int(np.argmax(nearest)))
         nearest = np.minimum(nearest, np.linalg.norm(vertices - vertices[chosen[-1]], axis=1))
     reduced = trimesh.convex.convex_hull(vertices[chosen])
-    planes = reduced.face_normals @ vertices.T - np.sum(reduced.face_normals * reduced.triangles[:, 0], axis=1)[:, None]
+    planes = (
+        reduced.face_normals @ vertices.T
+        - np.sum(reduced.face_normals * reduced.triangles[:, 0], axis=1)[:, None]
+    )
     return reduced, float(max(0.0, planes.max(axis=0).max()))

@@ -72,12 +72,21 @@ def body_prefix(recording: Recording, name: str) -> str:
         if entry.get("type") == "Rigid Body" and str(entry.get("name", "")).lower() == name.lower():
             return prefix
     bodies = sorted(e.get("name") for e in names.values() if e.get("type") == "Rigid Body")
-    raise ValueError(f"no rigid body named {name!r} in the recording metadata; rigid bodies: {bodies or 'none'}")
+    raise ValueError(
+        f"no rigid body named {name!r} in the recording metadata; rigid bodies: {bodies or 'none'}"
+    )
 
 
-def demonstrated_placement(recording: Recording, mesh: trimesh.Trimesh, *, thumb_body: str, object_body: str,
-                           contact_offset_m: ArrayLike, thumb_axis: ArrayLike,
-                           at_time_s: float | None = None) -> DemonstratedPlacement:
+def demonstrated_placement(
+    recording: Recording,
+    mesh: trimesh.Trimesh,
+    *,
+    thumb_body: str,
+    object_body: str,
+    contact_offset_m: ArrayLike,
+    thumb_axis: ArrayLike,
+    at_time_s: float | None = None,
+) -> DemonstratedPlacement:
     """The thumb placement of one take, moved onto the object's surface.
 
     Parameters
@@ -99,8 +108,14 @@ def demonstrated_placement(recording: Recording, mesh: trimesh.Trimesh, *, thumb
         NaN arrays where the bodies are never tracked together or the
         direction is parallel to the normal.
     """
-    measured = thumb_placement(recording, body_prefix(recording, thumb_body), body_prefix(recording, object_body),
-                               at_time_s, contact_offset_m=contact_offset_m, thumb_axis=thumb_axis)
+    measured = thumb_placement(
+        recording,
+        body_prefix(recording, thumb_body),
+        body_prefix(recording, object_body),
+        at_time_s,
+        contact_offset_m=contact_offset_m,
+        thumb_axis=thumb_axis,
+    )
     nan = np.full(3, np.nan)
     if not np.all(np.isfinite(measured.point_m)):
         return DemonstratedPlacement(measured.point_m, nan, nan.copy(), nan.copy(), measured.time_s)

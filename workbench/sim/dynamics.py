@@ -24,20 +24,33 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
 from workbench.sim.closing import CONTACT_TOL, ClosedGrasp, hand_contacts, penetration_depth
 from workbench.sim.engine import pybullet as p
 from workbench.sim.hand_spec import HandSpec
-from workbench.sim.world import GraspWorld, HandBody, ObjectBody, PybulletClient, SimObject, matrix_to_pose
+from workbench.sim.world import (
+    GraspWorld,
+    HandBody,
+    ObjectBody,
+    PybulletClient,
+    SimObject,
+    matrix_to_pose,
+)
 
 #: Position gain of the joint motors (pybullet's default, 0.1, tracks too slowly for the ramps).
 POSITION_GAIN = 0.5
 
-__all__ = ["DynamicWorld", "DynamicsSettings", "CoupledDriver", "disable_default_motors", "dynamic_close"]
+__all__ = [
+    "DynamicWorld",
+    "DynamicsSettings",
+    "CoupledDriver",
+    "disable_default_motors",
+    "dynamic_close",
+]
 
 
 @dataclass(frozen=True)
@@ -90,7 +103,9 @@ class DynamicsSettings:
 def disable_default_motors(hand: HandBody) -> None:
     """Switch off pybullet's default joint motors, which otherwise lock every joint."""
     for index in hand.joints.values():
-        p.setJointMotorControl2(hand.id, index, p.VELOCITY_CONTROL, force=0.0, physicsClientId=hand.client)
+        p.setJointMotorControl2(
+            hand.id, index, p.VELOCITY_CONTROL, force=0.0, physicsClientId=hand.client
+        )
 
 
 class CoupledDriver:
@@ -117,8 +132,14 @@ class CoupledDriver:
         Tracking error that stops a finger's ramp, rad.
     """
 
-    def __init__(self, hand: HandBody, start: Mapping[str, float], spread: float, time_step_s: float,
-                 lag_tol: float):
+    def __init__(
+        self,
+        hand: HandBody,
+        start: Mapping[str, float],
+        spread: float,
+        time_step_s: float,
+        lag_tol: float,
+    ):
         self.hand, self.spread, self.lag_tol = hand, float(spread), lag_tol
         self.command = {f: float(v) for f, v in start.items()}
         self.goal = dict(self.command)
@@ -128,35 +149,62 @@ class CoupledDriver:
         """Advance the ramps and set this step's motor targets."""
         hand, spec = self.hand, self.hand.hand
         force, speed = spec.max_joint_force, spec.max_joint_velocity
-        for (finger, part), index in hand.joints.items():
+        for (_finger, part), index in hand.joints.items():
             if part == "spread":
-                p.setJointMotorControl2(hand.id, index, p.POSITION_CONTROL, targetPosition=self.spread,
-                                        force=force, maxVelocity=speed, positionGain=POSITION_GAIN,
-                                        physicsClientId=hand.client)
+                p.setJointMotorControl2(
+                    hand.id,
+                    index,
+                    p.POSITION_CONTROL,
+                    targetPosition=self.spread,
+                    force=force,
+                    maxVelocity=speed,
+                    positionGain=POSITION_GAIN,
+                    physicsClientId=hand.client,
+                )
         for finger, command in self.command.items():
             proximal_target, distal_target = spec.joint_angles(command)
-            lag = max(proximal_target - hand.joint_state(finger, "proximal"),
-                      distal_target - hand.joint_state(finger, "distal"))
+            lag = max(
+                proximal_target - hand.joint_state(finger, "proximal"),
+                distal_target - hand.joint_state(finger, "distal"),
+            )
             if lag <= self.lag_tol:
                 step = np.clip(self.goal[finger] - command, -self.rate, self.rate)
                 self.command[finger] = command = command + float(step)
             for part, target in zip(("proximal", "distal"), spec.joint_angles(command)):
-                p.setJointMotorControl2(hand.id, hand.joints[finger, part], p.POSITION_CONTROL,
-                                        targetPosition=float(target), force=force, maxVelocity=speed,
-                                        positionGain=POSITION_GAIN, physicsClientId=hand.client)
+                p.setJointMotorControl2(
+                    hand.id,
+                    hand.joints[finger, part],
+                    p.POSITION_CONTROL,
+                    targetPosition=float(target),
+                    force=force,
+                    maxVelocity=speed,
+                    positionGain=POSITION_GAIN,
+                    physicsClientId=hand.client,
+                )
 
 
-def _closing_steps(hand: HandSpec, preshape: Mapping[str, float], closing: Sequence[str],
-                   settings: DynamicsSettings) -> int:
+def _closing_steps(
+    hand: HandSpec,
+    preshape: Mapping[str, float],
+    closing: Sequence[str],
+    settings: DynamicsSettings,
+) -> int:
     a = hand.coupling[0]
     lo, hi = hand.theta_limits
     travel = max((hi - preshape.get(f, lo)) * a for f in closing) if closing else 0.0
     return settings.steps(travel / hand.max_joint_velocity + settings.settle_s)
 
 
-def dynamic_close(world: GraspWorld, wrist: np.ndarray, *, spread: float, preshape: Mapping[str, float],
-                  closing: Sequence[str], settings: DynamicsSettings = DynamicsSettings(),
-                  contact_tol: float = CONTACT_TOL) -> ClosedGrasp:
+def dynamic_close(
+    world: GraspWorld,
+    wrist: np.ndarray,
+    *,
+    spread: float,
+    preshape: Mapping[str, float],
+    closing: Sequence[str],
+    settings: DynamicsSettings = DynamicsSettings(),
+    contact_tol: float = CONTACT_TOL,
+) -> ClosedGrasp:
     """Close the fingers with motors in a static world (no gravity, fixed hand, static object).
 
     Parameters
@@ -183,16 +231,27 @@ def dynamic_close(world: GraspWorld, wrist: np.ndarray, *, spread: float, presha
     disable_default_motors(hand)
     p.setTimeStep(settings.time_step_s, physicsClientId=world.client)
     spec = world.hand_spec
-    driver = CoupledDriver(hand, {f: preshape.get(f, spec.theta_limits[0]) for f in spec.finger_names}, spread,
-                           settings.time_step_s, settings.lag_tol)
+    driver = CoupledDriver(
+        hand,
+        {f: preshape.get(f, spec.theta_limits[0]) for f in spec.finger_names},
+        spread,
+        settings.time_step_s,
+        settings.lag_tol,
+    )
     driver.goal.update({f: spec.theta_limits[1] for f in closing})
     for _ in range(_closing_steps(spec, preshape, closing, settings)):
         driver.step()
         p.stepSimulation(physicsClientId=world.client)
     thetas = {f: hand.theta(f) for f in spec.finger_names}
     touched = {f: bool(thetas[f] < spec.theta_limits[1] - np.radians(0.5)) for f in closing}
-    return ClosedGrasp(wrist=np.array(wrist, dtype=float), spread=float(spread), thetas=thetas, touched=touched,
-                       contacts=hand_contacts(world, contact_tol), penetration=penetration_depth(world))
+    return ClosedGrasp(
+        wrist=np.array(wrist, dtype=float),
+        spread=float(spread),
+        thetas=thetas,
+        touched=touched,
+        contacts=hand_contacts(world, contact_tol),
+        penetration=penetration_depth(world),
+    )
 
 
 class DynamicWorld(PybulletClient):
@@ -218,9 +277,15 @@ class DynamicWorld(PybulletClient):
         Steps between recorder calls.
     """
 
-    def __init__(self, hand: HandSpec, obj: SimObject, settings: DynamicsSettings = DynamicsSettings(),
-                 friction: float = 0.9, recorder: Callable[[float, DynamicWorld], None] | None = None,
-                 record_every: int = 8):
+    def __init__(
+        self,
+        hand: HandSpec,
+        obj: SimObject,
+        settings: DynamicsSettings = DynamicsSettings(),
+        friction: float = 0.9,
+        recorder: Callable[[float, DynamicWorld], None] | None = None,
+        record_every: int = 8,
+    ):
         self.hand_spec, self.obj_spec, self.settings, self.friction = hand, obj, settings, friction
         self.recorder, self.record_every = recorder, max(1, int(record_every))
         self.steps_done = 0
@@ -230,17 +295,33 @@ class DynamicWorld(PybulletClient):
         s = self.settings
         p.setGravity(0, 0, -s.gravity_m_s2, physicsClientId=client)
         p.setTimeStep(s.time_step_s, physicsClientId=client)
-        p.setPhysicsEngineParameter(numSolverIterations=s.solver_iterations, deterministicOverlappingPairs=1,
-                                    physicsClientId=client)
+        p.setPhysicsEngineParameter(
+            numSolverIterations=s.solver_iterations,
+            deterministicOverlappingPairs=1,
+            physicsClientId=client,
+        )
         half = [0.5, 0.5, 0.025]
         table = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
-        self.table = p.createMultiBody(0.0, table, basePosition=[0, 0, -half[2]], physicsClientId=client)
+        self.table = p.createMultiBody(
+            0.0, table, basePosition=[0, 0, -half[2]], physicsClientId=client
+        )
         p.changeDynamics(self.table, -1, lateralFriction=self.friction, physicsClientId=client)
         self.object = ObjectBody(client, self.obj_spec, lateral_friction=self.friction)
-        self.hand = HandBody(client, self.hand_spec, fixed_base=False, lateral_friction=self.friction)
+        self.hand = HandBody(
+            client, self.hand_spec, fixed_base=False, lateral_friction=self.friction
+        )
         disable_default_motors(self.hand)
-        self.constraint = p.createConstraint(self.hand.id, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
-                                             [0, 0, 0], physicsClientId=client)
+        self.constraint = p.createConstraint(
+            self.hand.id,
+            -1,
+            -1,
+            -1,
+            p.JOINT_FIXED,
+            [0, 0, 0],
+            [0, 0, 0],
+            [0, 0, 0],
+            physicsClientId=client,
+        )
 
     def resting_pose(self) -> np.ndarray:
         """``T_world_object`` of the object standing in its own frame's orientation on the table."""
@@ -257,12 +338,19 @@ class DynamicWorld(PybulletClient):
     def move_hand(self, world_wrist: np.ndarray) -> None:
         """Set the constraint target of the hand to ``world_wrist``."""
         position, quaternion = matrix_to_pose(world_wrist @ self.hand.wrist_inertial)
-        p.changeConstraint(self.constraint, jointChildPivot=position, jointChildFrameOrientation=quaternion,
-                           maxForce=self.settings.hand_max_force_n, physicsClientId=self.client)
+        p.changeConstraint(
+            self.constraint,
+            jointChildPivot=position,
+            jointChildFrameOrientation=quaternion,
+            maxForce=self.settings.hand_max_force_n,
+            physicsClientId=self.client,
+        )
 
     def driver(self, start: Mapping[str, float], spread: float) -> CoupledDriver:
         """A :class:`CoupledDriver` for this world's hand."""
-        return CoupledDriver(self.hand, start, spread, self.settings.time_step_s, self.settings.lag_tol)
+        return CoupledDriver(
+            self.hand, start, spread, self.settings.time_step_s, self.settings.lag_tol
+        )
 
     def run(self, steps: int, driver: CoupledDriver, path=None) -> None:
         """Step the simulation, driving the fingers and, if ``path(k)`` is given, the hand target."""

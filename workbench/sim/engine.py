@@ -15,7 +15,7 @@ import contextlib
 import ctypes
 import os
 import sys
-from typing import Iterator
+from collections.abc import Iterator
 
 __all__ = ["native_output_silenced", "pybullet"]
 

@@ -76,7 +76,11 @@ class GraspType:
     def closing_fingers(self, hand) -> tuple[str, ...]:
         """The fingers that close against the thumb on ``hand``."""
         thumb = self.thumb_finger(hand)
-        return self.closing if self.closing is not None else tuple(f for f in hand.finger_names if f != thumb)
+        return (
+            self.closing
+            if self.closing is not None
+            else tuple(f for f in hand.finger_names if f != thumb)
+        )
 
 
 #: The five Barrett grasp types of paper 003, Table 2. Non-sphere types adduct
@@ -85,11 +89,18 @@ class GraspType:
 #: pinch opposes F1 (as the thumb) to F2 at a 90-degree spread, with F3 open.
 GRASP_TYPES: dict[str, GraspType] = {
     "power": GraspType("power", palm="required"),
-    "power_sphere": GraspType("power_sphere", palm="required", spread=np.pi / 3, search_spread=True),
+    "power_sphere": GraspType(
+        "power_sphere", palm="required", spread=np.pi / 3, search_spread=True
+    ),
     "precision": GraspType("precision", palm="forbidden"),
-    "precision_sphere": GraspType("precision_sphere", palm="forbidden", spread=np.pi / 3, search_spread=True),
-    "lateral_pinch": GraspType("lateral_pinch", palm="forbidden", spread=np.pi / 2, thumb="F1", closing=("F2",)),
+    "precision_sphere": GraspType(
+        "precision_sphere", palm="forbidden", spread=np.pi / 3, search_spread=True
+    ),
+    "lateral_pinch": GraspType(
+        "lateral_pinch", palm="forbidden", spread=np.pi / 2, thumb="F1", closing=("F2",)
+    ),
 }
+
 
 def grasp_type(name: str | GraspType) -> GraspType:
     """A robot grasp type by name (or passed through)."""

@@ -83,7 +83,9 @@ class FingerSpec:
         for key in ("knuckle_offset", "proximal_length", "distal_length"):
             value = getattr(self, key)
             if not np.isfinite(value) or value < 0 or (key != "knuckle_offset" and value == 0):
-                raise ValueError(f"finger {self.name!r}: {key} must be a positive length, got {value!r}")
+                raise ValueError(
+                    f"finger {self.name!r}: {key} must be a positive length, got {value!r}"
+                )
         if len(self.base) != 3 or not np.all(np.isfinite(self.base)):
             raise ValueError(f"finger {self.name!r}: base must be three finite coordinates")
 
@@ -149,18 +151,31 @@ class HandSpec:
     def __post_init__(self) -> None:
         names = [f.name for f in self.fingers]
         if not names or len(set(names)) != len(names):
-            raise ValueError(f"hand {self.name!r}: finger names must be unique and non-empty, got {names}")
+            raise ValueError(
+                f"hand {self.name!r}: finger names must be unique and non-empty, got {names}"
+            )
         if self.thumb not in names:
-            raise ValueError(f"hand {self.name!r}: thumb {self.thumb!r} is not one of its fingers {names}")
+            raise ValueError(
+                f"hand {self.name!r}: thumb {self.thumb!r} is not one of its fingers {names}"
+            )
         a, b = self.coupling
         if not (np.isfinite(a) and np.isfinite(b)) or a <= 0 or b < 0:
-            raise ValueError(f"hand {self.name!r}: coupling must be (a > 0, b >= 0), got {self.coupling}")
+            raise ValueError(
+                f"hand {self.name!r}: coupling must be (a > 0, b >= 0), got {self.coupling}"
+            )
         for key in ("theta_limits", "spread_limits"):
             lo, hi = getattr(self, key)
             if not lo < hi:
                 raise ValueError(f"hand {self.name!r}: {key} must be (low < high), got {(lo, hi)}")
-        for key in ("palm_radius", "palm_height", "link_radius", "palm_mass", "link_mass",
-                    "max_joint_force", "max_joint_velocity"):
+        for key in (
+            "palm_radius",
+            "palm_height",
+            "link_radius",
+            "palm_mass",
+            "link_mass",
+            "max_joint_force",
+            "max_joint_velocity",
+        ):
             if not getattr(self, key) > 0:
                 raise ValueError(f"hand {self.name!r}: {key} must be positive")
         object.__setattr__(self, "_index", {f.name: f for f in self.fingers})
@@ -170,7 +185,9 @@ class HandSpec:
         try:
             return self._index[name]
         except KeyError:
-            raise ValueError(f"hand {self.name!r} has no finger {name!r}; fingers: {list(self._index)}") from None
+            raise ValueError(
+                f"hand {self.name!r} has no finger {name!r}; fingers: {list(self._index)}"
+            ) from None
 
     @property
     def finger_names(self) -> tuple[str, ...]:
@@ -196,8 +213,10 @@ def _within(value: float, limits: tuple[float, float], what: str) -> float:
     value = float(value)
     lo, hi = limits
     if not np.isfinite(value) or value < lo - 1e-9 or value > hi + 1e-9:
-        raise ValueError(f"{what} = {np.degrees(value):.3f} deg is outside "
-                         f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}] deg")
+        raise ValueError(
+            f"{what} = {np.degrees(value):.3f} deg is outside "
+            f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}] deg"
+        )
     return float(np.clip(value, lo, hi))
 
 

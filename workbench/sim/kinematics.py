@@ -19,8 +19,8 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -74,8 +74,9 @@ class FingerFrames:
     tip: np.ndarray
 
 
-def finger_frames(hand: HandSpec, finger: str | FingerSpec, *, spread: float = 0.0,
-                  theta: float = 0.0) -> FingerFrames:
+def finger_frames(
+    hand: HandSpec, finger: str | FingerSpec, *, spread: float = 0.0, theta: float = 0.0
+) -> FingerFrames:
     """Forward kinematics of one finger.
 
     Parameters
@@ -102,17 +103,22 @@ def finger_frames(hand: HandSpec, finger: str | FingerSpec, *, spread: float = 0
     theta = hand.check_theta(theta)
     proximal_angle, distal_angle = hand.joint_angles(theta)
     yaw = spec.yaw + spec.spread_sign * spread
-    knuckle = (_transform(Rotation.from_euler("z", yaw), spec.base)
-               @ _transform(translation=(spec.knuckle_offset, 0.0, 0.0)))
+    knuckle = _transform(Rotation.from_euler("z", yaw), spec.base) @ _transform(
+        translation=(spec.knuckle_offset, 0.0, 0.0)
+    )
     proximal = knuckle @ _flexion(hand.proximal_offset + float(proximal_angle))
-    distal = (proximal @ _transform(translation=(0.0, 0.0, spec.proximal_length))
-              @ _flexion(hand.distal_offset + float(distal_angle)))
+    distal = (
+        proximal
+        @ _transform(translation=(0.0, 0.0, spec.proximal_length))
+        @ _flexion(hand.distal_offset + float(distal_angle))
+    )
     tip = distal @ _transform(translation=(0.0, 0.0, spec.distal_length))
     return FingerFrames(knuckle=knuckle, proximal=proximal, distal=distal, tip=tip)
 
 
-def hand_link_poses(hand: HandSpec, wrist: np.ndarray, *, spread: float, thetas: Mapping[str, float]
-                    ) -> dict[str, np.ndarray]:
+def hand_link_poses(
+    hand: HandSpec, wrist: np.ndarray, *, spread: float, thetas: Mapping[str, float]
+) -> dict[str, np.ndarray]:
     """Frames of the palm and of every finger link for a hand configuration (e.g. to draw a candidate).
 
     Parameters
@@ -136,14 +142,17 @@ def hand_link_poses(hand: HandSpec, wrist: np.ndarray, *, spread: float, thetas:
     wrist = np.asarray(wrist, dtype=float)
     poses = {"palm": wrist.copy()}
     for finger in hand.fingers:
-        frames = finger_frames(hand, finger, spread=spread, theta=thetas.get(finger.name, hand.theta_limits[0]))
+        frames = finger_frames(
+            hand, finger, spread=spread, theta=thetas.get(finger.name, hand.theta_limits[0])
+        )
         poses[f"{finger.name}_proximal"] = wrist @ frames.proximal
         poses[f"{finger.name}_distal"] = wrist @ frames.distal
     return poses
 
 
-def thumb_tip_transform(hand: HandSpec, theta3: float, *, thumb: str | None = None,
-                        spread: float = 0.0) -> np.ndarray:
+def thumb_tip_transform(
+    hand: HandSpec, theta3: float, *, thumb: str | None = None, spread: float = 0.0
+) -> np.ndarray:
     """``T_wrist_tip``: the thumb's fingertip frame in the wrist frame (paper 003, Eq. 8).
 
     Parameters
@@ -228,8 +237,17 @@ def placement_frame(point, normal, direction, theta33: float, tip_radius: float)
     return frame
 
 
-def wrist_from_thumb(hand: HandSpec, point, normal, direction, *, theta33: float, theta3: float,
-                     spread: float = 0.0, thumb: str | None = None) -> np.ndarray:
+def wrist_from_thumb(
+    hand: HandSpec,
+    point,
+    normal,
+    direction,
+    *,
+    theta33: float,
+    theta3: float,
+    spread: float = 0.0,
+    thumb: str | None = None,
+) -> np.ndarray:
     """Wrist pose in the object frame that puts the thumb's fingertip on a placement.
 
     ``T_object_wrist = A33(theta33) inv(T_wrist_tip(theta3))`` (paper 003,

@@ -12,8 +12,8 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 import pandas as pd
@@ -51,14 +51,23 @@ class PlannedGrasp:
     thumb_point: np.ndarray
 
     @classmethod
-    def from_record(cls, record: pd.Series | dict, gtype: str | GraspType, hand: HandSpec) -> PlannedGrasp:
+    def from_record(
+        cls, record: pd.Series | dict, gtype: str | GraspType, hand: HandSpec
+    ) -> PlannedGrasp:
         """From a thumb-constrained search row (pose, ``spread_deg``, ``theta_<finger>_deg``, ``px_m ...``)."""
         wrist = np.eye(4)
-        wrist[:3, :3] = Rotation.from_quat([record[k] for k in ("qx", "qy", "qz", "qw")]).as_matrix()
+        wrist[:3, :3] = Rotation.from_quat(
+            [record[k] for k in ("qx", "qy", "qz", "qw")]
+        ).as_matrix()
         wrist[:3, 3] = [record[k] for k in ("x_m", "y_m", "z_m")]
         thetas = {f: float(np.radians(record[f"theta_{f}_deg"])) for f in hand.finger_names}
-        return cls(wrist, float(np.radians(record["spread_deg"])), thetas, grasp_type(gtype),
-                   np.array([record[k] for k in ("px_m", "py_m", "pz_m")], dtype=float))
+        return cls(
+            wrist,
+            float(np.radians(record["spread_deg"])),
+            thetas,
+            grasp_type(gtype),
+            np.array([record[k] for k in ("px_m", "py_m", "pz_m")], dtype=float),
+        )
 
     def preshape(self, hand: HandSpec, open_margin: float) -> dict[str, float]:
         """Motor values before closing: the thumb as planned, the others ``open_margin`` more open."""
@@ -69,5 +78,9 @@ class PlannedGrasp:
     def dynamic(self, hand: HandSpec, open_margin: float = np.radians(20.0)) -> DynamicGrasp:
         """The same grasp as a :class:`~workbench.sim.uncertainty.DynamicGrasp` (preshaped, its fingers closing)."""
         thumb = self.gtype.thumb_finger(hand)
-        return DynamicGrasp(self.wrist, self.spread, self.preshape(hand, open_margin),
-                            (thumb, *self.gtype.closing_fingers(hand)))
+        return DynamicGrasp(
+            self.wrist,
+            self.spread,
+            self.preshape(hand, open_margin),
+            (thumb, *self.gtype.closing_fingers(hand)),
+        )

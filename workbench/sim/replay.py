@@ -16,7 +16,7 @@ References
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 import pandas as pd
@@ -33,7 +33,9 @@ __all__ = ["planned_grasp", "record_configuration", "replay_grasps"]
 _POSE = ("x_m", "y_m", "z_m", "qx", "qy", "qz", "qw")
 
 
-def record_configuration(record: pd.Series | dict, hand: HandSpec) -> tuple[np.ndarray, float, dict[str, float]]:
+def record_configuration(
+    record: pd.Series | dict, hand: HandSpec
+) -> tuple[np.ndarray, float, dict[str, float]]:
     """Wrist pose, spread and motor values of a planner row.
 
     Parameters
@@ -64,7 +66,9 @@ def record_configuration(record: pd.Series | dict, hand: HandSpec) -> tuple[np.n
         raise ValueError(f"the record lacks {missing}")
     values = np.array([record[k] for k in keys], dtype=float)
     if not np.all(np.isfinite(values)):
-        raise ValueError(f"the record has non-finite values in {[k for k, v in zip(keys, values) if not np.isfinite(v)]}")
+        raise ValueError(
+            f"the record has non-finite values in {[k for k, v in zip(keys, values) if not np.isfinite(v)]}"
+        )
     wrist = np.eye(4)
     wrist[:3, :3] = Rotation.from_quat(values[3:7]).as_matrix()
     wrist[:3, 3] = values[:3]
@@ -72,8 +76,14 @@ def record_configuration(record: pd.Series | dict, hand: HandSpec) -> tuple[np.n
     return wrist, float(np.radians(values[7])), thetas
 
 
-def replay_grasps(obj: SimObject, records: Iterable[pd.Series | dict], *, hand: HandSpec = BARRETT_BH8,
-                  contact_tol: float = CONTACT_TOL, palm_tol: float = PALM_TOL) -> list[ClosedGrasp]:
+def replay_grasps(
+    obj: SimObject,
+    records: Iterable[pd.Series | dict],
+    *,
+    hand: HandSpec = BARRETT_BH8,
+    contact_tol: float = CONTACT_TOL,
+    palm_tol: float = PALM_TOL,
+) -> list[ClosedGrasp]:
     """The closed grasps of planner rows, each configuration set again in one static world (object frame).
 
     Parameters
@@ -101,12 +111,22 @@ def replay_grasps(obj: SimObject, records: Iterable[pd.Series | dict], *, hand: 
             world.hand.set_configuration(spread, thetas)
             contacts = hand_contacts(world, contact_tol, palm_tol)
             depth = max(0.0, -float(contacts.distances.min())) if len(contacts) else 0.0
-            out.append(ClosedGrasp(wrist=wrist, spread=spread, thetas=thetas, touched={}, contacts=contacts,
-                                   penetration=depth))
+            out.append(
+                ClosedGrasp(
+                    wrist=wrist,
+                    spread=spread,
+                    thetas=thetas,
+                    touched={},
+                    contacts=contacts,
+                    penetration=depth,
+                )
+            )
     return out
 
 
-def planned_grasp(record: pd.Series | dict, gtype: str | GraspType, hand: HandSpec = BARRETT_BH8) -> PlannedGrasp:
+def planned_grasp(
+    record: pd.Series | dict, gtype: str | GraspType, hand: HandSpec = BARRETT_BH8
+) -> PlannedGrasp:
     """A :class:`~workbench.sim.planned.PlannedGrasp` from a planner row.
 
     Rows of the thumb-constrained search carry their placement

@@ -13,8 +13,8 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Mapping
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -74,7 +74,9 @@ class QualitySettings:
         return self.torque_scale if self.torque_scale is not None else 1.0 / obj.max_radius
 
 
-def grasp_quality(points, normals, obj: SimObject, settings: QualitySettings) -> tuple[float, float, bool]:
+def grasp_quality(
+    points, normals, obj: SimObject, settings: QualitySettings
+) -> tuple[float, float, bool]:
     """Epsilon, wrench-space volume and force closure of contacts on ``obj``.
 
     Fewer than two contacts cannot be force closure and give ``(0, 0, False)``
@@ -97,10 +99,16 @@ def grasp_quality(points, normals, obj: SimObject, settings: QualitySettings) ->
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     if len(points) < 2:
         return 0.0, 0.0, False
-    hull = grasp_wrench_space(points, normals, mu=settings.mu, n_edges=settings.n_edges,
-                              center_of_mass=obj.center_mass, torque_scale=settings.scale(obj),
-                              soft_finger=settings.torsional_friction is not None,
-                              torsional_friction=settings.torsional_friction)
+    hull = grasp_wrench_space(
+        points,
+        normals,
+        mu=settings.mu,
+        n_edges=settings.n_edges,
+        center_of_mass=obj.center_mass,
+        torque_scale=settings.scale(obj),
+        soft_finger=settings.torsional_friction is not None,
+        torsional_friction=settings.torsional_friction,
+    )
     return float(hull.q1), float(hull.volume), bool(hull.force_closure)
 
 
@@ -118,11 +126,21 @@ def thumb_offset(closed: ClosedGrasp, thumb: str, point) -> float:
     mask = np.array([name == f"{thumb}_distal" for name in closed.contacts.links], dtype=bool)
     if not mask.any():
         return float("nan")
-    return float(np.min(np.linalg.norm(closed.contacts.points[mask] - np.asarray(point, float), axis=1)))
+    return float(
+        np.min(np.linalg.norm(closed.contacts.points[mask] - np.asarray(point, float), axis=1))
+    )
 
 
-def grasp_record(closed: ClosedGrasp, gtype: GraspType, obj: SimObject, settings: QualitySettings, *,
-                 thumb: str, thumb_point=None, extra_scores: Mapping[str, ExtraScore] | None = None) -> dict:
+def grasp_record(
+    closed: ClosedGrasp,
+    gtype: GraspType,
+    obj: SimObject,
+    settings: QualitySettings,
+    *,
+    thumb: str,
+    thumb_point=None,
+    extra_scores: Mapping[str, ExtraScore] | None = None,
+) -> dict:
     """One flat record of a closed grasp: status, quality, contacts, pose and joints.
 
     Quality is computed only for valid (``status == "ok"``) grasps; others
@@ -139,20 +157,37 @@ def grasp_record(closed: ClosedGrasp, gtype: GraspType, obj: SimObject, settings
     """
     status = grasp_status(closed, gtype, settings)
     contacts = closed.contacts
-    epsilon, volume, closure = (grasp_quality(contacts.points, contacts.normals, obj, settings)
-                                if status == "ok" else (0.0, 0.0, False))
+    epsilon, volume, closure = (
+        grasp_quality(contacts.points, contacts.normals, obj, settings)
+        if status == "ok"
+        else (0.0, 0.0, False)
+    )
     x, y, z = closed.wrist[:3, 3]
     qx, qy, qz, qw = Rotation.from_matrix(closed.wrist[:3, :3]).as_quat()
     record = {
-        "status": status, "epsilon": epsilon, "volume": volume, "force_closure": closure,
+        "status": status,
+        "epsilon": epsilon,
+        "volume": volume,
+        "force_closure": closure,
         "stable": bool(status == "ok" and epsilon >= settings.stable_epsilon),
-        "n_contacts": len(contacts), "palm_contact": closed.palm_contact,
+        "n_contacts": len(contacts),
+        "palm_contact": closed.palm_contact,
         "penetration_m": closed.penetration,
-        "thumb_offset_m": thumb_offset(closed, thumb, thumb_point) if thumb_point is not None else float("nan"),
-        "x_m": x, "y_m": y, "z_m": z, "qx": qx, "qy": qy, "qz": qz, "qw": qw,
+        "thumb_offset_m": thumb_offset(closed, thumb, thumb_point)
+        if thumb_point is not None
+        else float("nan"),
+        "x_m": x,
+        "y_m": y,
+        "z_m": z,
+        "qx": qx,
+        "qy": qy,
+        "qz": qz,
+        "qw": qw,
         "spread_deg": float(np.degrees(closed.spread)),
     }
     record.update({f"theta_{f}_deg": float(np.degrees(t)) for f, t in closed.thetas.items()})
     for key, score in (extra_scores or {}).items():
-        record[key] = float(score(contacts.points, contacts.normals)) if status == "ok" else float("nan")
+        record[key] = (
+            float(score(contacts.points, contacts.normals)) if status == "ok" else float("nan")
+        )
     return record

@@ -13,8 +13,9 @@ import trimesh
 __all__ = ["surface_points_normals"]
 
 
-def surface_points_normals(mesh: trimesh.Trimesh, points, *, crease_deg: float = 20.0
-                           ) -> tuple[np.ndarray, np.ndarray]:
+def surface_points_normals(
+    mesh: trimesh.Trimesh, points, *, crease_deg: float = 20.0
+) -> tuple[np.ndarray, np.ndarray]:
     """Closest surface points and outward normals for query points.
 
     The normal at a point is interpolated (barycentric weights) from normals
@@ -44,11 +45,12 @@ def surface_points_normals(mesh: trimesh.Trimesh, points, *, crease_deg: float =
         raise ValueError(f"points must be finite with shape (n, 3), got {np.shape(points)}")
     closest, _, triangle = trimesh.proximity.closest_point(mesh, query)
     weights = trimesh.triangles.points_to_barycentric(mesh.triangles[triangle], closest)
-    own = mesh.face_normals[triangle]                                   # (n, 3)
-    around = mesh.vertex_faces[mesh.faces[triangle]]                    # (n, 3, k), -1 padded
+    own = mesh.face_normals[triangle]  # (n, 3)
+    around = mesh.vertex_faces[mesh.faces[triangle]]  # (n, 3, k), -1 padded
     normals = mesh.face_normals[around] * mesh.area_faces[around][..., None]
-    keep = (around >= 0) & (np.einsum("nckj,nj->nck", mesh.face_normals[around], own)
-                            >= np.cos(np.radians(crease_deg)))
+    keep = (around >= 0) & (
+        np.einsum("nckj,nj->nck", mesh.face_normals[around], own) >= np.cos(np.radians(crease_deg))
+    )
     corners = np.sum(np.where(keep[..., None], normals, 0.0), axis=2)  # (n, 3, 3)
     corners /= np.maximum(np.linalg.norm(corners, axis=2, keepdims=True), 1e-300)
     blended = np.einsum("nc,ncj->nj", weights, corners)

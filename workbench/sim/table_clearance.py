@@ -21,7 +21,7 @@ References
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -32,8 +32,14 @@ from workbench.sim.world import SimObject
 __all__ = ["table_clearance"]
 
 
-def table_clearance(obj: SimObject, wrist: np.ndarray, *, spread: float, thetas: Mapping[str, float],
-                    hand: HandSpec = BARRETT_BH8) -> float:
+def table_clearance(
+    obj: SimObject,
+    wrist: np.ndarray,
+    *,
+    spread: float,
+    thetas: Mapping[str, float],
+    hand: HandSpec = BARRETT_BH8,
+) -> float:
     """Height of the hand's lowest point above the table, m (negative: below the table top).
 
     Parameters
@@ -55,8 +61,9 @@ def table_clearance(obj: SimObject, wrist: np.ndarray, *, spread: float, thetas:
     poses = hand_link_poses(hand, wrist, spread=spread, thetas=thetas)
     palm = poses.pop("palm")
     axis_z = palm[2, 2]
-    lowest = min(palm[2, 3], palm[2, 3] + hand.palm_height * axis_z) \
-        - hand.palm_radius * np.sqrt(max(0.0, 1.0 - axis_z**2))
+    lowest = min(palm[2, 3], palm[2, 3] + hand.palm_height * axis_z) - hand.palm_radius * np.sqrt(
+        max(0.0, 1.0 - axis_z**2)
+    )
     for name, pose in poses.items():
         spec = hand.finger(name.split("_")[0])
         length = spec.proximal_length if name.endswith("proximal") else spec.distal_length

@@ -32,11 +32,21 @@ from workbench.geometry import invert_pose
 from workbench.sim.arm_effort import Arm, end_effector_trajectory
 from workbench.sim.engine import pybullet
 
-__all__ = ["arm_link_positions", "place_motion", "resample_motion", "start_configuration", "tool_in_hand"]
+__all__ = [
+    "arm_link_positions",
+    "place_motion",
+    "resample_motion",
+    "start_configuration",
+    "tool_in_hand",
+]
 
 
-def place_motion(positions: np.ndarray, quaternions: np.ndarray, center_of_mass_m: np.ndarray,
-                 target_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def place_motion(
+    positions: np.ndarray,
+    quaternions: np.ndarray,
+    center_of_mass_m: np.ndarray,
+    target_m: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
     """Translate a tool motion so that its centre of mass is at ``target_m`` on average.
 
     Parameters
@@ -59,13 +69,19 @@ def place_motion(positions: np.ndarray, quaternions: np.ndarray, center_of_mass_
     if len(p) == 0:
         return p.copy(), np.zeros(3)
     com = p + Rotation.from_quat(np.asarray(quaternions, dtype=float).reshape(-1, 4)).apply(
-        np.array(center_of_mass_m, dtype=float))
+        np.array(center_of_mass_m, dtype=float)
+    )
     offset = np.asarray(target_m, dtype=float) - com.mean(axis=0)
     return p + offset, offset
 
 
-def resample_motion(time_s: np.ndarray, positions: np.ndarray, quaternions: np.ndarray, wrenches: np.ndarray,
-                    rate_hz: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def resample_motion(
+    time_s: np.ndarray,
+    positions: np.ndarray,
+    quaternions: np.ndarray,
+    wrenches: np.ndarray,
+    rate_hz: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The motion on a uniform grid of ``rate_hz``: positions and wrenches linear, orientations by slerp.
 
     Inverse kinematics follows a path by starting each solve at the previous
@@ -91,12 +107,18 @@ def resample_motion(time_s: np.ndarray, positions: np.ndarray, quaternions: np.n
     if not rate_hz > 0:
         raise ValueError(f"rate_hz must be positive, got {rate_hz}")
     grid = t[0] + np.arange(int(np.floor((t[-1] - t[0]) * rate_hz + 1e-9)) + 1) / rate_hz
-    linear = interp1d(t, np.hstack([np.asarray(positions, dtype=float), np.asarray(wrenches, dtype=float)]), axis=0)(grid)
+    linear = interp1d(
+        t,
+        np.hstack([np.asarray(positions, dtype=float), np.asarray(wrenches, dtype=float)]),
+        axis=0,
+    )(grid)
     rotations = Slerp(t, Rotation.from_quat(np.asarray(quaternions, dtype=float)))(grid)
     return grid, linear[:, :3], rotations.as_quat(), linear[:, 3:]
 
 
-def tool_in_hand(wrist_position: np.ndarray, wrist_quaternion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def tool_in_hand(
+    wrist_position: np.ndarray, wrist_quaternion: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """The tool's pose in the end-effector frame from the wrist's pose in the tool frame.
 
     Parameters
@@ -109,12 +131,22 @@ def tool_in_hand(wrist_position: np.ndarray, wrist_quaternion: np.ndarray) -> tu
     position, quaternion : numpy.ndarray
         ``T_wrist_tool = T_tool_wrist^-1`` (the hand's wrist frame is the end-effector frame).
     """
-    return invert_pose(np.asarray(wrist_position, dtype=float), np.asarray(wrist_quaternion, dtype=float))
+    return invert_pose(
+        np.asarray(wrist_position, dtype=float), np.asarray(wrist_quaternion, dtype=float)
+    )
 
 
-def start_configuration(arm: Arm, tool_position: np.ndarray, tool_quaternion: np.ndarray,
-                        grasp_position: np.ndarray, grasp_quaternion: np.ndarray, seeds: np.ndarray, *,
-                        refinements: int = 10, iterations: int = 500) -> tuple[np.ndarray, float, float]:
+def start_configuration(
+    arm: Arm,
+    tool_position: np.ndarray,
+    tool_quaternion: np.ndarray,
+    grasp_position: np.ndarray,
+    grasp_quaternion: np.ndarray,
+    seeds: np.ndarray,
+    *,
+    refinements: int = 10,
+    iterations: int = 500,
+) -> tuple[np.ndarray, float, float]:
     """Joint angles holding the tool at its first pose: best of several seeds, each refined.
 
     Parameters
@@ -141,8 +173,12 @@ def start_configuration(arm: Arm, tool_position: np.ndarray, tool_quaternion: np
     seeds = np.atleast_2d(np.asarray(seeds, dtype=float))
     if seeds.shape[1] != len(arm.joints):
         raise ValueError(f"seeds must have {len(arm.joints)} columns, got {seeds.shape[1]}")
-    ee_p, ee_q = end_effector_trajectory(np.reshape(tool_position, (1, 3)), np.reshape(tool_quaternion, (1, 4)),
-                                         grasp_position, grasp_quaternion)
+    ee_p, ee_q = end_effector_trajectory(
+        np.reshape(tool_position, (1, 3)),
+        np.reshape(tool_quaternion, (1, 4)),
+        grasp_position,
+        grasp_quaternion,
+    )
     best = (np.clip(np.zeros(len(arm.joints)), arm.lower, arm.upper), np.inf, np.inf)
     for seed in seeds:
         q = np.clip(seed, arm.lower, arm.upper)
@@ -175,6 +211,8 @@ def arm_link_positions(arm: Arm, q: np.ndarray) -> np.ndarray:
     for i, angles in enumerate(q):
         arm.set_joints(angles)
         for j, joint in enumerate(arm.joints):
-            state = pybullet.getLinkState(arm.body, joint, computeForwardKinematics=True, physicsClientId=arm.client)
+            state = pybullet.getLinkState(
+                arm.body, joint, computeForwardKinematics=True, physicsClientId=arm.client
+            )
             out[i, j + 1] = state[4]
     return out

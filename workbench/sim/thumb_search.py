@@ -25,9 +25,9 @@ References
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import partial
-from typing import Mapping
 
 import numpy as np
 import pandas as pd
@@ -41,7 +41,13 @@ from workbench.sim.scoring import ExtraScore, QualitySettings, grasp_record
 from workbench.sim.surface import surface_points_normals
 from workbench.sim.world import GraspWorld, SimObject
 
-__all__ = ["SearchGrid", "SearchResult", "rank_candidates", "search_placement", "thumb_constrained_search"]
+__all__ = [
+    "SearchGrid",
+    "SearchResult",
+    "rank_candidates",
+    "search_placement",
+    "thumb_constrained_search",
+]
 
 
 @dataclass(frozen=True)
@@ -87,22 +93,51 @@ class SearchGrid:
         return self.axis(lo, hi)
 
 
-def _evaluate(world: GraspWorld, hand: HandSpec, gtype: GraspType, obj: SimObject, settings: QualitySettings,
-              point, normal, direction, theta33: float, theta3: float, spread: float,
-              extra_scores: Mapping[str, ExtraScore] | None) -> dict:
+def _evaluate(
+    world: GraspWorld,
+    hand: HandSpec,
+    gtype: GraspType,
+    obj: SimObject,
+    settings: QualitySettings,
+    point,
+    normal,
+    direction,
+    theta33: float,
+    theta3: float,
+    spread: float,
+    extra_scores: Mapping[str, ExtraScore] | None,
+) -> dict:
     thumb = gtype.thumb_finger(hand)
-    wrist = wrist_from_thumb(hand, point, normal, direction, theta33=theta33, theta3=theta3, spread=spread,
-                             thumb=thumb)
-    closed = close_hand(world, wrist, spread=spread, preshape={thumb: theta3}, closing=gtype.closing_fingers(hand),
-                        palm_tol=settings.palm_tol, penetration_tol=settings.penetration_tol)
-    record = grasp_record(closed, gtype, obj, settings, thumb=thumb, thumb_point=point, extra_scores=extra_scores)
+    wrist = wrist_from_thumb(
+        hand, point, normal, direction, theta33=theta33, theta3=theta3, spread=spread, thumb=thumb
+    )
+    closed = close_hand(
+        world,
+        wrist,
+        spread=spread,
+        preshape={thumb: theta3},
+        closing=gtype.closing_fingers(hand),
+        palm_tol=settings.palm_tol,
+        penetration_tol=settings.penetration_tol,
+    )
+    record = grasp_record(
+        closed, gtype, obj, settings, thumb=thumb, thumb_point=point, extra_scores=extra_scores
+    )
     record.update(theta33_deg=float(np.degrees(theta33)), theta3_deg=float(np.degrees(theta3)))
     return record
 
 
-def search_placement(world: GraspWorld, gtype: str | GraspType, point, normal, direction, *,
-                     grid: SearchGrid = SearchGrid(), settings: QualitySettings = QualitySettings(),
-                     extra_scores: Mapping[str, ExtraScore] | None = None) -> pd.DataFrame:
+def search_placement(
+    world: GraspWorld,
+    gtype: str | GraspType,
+    point,
+    normal,
+    direction,
+    *,
+    grid: SearchGrid = SearchGrid(),
+    settings: QualitySettings = QualitySettings(),
+    extra_scores: Mapping[str, ExtraScore] | None = None,
+) -> pd.DataFrame:
     """Search one placement in an open planning world.
 
     Parameters
@@ -132,7 +167,9 @@ def search_placement(world: GraspWorld, gtype: str | GraspType, point, normal, d
     rows = []
     for theta33 in grid.pitches():
         for theta3 in grid.thetas(hand):
-            rows.append({**_evaluate(*args, theta33, theta3, gtype.spread, extra_scores), "stage": 1})
+            rows.append(
+                {**_evaluate(*args, theta33, theta3, gtype.spread, extra_scores), "stage": 1}
+            )
     if gtype.search_spread and grid.n_spread_seeds:
         first = rank_candidates(pd.DataFrame(rows))
         seeds = first[first["status"] == "ok"].head(grid.n_spread_seeds)
@@ -140,26 +177,55 @@ def search_placement(world: GraspWorld, gtype: str | GraspType, point, normal, d
         spreads = spreads[~np.isclose(spreads, gtype.spread)]
         for _, seed in seeds.iterrows():
             for spread in spreads:
-                rows.append({**_evaluate(*args, np.radians(seed["theta33_deg"]), np.radians(seed["theta3_deg"]),
-                                         spread, extra_scores), "stage": 2})
+                rows.append(
+                    {
+                        **_evaluate(
+                            *args,
+                            np.radians(seed["theta33_deg"]),
+                            np.radians(seed["theta3_deg"]),
+                            spread,
+                            extra_scores,
+                        ),
+                        "stage": 2,
+                    }
+                )
     return pd.DataFrame(rows)
 
 
 def rank_candidates(candidates: pd.DataFrame) -> pd.DataFrame:
     """Valid candidates first, by epsilon then volume (both descending); adds ``rank`` (1 = best, NaN if invalid)."""
-    ordered = candidates.assign(_valid=candidates["status"] == "ok").sort_values(
-        ["_valid", "epsilon", "volume"], ascending=False, kind="stable").drop(columns="_valid")
+    ordered = (
+        candidates.assign(_valid=candidates["status"] == "ok")
+        .sort_values(["_valid", "epsilon", "volume"], ascending=False, kind="stable")
+        .drop(columns="_valid")
+    )
     valid = (ordered["status"] == "ok").to_numpy()
     ordered["rank"] = np.where(valid, np.cumsum(valid), np.nan)
     return ordered.reset_index(drop=True)
 
 
-def _search_item(item, *, hand: HandSpec, obj: SimObject, gtype: GraspType, grid: SearchGrid,
-                 settings: QualitySettings, extra_scores) -> pd.DataFrame:
+def _search_item(
+    item,
+    *,
+    hand: HandSpec,
+    obj: SimObject,
+    gtype: GraspType,
+    grid: SearchGrid,
+    settings: QualitySettings,
+    extra_scores,
+) -> pd.DataFrame:
     index, point, normal, direction = item
     with GraspWorld(hand, obj) as world:
-        frame = search_placement(world, gtype, point, normal, direction, grid=grid, settings=settings,
-                                 extra_scores=extra_scores)
+        frame = search_placement(
+            world,
+            gtype,
+            point,
+            normal,
+            direction,
+            grid=grid,
+            settings=settings,
+            extra_scores=extra_scores,
+        )
     return frame.assign(placement=index, px_m=point[0], py_m=point[1], pz_m=point[2])
 
 
@@ -198,19 +264,33 @@ class SearchResult:
 
         Stage-1 candidates only; rejected candidates count as 0.
         """
-        rows = self.candidates[(self.candidates["placement"] == placement) & (self.candidates["stage"] == 1)]
+        rows = self.candidates[
+            (self.candidates["placement"] == placement) & (self.candidates["stage"] == 1)
+        ]
         if rows.empty:
             raise ValueError(f"no stage-1 candidates for placement {placement}")
         values = rows[value].where(rows["status"] == "ok", 0.0)
-        return (rows.assign(_v=values).pivot_table(index="theta33_deg", columns="theta3_deg", values="_v")
-                .sort_index().sort_index(axis=1))
+        return (
+            rows.assign(_v=values)
+            .pivot_table(index="theta33_deg", columns="theta3_deg", values="_v")
+            .sort_index()
+            .sort_index(axis=1)
+        )
 
 
-def thumb_constrained_search(obj: SimObject, gtype: str | GraspType, points, directions, *,
-                             hand: HandSpec = BARRETT_BH8, grid: SearchGrid = SearchGrid(),
-                             settings: QualitySettings = QualitySettings(),
-                             extra_scores: Mapping[str, ExtraScore] | None = None,
-                             n_jobs: int | None = 1, scheduler: str | None = None) -> SearchResult:
+def thumb_constrained_search(
+    obj: SimObject,
+    gtype: str | GraspType,
+    points,
+    directions,
+    *,
+    hand: HandSpec = BARRETT_BH8,
+    grid: SearchGrid = SearchGrid(),
+    settings: QualitySettings = QualitySettings(),
+    extra_scores: Mapping[str, ExtraScore] | None = None,
+    n_jobs: int | None = 1,
+    scheduler: str | None = None,
+) -> SearchResult:
     """Thumb-constrained search over one or many placements (paper 003, Eq. 4-11).
 
     Parameters
@@ -253,12 +333,23 @@ def thumb_constrained_search(obj: SimObject, gtype: str | GraspType, points, dir
     length = np.linalg.norm(directions, axis=1)
     bad = np.flatnonzero(np.linalg.norm(tangential, axis=1) <= 1e-6 * length)
     if len(bad):
-        raise ValueError(f"placements {bad.tolist()}: the thumb direction is parallel to the surface normal "
-                         "(or zero) there")
+        raise ValueError(
+            f"placements {bad.tolist()}: the thumb direction is parallel to the surface normal "
+            "(or zero) there"
+        )
     items = [(i, surface[i], normals[i], directions[i]) for i in range(len(surface))]
-    work = partial(_search_item, hand=hand, obj=obj, gtype=gtype, grid=grid, settings=settings,
-                   extra_scores=extra_scores)
+    work = partial(
+        _search_item,
+        hand=hand,
+        obj=obj,
+        gtype=gtype,
+        grid=grid,
+        settings=settings,
+        extra_scores=extra_scores,
+    )
     start = time.perf_counter()
-    frames = parallel_map(work, items, n_jobs=n_jobs, scheduler=scheduler, desc="thumb-constrained search")
+    frames = parallel_map(
+        work, items, n_jobs=n_jobs, scheduler=scheduler, desc="thumb-constrained search"
+    )
     elapsed = time.perf_counter() - start
     return SearchResult(rank_candidates(pd.concat(frames, ignore_index=True)), gtype.name, elapsed)

@@ -27,9 +27,9 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import partial
-from typing import Callable, Mapping
 
 import numpy as np
 import pandas as pd
@@ -43,8 +43,14 @@ from workbench.sim.hand_spec import BARRETT_BH8, HandSpec
 from workbench.sim.scoring import QualitySettings, grasp_quality
 from workbench.sim.world import SimObject
 
-__all__ = ["DynamicGrasp", "Thresholds", "UncertaintyResult", "planar_pose", "pose_uncertainty",
-           "simulate_grasp"]
+__all__ = [
+    "DynamicGrasp",
+    "Thresholds",
+    "UncertaintyResult",
+    "planar_pose",
+    "pose_uncertainty",
+    "simulate_grasp",
+]
 
 
 @dataclass(frozen=True)
@@ -111,10 +117,12 @@ def planar_pose(x: float, y: float, phi: float) -> np.ndarray:
 
 def _linear_path(start: np.ndarray, displacement: np.ndarray, steps: int):
     """Hand targets moving ``start`` by ``displacement`` in ``steps`` equal steps (orientation kept)."""
+
     def pose(k: int) -> np.ndarray:
         out = start.copy()
         out[:3, 3] = start[:3, 3] + (k + 1) / steps * displacement
         return out
+
     return pose
 
 
@@ -123,10 +131,17 @@ def _relative(world: DynamicWorld) -> tuple[np.ndarray, np.ndarray]:
     return hand_object[:3, 3].copy(), Rotation.from_matrix(hand_object[:3, :3]).as_quat()
 
 
-def simulate_grasp(error, *, hand: HandSpec, obj: SimObject, grasp: DynamicGrasp,
-                   settings: DynamicsSettings = DynamicsSettings(), quality: QualitySettings = QualitySettings(),
-                   thresholds: Thresholds = Thresholds(),
-                   recorder: Callable[[float, DynamicWorld], None] | None = None) -> dict:
+def simulate_grasp(
+    error,
+    *,
+    hand: HandSpec,
+    obj: SimObject,
+    grasp: DynamicGrasp,
+    settings: DynamicsSettings = DynamicsSettings(),
+    quality: QualitySettings = QualitySettings(),
+    thresholds: Thresholds = Thresholds(),
+    recorder: Callable[[float, DynamicWorld], None] | None = None,
+) -> dict:
     """One dynamic simulation of a grasp with the object displaced by a planar pose error.
 
     Parameters
@@ -158,7 +173,9 @@ def simulate_grasp(error, *, hand: HandSpec, obj: SimObject, grasp: DynamicGrasp
         start[:3, 3] -= settings.approach_distance_m * approach
         fingers = grasp.fingers(hand)
         lo = hand.theta_limits[0]
-        driver = world.driver({f: grasp.preshape.get(f, lo) for f in hand.finger_names}, grasp.spread)
+        driver = world.driver(
+            {f: grasp.preshape.get(f, lo) for f in hand.finger_names}, grasp.spread
+        )
         world.place_hand(start)
         world.run(settings.steps(0.05), driver)
 
@@ -177,21 +194,47 @@ def simulate_grasp(error, *, hand: HandSpec, obj: SimObject, grasp: DynamicGrasp
         height = world_object[2, 3]
 
         m = settings.steps(settings.lift_height_m / settings.lift_speed_m_s)
-        world.run(m, driver, _linear_path(world.hand.pose(), np.array([0.0, 0.0, settings.lift_height_m]), m))
+        world.run(
+            m,
+            driver,
+            _linear_path(world.hand.pose(), np.array([0.0, 0.0, settings.lift_height_m]), m),
+        )
         world.run(settings.steps(settings.hold_s), driver)
         final = _relative(world)
         lifted = bool(world.object.pose()[2, 3] - height > 0.5 * settings.lift_height_m)
 
     delta_p, delta_o = pose_deviation(final[0], final[1], reference[0], reference[1])
-    score_p, score_o = pose_deviation_score(final[0], final[1], reference[0], reference[1],
-                                            position_limit=thresholds.position_limit_m,
-                                            orientation_limit=thresholds.orientation_limit)
+    score_p, score_o = pose_deviation_score(
+        final[0],
+        final[1],
+        reference[0],
+        reference[1],
+        position_limit=thresholds.position_limit_m,
+        orientation_limit=thresholds.orientation_limit,
+    )
     score_p, score_o = float(score_p[0]), float(score_o[0])
-    success = bool(closure and q1 >= thresholds.q1_min and skew <= thresholds.skewness_max
-                   and min(score_p, score_o) >= thresholds.score_min and lifted)
-    return {"x_m": x, "y_m": y, "phi_rad": phi, "q1": q1, "force_closure": closure, "n_contacts": len(points),
-            "skewness": skew, "delta_p_m": float(delta_p[0]), "delta_o_rad": float(delta_o[0]),
-            "score_p": score_p, "score_o": score_o, "lifted": lifted, "success": success}
+    success = bool(
+        closure
+        and q1 >= thresholds.q1_min
+        and skew <= thresholds.skewness_max
+        and min(score_p, score_o) >= thresholds.score_min
+        and lifted
+    )
+    return {
+        "x_m": x,
+        "y_m": y,
+        "phi_rad": phi,
+        "q1": q1,
+        "force_closure": closure,
+        "n_contacts": len(points),
+        "skewness": skew,
+        "delta_p_m": float(delta_p[0]),
+        "delta_o_rad": float(delta_o[0]),
+        "score_p": score_p,
+        "score_o": score_o,
+        "lifted": lifted,
+        "success": success,
+    }
 
 
 @dataclass(frozen=True)
@@ -209,19 +252,34 @@ class UncertaintyResult:
     def summary(self) -> pd.Series:
         """Probability of force closure, mean Q1, mean skewness, mean scores, lift and success rates."""
         s = self.samples
-        return pd.Series({
-            "n_samples": len(s), "p_force_closure": s["force_closure"].mean(), "mean_q1": s["q1"].mean(),
-            "mean_skewness": s["skewness"].mean(), "mean_score_p": s["score_p"].mean(),
-            "mean_score_o": s["score_o"].mean(), "lift_rate": s["lifted"].mean(),
-            "success_rate": s["success"].mean(),
-        })
+        return pd.Series(
+            {
+                "n_samples": len(s),
+                "p_force_closure": s["force_closure"].mean(),
+                "mean_q1": s["q1"].mean(),
+                "mean_skewness": s["skewness"].mean(),
+                "mean_score_p": s["score_p"].mean(),
+                "mean_score_o": s["score_o"].mean(),
+                "lift_rate": s["lifted"].mean(),
+                "success_rate": s["success"].mean(),
+            }
+        )
 
 
-def pose_uncertainty(obj: SimObject, grasp: DynamicGrasp, distribution: PlanarPoseDistribution, n_samples: int, *,
-                     seed: int | np.random.Generator | None, hand: HandSpec = BARRETT_BH8,
-                     settings: DynamicsSettings = DynamicsSettings(), quality: QualitySettings = QualitySettings(),
-                     thresholds: Thresholds = Thresholds(), n_jobs: int | None = 1,
-                     scheduler: str | None = None) -> UncertaintyResult:
+def pose_uncertainty(
+    obj: SimObject,
+    grasp: DynamicGrasp,
+    distribution: PlanarPoseDistribution,
+    n_samples: int,
+    *,
+    seed: int | np.random.Generator | None,
+    hand: HandSpec = BARRETT_BH8,
+    settings: DynamicsSettings = DynamicsSettings(),
+    quality: QualitySettings = QualitySettings(),
+    thresholds: Thresholds = Thresholds(),
+    n_jobs: int | None = 1,
+    scheduler: str | None = None,
+) -> UncertaintyResult:
     """Simulate a grasp under ``n_samples`` pose errors drawn from ``distribution``.
 
     Parameters
@@ -245,10 +303,33 @@ def pose_uncertainty(obj: SimObject, grasp: DynamicGrasp, distribution: PlanarPo
     """
     x, y, phi = dq_to_planar(distribution.sample(int(n_samples), seed))
     errors = list(zip(x.tolist(), y.tolist(), phi.tolist()))
-    work = partial(simulate_grasp, hand=hand, obj=obj, grasp=grasp, settings=settings, quality=quality,
-                   thresholds=thresholds)
+    work = partial(
+        simulate_grasp,
+        hand=hand,
+        obj=obj,
+        grasp=grasp,
+        settings=settings,
+        quality=quality,
+        thresholds=thresholds,
+    )
     rows = parallel_map(work, errors, n_jobs=n_jobs, scheduler=scheduler, desc="pose uncertainty")
-    frame = pd.DataFrame(rows, columns=["x_m", "y_m", "phi_rad", "q1", "force_closure", "n_contacts", "skewness",
-                                        "delta_p_m", "delta_o_rad", "score_p", "score_o", "lifted", "success"])
+    frame = pd.DataFrame(
+        rows,
+        columns=[
+            "x_m",
+            "y_m",
+            "phi_rad",
+            "q1",
+            "force_closure",
+            "n_contacts",
+            "skewness",
+            "delta_p_m",
+            "delta_o_rad",
+            "score_p",
+            "score_o",
+            "lifted",
+            "success",
+        ],
+    )
     frame.index.name = "sample"
     return UncertaintyResult(frame)

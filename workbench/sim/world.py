@@ -29,9 +29,9 @@ References
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import Mapping
 
 import numpy as np
 import trimesh
@@ -59,7 +59,9 @@ def pose_to_matrix4(position, quaternion) -> np.ndarray:
 
 def matrix_to_pose(matrix: np.ndarray) -> tuple[list[float], list[float]]:
     """Position and (x, y, z, w) quaternion lists of a 4 x 4 transform (lists, as pybullet wants)."""
-    return list(map(float, matrix[:3, 3])), list(map(float, Rotation.from_matrix(matrix[:3, :3]).as_quat()))
+    return list(map(float, matrix[:3, 3])), list(
+        map(float, Rotation.from_matrix(matrix[:3, :3]).as_quat())
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,8 +95,14 @@ class SimObject:
     pieces: tuple[trimesh.Trimesh, ...]
 
     @classmethod
-    def from_rigid(cls, obj: RigidObject, *, method: str = "auto", sectors: int = 32,
-                   max_hull_vertices: int | None = None) -> SimObject:
+    def from_rigid(
+        cls,
+        obj: RigidObject,
+        *,
+        method: str = "auto",
+        sectors: int = 32,
+        max_hull_vertices: int | None = None,
+    ) -> SimObject:
         """Adapter from :class:`~workbench.geometry.RigidObject`.
 
         Parameters
@@ -111,8 +119,15 @@ class SimObject:
         pieces = convex_pieces(obj.mesh, method=method, sectors=sectors)
         if max_hull_vertices is not None:
             pieces = [reduce_hull(piece, max_hull_vertices)[0] for piece in pieces]
-        return cls(obj.name, obj.mesh, float(obj.mass), np.array(obj.center_mass),
-                   np.array(obj.principal_inertia), np.array(obj.principal_axes), tuple(pieces))
+        return cls(
+            obj.name,
+            obj.mesh,
+            float(obj.mass),
+            np.array(obj.center_mass),
+            np.array(obj.principal_inertia),
+            np.array(obj.principal_axes),
+            tuple(pieces),
+        )
 
     def scaled(self, factor: float, about=None) -> SimObject:
         """The object scaled by ``factor`` about a point (default its centre of mass), at the same density.
@@ -127,10 +142,14 @@ class SimObject:
         transform = np.eye(4)
         transform[:3, :3] *= factor
         transform[:3, 3] = (1 - factor) * fixed
-        return replace(self, mesh=self.mesh.copy().apply_transform(transform), mass=self.mass * factor**3,
-                       center_mass=fixed + factor * (self.center_mass - fixed),
-                       principal_inertia=self.principal_inertia * factor**5,
-                       pieces=tuple(piece.copy().apply_transform(transform) for piece in self.pieces))
+        return replace(
+            self,
+            mesh=self.mesh.copy().apply_transform(transform),
+            mass=self.mass * factor**3,
+            center_mass=fixed + factor * (self.center_mass - fixed),
+            principal_inertia=self.principal_inertia * factor**5,
+            pieces=tuple(piece.copy().apply_transform(transform) for piece in self.pieces),
+        )
 
     @property
     def body_from_object(self) -> np.ndarray:
@@ -164,18 +183,25 @@ class ObjectBody:
         Coulomb friction coefficient of the body.
     """
 
-    def __init__(self, client: int, obj: SimObject, *, static: bool = False, lateral_friction: float = 0.9):
+    def __init__(
+        self, client: int, obj: SimObject, *, static: bool = False, lateral_friction: float = 0.9
+    ):
         self.client, self.obj = client, obj
         self._object_from_body = obj.body_from_object
         self._body_from_object = np.linalg.inv(self._object_from_body)
-        local = [trimesh.transformations.transform_points(piece.vertices, self._body_from_object)
-                 for piece in obj.pieces]
+        local = [
+            trimesh.transformations.transform_points(piece.vertices, self._body_from_object)
+            for piece in obj.pieces
+        ]
         if len(local) == 1:
-            shape = p.createCollisionShape(p.GEOM_MESH, vertices=local[0].tolist(), physicsClientId=client)
+            shape = p.createCollisionShape(
+                p.GEOM_MESH, vertices=local[0].tolist(), physicsClientId=client
+            )
         else:
             files = [self._piece_file(v) for v in local]
-            shape = p.createCollisionShapeArray([p.GEOM_MESH] * len(files), fileNames=files,
-                                                physicsClientId=client)
+            shape = p.createCollisionShapeArray(
+                [p.GEOM_MESH] * len(files), fileNames=files, physicsClientId=client
+            )
         self.id = p.createMultiBody(0.0 if static else obj.mass, shape, physicsClientId=client)
         dynamics = dict(collisionMargin=0.0, lateralFriction=lateral_friction)
         if not static:
@@ -185,6 +211,7 @@ class ObjectBody:
     @staticmethod
     def _piece_file(vertices: np.ndarray) -> str:
         digest = hashlib.sha256(np.ascontiguousarray(vertices).tobytes()).hexdigest()[:20]
+
         def write(tmp: str) -> None:
             trimesh.convex.convex_hull(vertices).export(tmp, file_type="obj")
 
@@ -193,7 +220,9 @@ class ObjectBody:
     def set_pose(self, world_object: np.ndarray) -> None:
         """Place the object frame at ``world_object`` (4 x 4) and stop the body."""
         position, quaternion = matrix_to_pose(world_object @ self._object_from_body)
-        p.resetBasePositionAndOrientation(self.id, position, quaternion, physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(
+            self.id, position, quaternion, physicsClientId=self.client
+        )
         p.resetBaseVelocity(self.id, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
 
     def pose(self) -> np.ndarray:
@@ -226,9 +255,13 @@ class HandBody:
         frame) in the wrist frame.
     """
 
-    def __init__(self, client: int, hand: HandSpec, *, fixed_base: bool = True, lateral_friction: float = 0.9):
+    def __init__(
+        self, client: int, hand: HandSpec, *, fixed_base: bool = True, lateral_friction: float = 0.9
+    ):
         self.client, self.hand = client, hand
-        self.id = p.loadURDF(str(hand_urdf_path(hand)), useFixedBase=fixed_base, physicsClientId=client)
+        self.id = p.loadURDF(
+            str(hand_urdf_path(hand)), useFixedBase=fixed_base, physicsClientId=client
+        )
         by_name = {}
         for index in range(p.getNumJoints(self.id, physicsClientId=client)):
             info = p.getJointInfo(self.id, index, physicsClientId=client)
@@ -244,8 +277,13 @@ class HandBody:
                 if part != "spread":
                     self.links[by_name[link_name(finger.name, part)]] = (finger.name, part)
         for link in self.links:
-            p.changeDynamics(self.id, link, lateralFriction=lateral_friction, collisionMargin=0.0,
-                             physicsClientId=client)
+            p.changeDynamics(
+                self.id,
+                link,
+                lateralFriction=lateral_friction,
+                collisionMargin=0.0,
+                physicsClientId=client,
+            )
         # pybullet's base pose is the palm's inertial frame, not its link (wrist) frame.
         info = p.getDynamicsInfo(self.id, PALM_LINK, physicsClientId=client)
         self.wrist_inertial = pose_to_matrix4(info[3], info[4])
@@ -258,7 +296,9 @@ class HandBody:
     def set_pose(self, world_wrist: np.ndarray) -> None:
         """Place the wrist frame (the base link) at ``world_wrist`` (4 x 4)."""
         position, quaternion = matrix_to_pose(world_wrist @ self.wrist_inertial)
-        p.resetBasePositionAndOrientation(self.id, position, quaternion, physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(
+            self.id, position, quaternion, physicsClientId=self.client
+        )
 
     def pose(self) -> np.ndarray:
         """``T_world_wrist`` (4 x 4)."""
@@ -268,15 +308,19 @@ class HandBody:
     def set_spread(self, spread: float) -> None:
         """Set every spreading finger's spread joint to ``spread`` (the F1-F2 coupling)."""
         spread = self.hand.check_spread(spread)
-        for (finger, part), index in self.joints.items():
+        for (_finger, part), index in self.joints.items():
             if part == "spread":
                 p.resetJointState(self.id, index, spread, physicsClientId=self.client)
 
     def set_theta(self, finger: str, theta: float) -> None:
         """Set a finger's proximal and distal joints from its motor value (Eq. 9)."""
         proximal, distal = self.hand.joint_angles(self.hand.check_theta(theta))
-        p.resetJointState(self.id, self.joints[finger, "proximal"], float(proximal), physicsClientId=self.client)
-        p.resetJointState(self.id, self.joints[finger, "distal"], float(distal), physicsClientId=self.client)
+        p.resetJointState(
+            self.id, self.joints[finger, "proximal"], float(proximal), physicsClientId=self.client
+        )
+        p.resetJointState(
+            self.id, self.joints[finger, "distal"], float(distal), physicsClientId=self.client
+        )
 
     def set_configuration(self, spread: float, thetas: Mapping[str, float]) -> None:
         """Spread and motor values; fingers not in ``thetas`` are opened (theta = lower limit)."""
@@ -286,7 +330,9 @@ class HandBody:
 
     def joint_state(self, finger: str, part: str) -> float:
         """Current angle of one joint, rad."""
-        return float(p.getJointState(self.id, self.joints[finger, part], physicsClientId=self.client)[0])
+        return float(
+            p.getJointState(self.id, self.joints[finger, part], physicsClientId=self.client)[0]
+        )
 
     def theta(self, finger: str) -> float:
         """Motor value of a finger read back from its proximal joint."""
@@ -353,11 +399,15 @@ class GraspWorld(PybulletClient):
     def closest(self, max_distance: float, link: int | None = None) -> list[tuple]:
         """pybullet closest points between the hand (or one link) and the object within ``max_distance``."""
         kwargs = {} if link is None else {"linkIndexA": link}
-        return p.getClosestPoints(self.hand.id, self.object.id, max_distance, physicsClientId=self.client,
-                                  **kwargs)
+        return p.getClosestPoints(
+            self.hand.id, self.object.id, max_distance, physicsClientId=self.client, **kwargs
+        )
 
     def distance(self, max_distance: float, links=None) -> float:
         """Smallest signed distance from the hand (or the given links) to the object, capped at ``max_distance``."""
-        rows = (self.closest(max_distance) if links is None
-                else [row for link in links for row in self.closest(max_distance, link)])
+        rows = (
+            self.closest(max_distance)
+            if links is None
+            else [row for link in links for row in self.closest(max_distance, link)]
+        )
         return min([max_distance, *(row[8] for row in rows)])

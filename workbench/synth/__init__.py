@@ -6,6 +6,12 @@ from explicit physical models (documented in each dataset card,
 deterministic for a seed and write the ground truth they used beside the files.
 """
 
-from workbench.synth.pipeline import Generator, generators, make_dataset, make_datasets, register_generator
+from workbench.synth.pipeline import (
+    Generator,
+    generators,
+    make_dataset,
+    make_datasets,
+    register_generator,
+)
 
 __all__ = ["Generator", "generators", "make_dataset", "make_datasets", "register_generator"]

@@ -21,9 +21,10 @@ are made or how many processes make them.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Final, Sequence
+from typing import Any, Final
 
 import numpy as np
 import pandas as pd
@@ -81,7 +82,9 @@ def _write(item: _Item) -> dict[str, Any]:
     motion = glove_motion(item.grasp_type, item.obj.grip_size_m, item.params.style, trial)
     raw = glove_readings(motion.bend, item.params.fit, rng)
     scaled = item.params.calibration.scale(raw, list(GLOVE_14_SENSORS))
-    write_glove_5dt(scaled, item.path, time_s=motion.time_s, sample_rate_hz=SAMPLE_RATE_HZ, values="scaled")
+    write_glove_5dt(
+        scaled, item.path, time_s=motion.time_s, sample_rate_hz=SAMPLE_RATE_HZ, values="scaled"
+    )
     return {
         "file": item.path.name,
         "subject": item.subject,
@@ -158,7 +161,14 @@ def generate_glove_default(
             trial=trial,
             params=params[subject],
             seed=np.random.SeedSequence(
-                seed, spawn_key=(1, SUBJECTS.index(subject), OBJECTS.index(obj), type_index[grasp_type], trial)
+                seed,
+                spawn_key=(
+                    1,
+                    SUBJECTS.index(subject),
+                    OBJECTS.index(obj),
+                    type_index[grasp_type],
+                    trial,
+                ),
             ),
         )
         for subject in chosen_subjects
@@ -173,7 +183,9 @@ def generate_glove_default(
         "subjects": [_subject_truth(s, params[s]) for s in chosen_subjects],
         "recordings": truth,
     }
-    (raw_dir / "ground_truth.json").write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
+    (raw_dir / "ground_truth.json").write_text(
+        json.dumps(document, indent=1) + "\n", encoding="utf-8"
+    )
     return pd.DataFrame(truth)[["file", "subject", "object", "grasp_type", "trial"]]
 
 

@@ -39,7 +39,14 @@ from workbench.synth.glove_postures import (
 )
 from workbench.synth.hand_motion import minimum_jerk, phase
 
-__all__ = ["GloveMotion", "SubjectStyle", "TrialVariation", "draw_subject_style", "draw_trial", "glove_motion"]
+__all__ = [
+    "GloveMotion",
+    "SubjectStyle",
+    "TrialVariation",
+    "draw_subject_style",
+    "draw_trial",
+    "glove_motion",
+]
 
 #: Glove sampling rate, Hz (paper 003, Sec. 5.1).
 SAMPLE_RATE_HZ: Final[float] = 100.0
@@ -157,7 +164,10 @@ def _schedule(grasp_type: str, closing_s: float, stagger_s: float) -> tuple[np.n
         close = {d: (delay[d], closing_s) for d in digits}
         pre = close
     elif spec.family == "precision":
-        close = {d: (PRESHAPE_CLOSE_START * closing_s, (1.0 - PRESHAPE_CLOSE_START) * closing_s) for d in digits}
+        close = {
+            d: (PRESHAPE_CLOSE_START * closing_s, (1.0 - PRESHAPE_CLOSE_START) * closing_s)
+            for d in digits
+        }
         pre = {d: (0.0, PRESHAPE_SHARE * closing_s) for d in digits}
     else:
         close = {f: (0.0, LATERAL_FINGER_SHARE * closing_s) for f in FINGERS}
@@ -169,7 +179,12 @@ def _schedule(grasp_type: str, closing_s: float, stagger_s: float) -> tuple[np.n
         proximal = "thumb_mcp" if digit == "thumb" else f"{digit}_mcp"
         distal = "thumb_ip" if digit == "thumb" else f"{digit}_pip"
         for column, lag in ((sensor_index(proximal), 0.0), (sensor_index(distal), PIP_LAG_S)):
-            table[:, column] = (pre[digit][0] + lag, pre[digit][1], close[digit][0] + lag, close[digit][1])
+            table[:, column] = (
+                pre[digit][0] + lag,
+                pre[digit][1],
+                close[digit][0] + lag,
+                close[digit][1],
+            )
     for a, b in zip(digits[:-1], digits[1:]):
         column = sensor_index("thumb_index_abd" if a == "thumb" else f"{a}_{b}_abd")
         later = max((a, b), key=lambda d: close[d][0] + close[d][1])
@@ -207,7 +222,9 @@ def glove_motion(
     Hogan (1985) for the minimum-jerk profile.
     """
     final = np.clip(
-        final_posture(grasp_type, grip_size_m, style.hand_scale) + style.bias + trial.jitter, 0.0, 1.0
+        final_posture(grasp_type, grip_size_m, style.hand_scale) + style.bias + trial.jitter,
+        0.0,
+        1.0,
     )
     start = open_posture()
     pre = preshape_posture(grasp_type)

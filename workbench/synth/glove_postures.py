@@ -91,7 +91,9 @@ LATERAL_THUMB_FLEXION: Final[tuple[float, float]] = (0.45, 0.40)
 ALONG_HANDLE_THUMB_FLEXION: Final[tuple[float, float]] = (0.15, 0.10)
 #: Thumb-index abduction value of a thumb closed onto the index (1 - its angle over the range),
 #: by how the thumb meets the object: wrapped around it, opposed to the fingertips, against the index.
-THUMB_CLOSED_ABDUCTION: Final = MappingProxyType({"wrap": 0.80, "precision": 0.60, "adducted": 0.95})
+THUMB_CLOSED_ABDUCTION: Final = MappingProxyType(
+    {"wrap": 0.80, "precision": 0.60, "adducted": 0.95}
+)
 #: The relaxed open hand at the start of a demonstration: flexion and abduction values.
 OPEN_FLEXION: Final[float] = 0.10
 OPEN_ABDUCTION: Final[float] = 0.35
@@ -155,7 +157,9 @@ GRASPS: Final = MappingProxyType(
         "tripod": GraspSpec("precision", ("index", "middle"), True, "precision"),
         "lateral_pinch": GraspSpec("lateral", FINGERS, False, "adducted"),
         "four_finger_thumb": GraspSpec("precision", FINGERS, False, "precision"),
-        "three_finger_thumb": GraspSpec("precision", ("index", "middle", "ring"), False, "precision"),
+        "three_finger_thumb": GraspSpec(
+            "precision", ("index", "middle", "ring"), False, "precision"
+        ),
         "two_finger_thumb": GraspSpec("precision", ("index", "middle"), False, "precision"),
         "one_finger_thumb": GraspSpec("precision", ("index",), False, "precision"),
     }
@@ -217,7 +221,10 @@ def _check(grasp_type: str, grip_size_m: float, hand_scale: float) -> GraspSpec:
 
 def _wrap_flexion(digit: str, grip_size_m: float, hand_scale: float) -> float:
     radius = grip_size_m / 2.0 + FINGER_HALF_THICKNESS_M * hand_scale
-    angle = np.arctan(PALM_TANGENT_M * hand_scale / radius) + PHALANX_LENGTH_M[digit] * hand_scale / radius
+    angle = (
+        np.arctan(PALM_TANGENT_M * hand_scale / radius)
+        + PHALANX_LENGTH_M[digit] * hand_scale / radius
+    )
     return float(np.clip(angle / FLEXION_RANGE_RAD[digit], 0.0, 1.0))
 
 
@@ -295,7 +302,9 @@ def final_posture(grasp_type: str, grip_size_m: float, hand_scale: float = 1.0) 
             n_digits, grip_size_m, hand_scale
         )
     thumb_closed = THUMB_CLOSED_ABDUCTION[spec.thumb]
-    posture[sensor_index("thumb_index_abd")] = thumb_closed if spec.thumb == "adducted" else thumb_closed * opening
+    posture[sensor_index("thumb_index_abd")] = (
+        thumb_closed if spec.thumb == "adducted" else thumb_closed * opening
+    )
     return posture
 
 

@@ -90,11 +90,14 @@ class GloveFit:
     def calibration(self, rng: np.random.Generator) -> GloveCalibration:
         """The calibration the subject records: the mean reading of the flat hand and of the fist."""
         lo, hi = (
-            glove_readings(np.repeat(posture[None], CALIBRATION_SAMPLES, axis=0), self, rng).mean(axis=0)
+            glove_readings(np.repeat(posture[None], CALIBRATION_SAMPLES, axis=0), self, rng).mean(
+                axis=0
+            )
             for posture in (self.flat_hand, self.fist)
         )
         return GloveCalibration(
-            raw_min=dict(zip(GLOVE_14_SENSORS, lo.tolist())), raw_max=dict(zip(GLOVE_14_SENSORS, hi.tolist()))
+            raw_min=dict(zip(GLOVE_14_SENSORS, lo.tolist())),
+            raw_max=dict(zip(GLOVE_14_SENSORS, hi.tolist())),
         )
 
 
@@ -113,7 +116,9 @@ def draw_glove_fit(rng: np.random.Generator) -> GloveFit:
     n = len(GLOVE_14_SENSORS)
     crosstalk = np.zeros((n, n))
     for sensor, joint in _crosstalk_pairs():
-        low, high = ABDUCTION_CROSSTALK_RANGE if "abd" in GLOVE_14_SENSORS[sensor] else MCP_CROSSTALK_RANGE
+        low, high = (
+            ABDUCTION_CROSSTALK_RANGE if "abd" in GLOVE_14_SENSORS[sensor] else MCP_CROSSTALK_RANGE
+        )
         crosstalk[sensor, joint] = rng.uniform(low, high)
     return GloveFit(
         offset=rng.uniform(*OFFSET_RANGE, size=n),

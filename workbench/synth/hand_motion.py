@@ -14,7 +14,9 @@ import numpy as np
 __all__ = ["minimum_jerk", "minimum_jerk_acceleration", "phase"]
 
 
-def phase(time_s: np.ndarray, start_s: np.ndarray | float, duration_s: np.ndarray | float) -> np.ndarray:
+def phase(
+    time_s: np.ndarray, start_s: np.ndarray | float, duration_s: np.ndarray | float
+) -> np.ndarray:
     """Normalised time of a movement: ``(t - start) / duration`` clipped to [0, 1].
 
     Parameters

@@ -7,7 +7,8 @@ trials) for quick checks; :func:`select` validates such a choice.
 
 from __future__ import annotations
 
-from typing import Any, Final, Sequence
+from collections.abc import Sequence
+from typing import Any, Final
 
 __all__ = ["SUBJECTS", "select"]
 
@@ -40,5 +41,7 @@ def select(wanted: Sequence[Any] | None, available: Sequence[Any], what: str) ->
         return tuple(available)
     unknown = [w for w in wanted if w not in available]
     if unknown:
-        raise ValueError(f"unknown {what} {unknown[0]!r}; expected one of {', '.join(map(str, available))}")
+        raise ValueError(
+            f"unknown {what} {unknown[0]!r}; expected one of {', '.join(map(str, available))}"
+        )
     return tuple(a for a in available if a in wanted)

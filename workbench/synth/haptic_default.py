@@ -50,7 +50,7 @@ TRUTH_COLUMNS = (
 )
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _tool(name: str) -> RigidObject:
     """The tool with its default dimensions, built once per process (objects are immutable)."""
     return make_object(name)
@@ -58,7 +58,9 @@ def _tool(name: str) -> RigidObject:
 
 def _rng(seed: int, *key: object) -> np.random.Generator:
     """A generator for one named part of the dataset, whatever else is generated."""
-    return np.random.default_rng(np.random.SeedSequence([seed, *(zlib.crc32(str(k).encode()) for k in key)]))
+    return np.random.default_rng(
+        np.random.SeedSequence([seed, *(zlib.crc32(str(k).encode()) for k in key)])
+    )
 
 
 def phases(design: TaskDesign) -> list[list[Any]]:
@@ -67,7 +69,10 @@ def phases(design: TaskDesign) -> list[list[Any]]:
     breaks = np.flatnonzero(labels[1:] != labels[:-1]) + 1
     starts = np.concatenate([[0], breaks])
     ends = np.concatenate([breaks, [len(labels)]]) - 1
-    return [[str(labels[a]), float(design.time_s[a]), float(design.time_s[b])] for a, b in zip(starts, ends)]
+    return [
+        [str(labels[a]), float(design.time_s[a]), float(design.time_s[b])]
+        for a, b in zip(starts, ends)
+    ]
 
 
 def truth_table(design: TaskDesign, log: HapticLog) -> pd.DataFrame:
@@ -178,12 +183,20 @@ def generate(
         for subject in subjects
         for trial in trials
     ]
-    results = parallel_map(_make_file, items, n_jobs=n_jobs, scheduler=scheduler, desc="haptic logs")
+    results = parallel_map(
+        _make_file, items, n_jobs=n_jobs, scheduler=scheduler, desc="haptic logs"
+    )
     truths = [truth for truth, _ in results]
     ground_truth = {"gravity_m_s2": [0.0, 0.0, -9.81], "files": {t["file"]: t for t in truths}}
-    (Path(raw_dir) / "ground_truth.json").write_text(json.dumps(ground_truth, indent=1, sort_keys=True))
-    tables = [table for _, table in results] or [pd.DataFrame(columns=["file", "time_s", *TRUTH_COLUMNS])]
-    pd.concat(tables, ignore_index=True).to_parquet(Path(raw_dir) / "ground_truth.parquet", index=False)
+    (Path(raw_dir) / "ground_truth.json").write_text(
+        json.dumps(ground_truth, indent=1, sort_keys=True)
+    )
+    tables = [table for _, table in results] or [
+        pd.DataFrame(columns=["file", "time_s", *TRUTH_COLUMNS])
+    ]
+    pd.concat(tables, ignore_index=True).to_parquet(
+        Path(raw_dir) / "ground_truth.parquet", index=False
+    )
     return pd.DataFrame(truths, columns=["file", "subject", "object", "task", "trial"])
 
 

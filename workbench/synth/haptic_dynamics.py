@@ -253,7 +253,9 @@ def contact_wrench(
     """
     inverse = rotation.inv()
     force = inverse.apply(force_world)
-    return np.hstack([force, np.cross(contact_point_m - center_mass, force) + inverse.apply(torque_world)])
+    return np.hstack(
+        [force, np.cross(contact_point_m - center_mass, force) + inverse.apply(torque_world)]
+    )
 
 
 def simulate(design: TaskDesign, tool: RigidObject) -> HapticLog:
@@ -273,17 +275,28 @@ def simulate(design: TaskDesign, tool: RigidObject) -> HapticLog:
     """
     rotation = design.rotation
     center = np.array(tool.center_mass)
-    velocity, acceleration, omega_body, omega_dot_body = tool_motion(design.time_s, design.com_m, rotation)
+    velocity, acceleration, omega_body, omega_dot_body = tool_motion(
+        design.time_s, design.com_m, rotation
+    )
     omega_world = rotation.apply(omega_body)
     lever = rotation.apply(design.contact_point_m - center)
     point_velocity = velocity + np.cross(omega_world, lever)
     tangential, slip, spin, torsion = friction_forces(
-        design.normal, design.normal_force_n, point_velocity, omega_world, design.mu, design.torsion_limit_nm
+        design.normal,
+        design.normal_force_n,
+        point_velocity,
+        omega_world,
+        design.mu,
+        design.torsion_limit_nm,
     )
     force = design.normal_force_n[:, None] * design.normal + tangential
-    contact = contact_wrench(rotation, design.contact_point_m, center, force, torsion[:, None] * design.normal)
+    contact = contact_wrench(
+        rotation, design.contact_point_m, center, force, torsion[:, None] * design.normal
+    )
     inertia = np.array(tool.inertia)
-    logged = contact + non_contact_wrench(rotation, acceleration, omega_body, omega_dot_body, tool.mass, inertia)
+    logged = contact + non_contact_wrench(
+        rotation, acceleration, omega_body, omega_dot_body, tool.mass, inertia
+    )
     return HapticLog(
         time_s=design.time_s,
         position_m=design.com_m - rotation.apply(center),

@@ -23,8 +23,8 @@ Lin, Y. and Sun, Y. Task-based grasp quality measures for grasp synthesis
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -75,7 +75,9 @@ class _Timeline:
         self.durations = np.array([duration for _, duration in segments])
         self.starts = np.concatenate([[0.0], np.cumsum(self.durations)[:-1]])
         self.time = np.arange(int(self.durations.sum() * RATE_HZ) + 1) / RATE_HZ
-        self.index = np.clip(np.searchsorted(self.starts, self.time, side="right") - 1, 0, len(segments) - 1)
+        self.index = np.clip(
+            np.searchsorted(self.starts, self.time, side="right") - 1, 0, len(segments) - 1
+        )
 
     @property
     def phase(self) -> np.ndarray:
@@ -199,16 +201,30 @@ def design_writing(tool: RigidObject, style: Style, rng: np.random.Generator) ->
     omega = 2 * np.pi * rng.uniform(2.5, 3.5) * speed
     progression = rng.uniform(0.015, 0.025) * speed
     lift = _hover(line, 0.004, "pen_up")
-    tip = np.column_stack([progression * t + radius * np.sin(omega * t), height * (1.0 - np.cos(omega * t)), lift])
-    elevation = np.deg2rad(rng.uniform(50.0, 60.0) + 2.0 * np.sin(omega * t + rng.uniform(0, 2 * np.pi)))
+    tip = np.column_stack(
+        [progression * t + radius * np.sin(omega * t), height * (1.0 - np.cos(omega * t)), lift]
+    )
+    elevation = np.deg2rad(
+        rng.uniform(50.0, 60.0) + 2.0 * np.sin(omega * t + rng.uniform(0, 2 * np.pi))
+    )
     azimuth = np.deg2rad(rng.uniform(100.0, 130.0))
     axis = np.column_stack(
-        [np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), -np.sin(elevation)]
+        [
+            np.cos(elevation) * np.cos(azimuth),
+            np.cos(elevation) * np.sin(azimuth),
+            -np.sin(elevation),
+        ]
     )
     rotation = _frame(np.cross(axis, UP), axis)
-    load = rng.uniform(0.8, 1.6) * style.force_scale * (1.0 + 0.2 * np.sin(omega * t + rng.uniform(0, 2 * np.pi)))
+    load = (
+        rng.uniform(0.8, 1.6)
+        * style.force_scale
+        * (1.0 + 0.2 * np.sin(omega * t + rng.uniform(0, 2 * np.pi)))
+    )
     envelope = sum(_ramp(line, k, 0.06) for k in line.of("writing"))
-    return _design("writing", tool, line, rotation, tip, tool.features["tip"], load * envelope, 0.3, rng)
+    return _design(
+        "writing", tool, line, rotation, tip, tool.features["tip"], load * envelope, 0.3, rng
+    )
 
 
 def design_cutting(tool: RigidObject, style: Style, rng: np.random.Generator) -> TaskDesign:
@@ -222,7 +238,13 @@ def design_cutting(tool: RigidObject, style: Style, rng: np.random.Generator) ->
     """
     speed = style.speed_scale
     frequency = rng.uniform(0.8, 1.3) * speed
-    line = _Timeline([("approach", 0.5 / speed), ("sawing", rng.integers(5, 8) / frequency), ("withdraw", 0.4 / speed)])
+    line = _Timeline(
+        [
+            ("approach", 0.5 / speed),
+            ("sawing", rng.integers(5, 8) / frequency),
+            ("withdraw", 0.4 / speed),
+        ]
+    )
     t = line.time
     saw = line.tau(1) * line.durations[1]
     amplitude = rng.uniform(0.025, 0.040)
@@ -234,13 +256,19 @@ def design_cutting(tool: RigidObject, style: Style, rng: np.random.Generator) ->
     half_loaf = 0.04
     low = np.maximum(root[2], -half_loaf - origin_x)
     high = np.minimum(tip[2], half_loaf - origin_x)
-    engaged = np.column_stack([np.full_like(t, root[0]), np.full_like(t, root[1]), 0.5 * (low + high)])
+    engaged = np.column_stack(
+        [np.full_like(t, root[0]), np.full_like(t, root[1]), 0.5 * (low + high)]
+    )
     beat = 2 * np.pi * frequency * saw + rng.uniform(0.0, 2 * np.pi, size=(2, 1))
     wobble_deg = 1.5 * np.column_stack([np.sin(beat[0]), np.zeros_like(t), 0.7 * np.sin(beat[1])])
     wobble = Rotation.from_rotvec(np.deg2rad(wobble_deg))
     rotation = wobble * _frame(np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, 0.0]))
     contact_world = np.column_stack([origin_x + engaged[:, 2], np.zeros_like(t), -depth])
-    push = rng.uniform(5.0, 10.0) * style.force_scale * (1.0 + 0.25 * np.sin(2 * np.pi * frequency * saw))
+    push = (
+        rng.uniform(5.0, 10.0)
+        * style.force_scale
+        * (1.0 + 0.25 * np.sin(2 * np.pi * frequency * saw))
+    )
     load = push * _ramp(line, 1, 0.1)
     return _design("cutting", tool, line, rotation, contact_world, engaged, load, 0.4, rng)
 
@@ -263,7 +291,11 @@ def design_spreading(tool: RigidObject, style: Style, rng: np.random.Generator) 
     segments.append(("withdraw", 0.4 / speed))
     line = _Timeline(segments)
     strokes, flips = line.of("stroke"), line.of("flip")
-    yaw, pitch, tilt = rng.uniform(-np.pi, np.pi), np.deg2rad(rng.uniform(8, 12)), np.deg2rad(rng.uniform(15, 25))
+    yaw, pitch, tilt = (
+        rng.uniform(-np.pi, np.pi),
+        np.deg2rad(rng.uniform(8, 12)),
+        np.deg2rad(rng.uniform(15, 25)),
+    )
     heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
     length = rng.uniform(0.06, 0.09)
     flipped = sum(minimum_jerk(line.tau(k)) for k in flips)
@@ -274,14 +306,27 @@ def design_spreading(tool: RigidObject, style: Style, rng: np.random.Generator) 
     vertices = tool.mesh.vertices
     half_thickness = np.abs(vertices[vertices[:, 2] > tool.features["edge"][0, 2] + 1e-9, 0]).max()
     middle = np.mean(tool.features["edge"][:, 2])
-    contact_tool = np.column_stack([face * half_thickness, np.zeros_like(face), np.full_like(face, middle)])
-    travel = length * sum((-1) ** order * minimum_jerk(line.tau(k)) for order, k in enumerate(strokes))
+    contact_tool = np.column_stack(
+        [face * half_thickness, np.zeros_like(face), np.full_like(face, middle)]
+    )
+    travel = length * sum(
+        (-1) ** order * minimum_jerk(line.tau(k)) for order, k in enumerate(strokes)
+    )
     # The blade's mid-plane rides one half-thickness above the bread, the lower face on it.
     height = _hover(line, 0.01, "flip") + half_thickness * np.cos(tilt)
     contact_world = travel[:, None] * heading + height[:, None] * UP
     load = rng.uniform(1.5, 3.0) * style.force_scale * sum(_ramp(line, k, 0.08) for k in strokes)
     return _design(
-        "spreading", tool, line, rotation, contact_world, contact_tool, load, 0.2, rng, placed_tool=[0.0, 0.0, middle]
+        "spreading",
+        tool,
+        line,
+        rotation,
+        contact_world,
+        contact_tool,
+        load,
+        0.2,
+        rng,
+        placed_tool=[0.0, 0.0, middle],
     )
 
 
@@ -304,7 +349,9 @@ def design_striking(tool: RigidObject, style: Style, rng: np.random.Generator) -
     elbow = at_impact.apply(elbow_tool - face_tool)
     # The swing axis is world x = tool -y through the elbow.
     lever = np.linalg.norm((face_tool - elbow_tool)[[0, 2]])
-    effective_mass = (tool.inertia[1, 1] + tool.mass * np.sum((tool.center_mass - elbow_tool)[[0, 2]] ** 2)) / lever**2
+    effective_mass = (
+        tool.inertia[1, 1] + tool.mass * np.sum((tool.center_mass - elbow_tool)[[0, 2]] ** 2)
+    ) / lever**2
     segments: list[tuple[str, float]] = [("press", 0.8)]
     plan = []
     sunk = 0.0
@@ -313,7 +360,9 @@ def design_striking(tool: RigidObject, style: Style, rng: np.random.Generator) -
         top = np.deg2rad(rng.uniform(45.0, 65.0))
         omega = rng.uniform(2.5, 4.0) * speed / lever
         drive = rng.uniform(0.002, 0.004)
-        plan.append((start, top, omega, drive, rng.uniform(0.020, 0.030), rng.uniform(-0.005, 0.005, 2)))
+        plan.append(
+            (start, top, omega, drive, rng.uniform(0.020, 0.030), rng.uniform(-0.005, 0.005, 2))
+        )
         segments += [
             ("raise", rng.uniform(0.35, 0.5) / speed),
             ("swing", 2 * (top - start) / omega),
@@ -327,17 +376,29 @@ def design_striking(tool: RigidObject, style: Style, rng: np.random.Generator) -
     contact_tool = np.tile(face_tool, (len(t), 1))
     for k, (start, top, omega, drive, width, spot) in enumerate(plan):
         raise_k, swing_k, press_k = 1 + 3 * k, 2 + 3 * k, 3 + 3 * k
-        angle = np.where(line.where(raise_k), start + (top - start) * minimum_jerk(line.tau(raise_k)), angle)
+        angle = np.where(
+            line.where(raise_k), start + (top - start) * minimum_jerk(line.tau(raise_k)), angle
+        )
         since = t - line.starts[swing_k]
-        angle = np.where(line.where(swing_k), top - 0.25 * omega**2 / (top - start) * since**2, angle)
+        angle = np.where(
+            line.where(swing_k), top - 0.25 * omega**2 / (top - start) * since**2, angle
+        )
         after = t - line.starts[press_k]
         stopping = drive / (lever * omega)
         stop = start - drive / lever * (1.0 - np.exp(-np.maximum(after, 0.0) / stopping))
         angle = np.where(line.where(press_k), stop, angle)
         peak = (1.0 + RESTITUTION) * effective_mass * omega * lever * np.pi / (2 * width)
         end = line.starts[press_k] + line.durations[press_k]
-        pulse = np.where((after >= 0) & (after <= width), peak * np.sin(np.pi * np.clip(after / width, 0, 1)), 0.0)
-        resting = rng.uniform(2.0, 4.0) * style.force_scale * _envelope(t, line.starts[press_k] + width, end, 0.05)
+        pulse = np.where(
+            (after >= 0) & (after <= width),
+            peak * np.sin(np.pi * np.clip(after / width, 0, 1)),
+            0.0,
+        )
+        resting = (
+            rng.uniform(2.0, 4.0)
+            * style.force_scale
+            * _envelope(t, line.starts[press_k] + width, end, 0.05)
+        )
         load = load + pulse + resting
         aimed = face_tool + np.array([0.0, spot[0], spot[1]])
         contact_tool = np.where(line.where(press_k)[:, None], aimed, contact_tool)
@@ -393,7 +454,9 @@ def _threaded(
     touching = _envelope(line.time, line.starts[1], line.starts[-1], 0.1)
     load = touching * (hand + axial_load(depth, float(depth[-1])))
     torsion = thread_torque(load, depth)
-    return _design(task, tool, line, rotation, contact_world, contact_tool, load, mu, rng, torsion=torsion)
+    return _design(
+        task, tool, line, rotation, contact_world, contact_tool, load, mu, rng, torsion=torsion
+    )
 
 
 def _power_screw(mu: float, radius_m: float, pitch_m: float) -> float:
@@ -418,12 +481,25 @@ def design_screwing(tool: RigidObject, style: Style, rng: np.random.Generator) -
     engaged = rng.uniform(0.005, 0.010)
     mu, radius, pitch = 0.4, 0.00175, 0.0018
     return _threaded(
-        "screwing", tool, style, rng,
-        contact_tool=tool.features["tip"], axis_down=True, strokes=(8, 11), turn_deg=(80.0, 120.0),
-        turn_s=(0.45, 0.65), regrip_s=(0.25, 0.4), pitch_m=pitch, push_n=(15.0, 30.0), hold_n=(4.0, 8.0), mu=mu,
+        "screwing",
+        tool,
+        style,
+        rng,
+        contact_tool=tool.features["tip"],
+        axis_down=True,
+        strokes=(8, 11),
+        turn_deg=(80.0, 120.0),
+        turn_s=(0.45, 0.65),
+        regrip_s=(0.25, 0.4),
+        pitch_m=pitch,
+        push_n=(15.0, 30.0),
+        hold_n=(4.0, 8.0),
+        mu=mu,
         axial_load=lambda depth, final: np.zeros_like(depth),
-        thread_torque=lambda load, depth: load * _power_screw(mu, radius, pitch)
-        + (load > 0) * 4e4 * (engaged + depth) * mu * radius / np.cos(np.deg2rad(30.0)),
+        thread_torque=lambda load, depth: (
+            load * _power_screw(mu, radius, pitch)
+            + (load > 0) * 4e4 * (engaged + depth) * mu * radius / np.cos(np.deg2rad(30.0))
+        ),
     )
 
 
@@ -437,9 +513,20 @@ def design_bulb(tool: RigidObject, style: Style, rng: np.random.Generator) -> Ta
     """
     mu, radius, pitch = 0.35, 0.0132, 0.00363
     return _threaded(
-        "bulb", tool, style, rng,
-        contact_tool=tool.features["thread_center"], axis_down=False, strokes=(6, 9), turn_deg=(100.0, 150.0),
-        turn_s=(0.5, 0.7), regrip_s=(0.3, 0.45), pitch_m=pitch, push_n=(1.0, 3.0), hold_n=(0.5, 1.0), mu=mu,
+        "bulb",
+        tool,
+        style,
+        rng,
+        contact_tool=tool.features["thread_center"],
+        axis_down=False,
+        strokes=(6, 9),
+        turn_deg=(100.0, 150.0),
+        turn_s=(0.5, 0.7),
+        regrip_s=(0.3, 0.45),
+        pitch_m=pitch,
+        push_n=(1.0, 3.0),
+        hold_n=(0.5, 1.0),
+        mu=mu,
         axial_load=lambda depth, final: 3000.0 * np.maximum(0.0, depth - (final - 0.6 * pitch)),
         thread_torque=lambda load, depth: load * _power_screw(mu, radius, pitch),
     )
@@ -457,13 +544,17 @@ def design_cup(tool: RigidObject, style: Style, rng: np.random.Generator) -> Tas
     speed = style.speed_scale
     moving = ((0.6, 0.9), (0.8, 1.2), (0.8, 1.2), (0.8, 1.2), (0.6, 0.9))
     durations = [1.0] + [rng.uniform(*bounds) / speed for bounds in moving] + [1.0]
-    line = _Timeline(list(zip(("rest", "lift", "tilt", "hold", "untilt", "lower", "rest"), durations)))
+    line = _Timeline(
+        list(zip(("rest", "lift", "tilt", "hold", "untilt", "lower", "rest"), durations))
+    )
     yaw = rng.uniform(-np.pi, np.pi)
     toward = np.array([np.cos(yaw), np.sin(yaw), 0.0])
     height, shift = rng.uniform(0.10, 0.15), rng.uniform(0.03, 0.08)
     radius = np.abs(tool.mesh.bounds[:, 0]).max()
     opening = np.asarray(tool.features["opening_center"])
-    tilt = np.deg2rad(rng.uniform(60.0, 90.0)) * (minimum_jerk(line.tau(2)) - minimum_jerk(line.tau(4)))
+    tilt = np.deg2rad(rng.uniform(60.0, 90.0)) * (
+        minimum_jerk(line.tau(2)) - minimum_jerk(line.tau(4))
+    )
     turn = Rotation.from_rotvec(np.outer(tilt, np.cross(UP, toward)))
     base = (minimum_jerk(line.tau(1)) - minimum_jerk(line.tau(5)))[:, None] * height * UP
     base = base + minimum_jerk(line.tau(5))[:, None] * shift * toward
@@ -474,7 +565,18 @@ def design_cup(tool: RigidObject, style: Style, rng: np.random.Generator) -> Tas
     weight = -tool.mass * GRAVITY_M_S2[2]
     support = weight * (1.0 - minimum_jerk(phase(line.time, 0.7, 0.3))) * line.where(0)
     support = support + weight * minimum_jerk(phase(line.time, line.starts[6], 0.3)) * line.where(6)
-    return _design("cup", tool, line, rotation, bottom, tool.features["base_center"], support, 0.5, rng, tremor_m=1e-4)
+    return _design(
+        "cup",
+        tool,
+        line,
+        rotation,
+        bottom,
+        tool.features["base_center"],
+        support,
+        0.5,
+        rng,
+        tremor_m=1e-4,
+    )
 
 
 #: Task name -> (tool name, design function).

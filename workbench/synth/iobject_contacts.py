@@ -41,7 +41,12 @@ __all__ = ["ContactPatch", "HandPlacement", "grasp_patches"]
 THUMB_AZIMUTH_DEG: Final[float] = 270.0
 #: Fingers taking part in a precision grasp with n fingertips (the thumb always does).
 FINGERS_OF: Final = MappingProxyType(
-    {5: ("index", "middle", "ring", "little"), 4: ("index", "middle", "ring"), 3: ("index", "middle"), 2: ("index",)}
+    {
+        5: ("index", "middle", "ring", "little"),
+        4: ("index", "middle", "ring"),
+        3: ("index", "middle"),
+        2: ("index",),
+    }
 )
 #: Fingertip pad contact radius at the reference force, m (average hand).
 PAD_RADIUS_M: Final = MappingProxyType(
@@ -63,7 +68,9 @@ TOP_RIM_MARGIN_M: Final[float] = 0.002
 PAD_NORMAL_SAMPLES: Final[int] = 21
 #: Nominal grip-force shares of the fingers in prismatic precision grips: index and middle
 #: strongest, then ring and little (see ``iobject_forces``).
-FINGER_SHARE: Final = MappingProxyType({"index": 0.30, "middle": 0.30, "ring": 0.22, "little": 0.18})
+FINGER_SHARE: Final = MappingProxyType(
+    {"index": 0.30, "middle": 0.30, "ring": 0.22, "little": 0.18}
+)
 #: Power grasp regions: name -> (arc from the palm centre, height offset from the grasp centre,
 #: semi-axis along u, semi-axis along v, nominal force share), m, for an average hand. The
 #: fingers run round the can from the palm away from the thumb; the thumb's distal phalanx
@@ -75,8 +82,16 @@ POWER_REGIONS: Final = MappingProxyType(
         "thumb_distal": (-0.070, 0.030, 0.010, 0.009, 0.6),
         **{
             f"{finger}_{phalanx}": (arc, height, half_u, 0.008, weight * 4.0 * FINGER_SHARE[finger])
-            for finger, height in (("index", 0.027), ("middle", 0.009), ("ring", -0.009), ("little", -0.027))
-            for phalanx, arc, half_u, weight in (("proximal", 0.045, 0.014, 0.5), ("distal", 0.095, 0.009, 0.7))
+            for finger, height in (
+                ("index", 0.027),
+                ("middle", 0.009),
+                ("ring", -0.009),
+                ("little", -0.027),
+            )
+            for phalanx, arc, half_u, weight in (
+                ("proximal", 0.045, 0.014, 0.5),
+                ("distal", 0.095, 0.009, 0.7),
+            )
         },
     }
 )
@@ -149,7 +164,14 @@ def _layout(grasp_id: str, scale: float) -> list[tuple[str, float, float, float,
     if grasp.power:
         palm_u = thumb_u - POWER_REGIONS["thumb_distal"][0] * scale
         return [
-            (name, palm_u + arc * scale, SIDE_GRASP_HEIGHT_M + height * scale, half_u * scale, half_v * scale, share)
+            (
+                name,
+                palm_u + arc * scale,
+                SIDE_GRASP_HEIGHT_M + height * scale,
+                half_u * scale,
+                half_v * scale,
+                share,
+            )
             for name, (arc, height, half_u, half_v, share) in POWER_REGIONS.items()
         ]
     fingers = FINGERS_OF[grasp.n_fingers]
@@ -168,7 +190,9 @@ def _layout(grasp_id: str, scale: float) -> list[tuple[str, float, float, float,
         heights = HEIGHT_M - np.array(pads[1:]) - TOP_RIM_MARGIN_M
         thumb = ("thumb", thumb_u, HEIGHT_M - pads[0] - TOP_RIM_MARGIN_M)
     tips = zip(fingers, arcs, heights, pads[1:], shares)
-    return [(*thumb, pads[0], pads[0], 1.0)] + [(f, float(a), float(h), r, r, float(s)) for f, a, h, r, s in tips]
+    return [(*thumb, pads[0], pads[0], 1.0)] + [
+        (f, float(a), float(h), r, r, float(s)) for f, a, h, r, s in tips
+    ]
 
 
 def _pad_normal(u_m: float, v_m: float, half_u_m: float) -> np.ndarray:
@@ -210,7 +234,11 @@ def grasp_patches(grasp_id: str, placement: HandPlacement = HandPlacement()) -> 
     if not (np.isfinite(placement.hand_scale) and placement.hand_scale > 0):
         raise ValueError(f"hand_scale must be positive, got {placement.hand_scale!r}")
     layout = _layout(grasp_id, placement.hand_scale)
-    jitter = np.zeros((len(layout), 2)) if placement.jitter_m is None else np.asarray(placement.jitter_m, dtype=float)
+    jitter = (
+        np.zeros((len(layout), 2))
+        if placement.jitter_m is None
+        else np.asarray(placement.jitter_m, dtype=float)
+    )
     if jitter.shape != (len(layout), 2):
         raise ValueError(f"jitter_m must have shape ({len(layout)}, 2), got {jitter.shape}")
     shift_u = placement.azimuth_deg / 360.0 * CIRCUMFERENCE_M
@@ -221,5 +249,7 @@ def grasp_patches(grasp_id: str, placement: HandPlacement = HandPlacement()) -> 
         v = float(np.clip(v + shift_v + dv, half_v, HEIGHT_M - half_v))
         point, _ = shell_point(u, v)
         pad = name in PAD_RADIUS_M
-        patches.append(ContactPatch(name, u, v, half_u, half_v, point, _pad_normal(u, v, half_u), share, pad))
+        patches.append(
+            ContactPatch(name, u, v, half_u, half_v, point, _pad_normal(u, v, half_u), share, pad)
+        )
     return patches

@@ -31,9 +31,10 @@ Seeds: the iObject's tactel sensitivities come from
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Final, Sequence
+from typing import Any, Final
 
 import numpy as np
 import pandas as pd
@@ -42,9 +43,25 @@ from workbench.geometry.iobject import MASS_KG, iobject_layout
 from workbench.io.tactile import IOBJECT_SAMPLE_RATE_HZ, write_iobject_npz
 from workbench.parallel import parallel_map
 from workbench.synth.hand_protocol import SUBJECTS, select
-from workbench.synth.iobject_contacts import PAD_REFERENCE_FORCE_N, ContactPatch, HandPlacement, grasp_patches
-from workbench.synth.iobject_forces import balanced_shares, convex_weights, extreme_loads, grip_forces, load_wrenches
-from workbench.synth.iobject_movement import MovementTiming, force_envelope, movement_timing, object_acceleration
+from workbench.synth.iobject_contacts import (
+    PAD_REFERENCE_FORCE_N,
+    ContactPatch,
+    HandPlacement,
+    grasp_patches,
+)
+from workbench.synth.iobject_forces import (
+    balanced_shares,
+    convex_weights,
+    extreme_loads,
+    grip_forces,
+    load_wrenches,
+)
+from workbench.synth.iobject_movement import (
+    MovementTiming,
+    force_envelope,
+    movement_timing,
+    object_acceleration,
+)
 from workbench.synth.iobject_pressure import patch_pressure, tactel_counts
 from workbench.synth.pipeline import Generator, register_generator
 from workbench.tactile.grasp_types import IOBJECT_GRASP_TYPES
@@ -247,12 +264,16 @@ def reference_forces(sim: IObjectGrasp) -> np.ndarray:
     return np.where(pads, PAD_REFERENCE_FORCE_N, sim.hold_force_n)
 
 
-def _truth(file: str, subject: str, repetition: int, sim: IObjectGrasp, margin: float) -> dict[str, Any]:
+def _truth(
+    file: str, subject: str, repetition: int, sim: IObjectGrasp, margin: float
+) -> dict[str, Any]:
     held = np.flatnonzero(sim.held)
     timing = sim.timing
     contacts = []
     grow = np.cbrt(sim.hold_force_n / reference_forces(sim))
-    for patch, force, delay, scale in zip(sim.patches, sim.hold_force_n, timing.onset_delay_s, grow):
+    for patch, force, delay, scale in zip(
+        sim.patches, sim.hold_force_n, timing.onset_delay_s, grow
+    ):
         half_u, half_v = patch.half_u_m * scale, patch.half_v_m * scale
         contacts.append(
             {
@@ -358,7 +379,9 @@ def generate_iobject_default(
         1.0, SENSITIVITY_SD, size=layout.n_tactels
     )
     hands = {
-        s: draw_subject_hand(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0, SUBJECTS.index(s)))))
+        s: draw_subject_hand(
+            np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0, SUBJECTS.index(s))))
+        )
         for s in chosen_subjects
     }
     items = [
@@ -386,7 +409,9 @@ def generate_iobject_default(
         "subjects": {s: asdict(h) for s, h in hands.items()},
         "recordings": truth,
     }
-    (raw_dir / "ground_truth.json").write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
+    (raw_dir / "ground_truth.json").write_text(
+        json.dumps(document, indent=1) + "\n", encoding="utf-8"
+    )
     manifest = pd.DataFrame(truth)[["file", "subject", "grasp_type", "trial"]]
     manifest.insert(2, "object", "iobject")
     return manifest

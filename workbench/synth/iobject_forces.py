@@ -109,7 +109,9 @@ def balanced_shares(points: np.ndarray, normals: np.ndarray, nominal: np.ndarray
     n = np.asarray(normals, dtype=float)
     s0 = np.asarray(nominal, dtype=float)
     if p.shape != n.shape or n.ndim != 2 or n.shape[1] != 3 or s0.shape != (len(n),):
-        raise ValueError(f"points and normals must be (n, 3) and nominal (n,), got {p.shape}, {n.shape}, {s0.shape}")
+        raise ValueError(
+            f"points and normals must be (n, 3) and nominal (n,), got {p.shape}, {n.shape}, {s0.shape}"
+        )
     if (s0 < 0).any():
         raise ValueError("nominal shares must be non-negative")
     if s0.sum() == 0:
@@ -207,7 +209,9 @@ def convex_weights(points: np.ndarray, support: np.ndarray) -> np.ndarray:
     weights = np.zeros((len(x), len(v)))
     mean, axes, rank = _principal_frame(v)
     scale = max(float(np.abs(v - mean).max(initial=0.0)), 1.0)
-    offside = np.abs((x - mean) - (x - mean) @ axes[:rank].T @ axes[:rank]).max(axis=-1, initial=0.0)
+    offside = np.abs((x - mean) - (x - mean) @ axes[:rank].T @ axes[:rank]).max(
+        axis=-1, initial=0.0
+    )
     if (offside > 1e-9 * scale).any():
         raise ValueError("points must lie in the affine hull of the support")
     if rank == 0:
@@ -324,7 +328,12 @@ def grip_forces(
     # a unit normal component, so a contact's weights add up to its normal force
     membership = np.kron(np.eye(n), np.ones(n_prims // n))
     equalities = np.block([[np.zeros((6, n)), primitives.T], [-np.eye(n), membership]])
-    floor = np.hstack([(1.0 - SHARE_TOLERANCE) * np.outer(s / s.sum(), np.ones(n)) - np.eye(n), np.zeros((n, n_prims))])
+    floor = np.hstack(
+        [
+            (1.0 - SHARE_TOLERANCE) * np.outer(s / s.sum(), np.ones(n)) - np.eye(n),
+            np.zeros((n, n_prims)),
+        ]
+    )
     cost = np.concatenate([np.ones(n), np.zeros(n_prims)])
     forces = np.empty((len(w), n))
     for k, load in enumerate(w):

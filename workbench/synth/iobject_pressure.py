@@ -24,7 +24,8 @@ to the 12-bit range.
 
 from __future__ import annotations
 
-from typing import Final, Sequence
+from collections.abc import Sequence
+from typing import Final
 
 import numpy as np
 
@@ -87,7 +88,12 @@ def patch_pressure(
     centres = np.asarray(centres_m, dtype=float)
     axes = np.asarray(semi_axes_m, dtype=float)
     forces = np.atleast_2d(np.asarray(forces_n, dtype=float))
-    if centres.ndim != 2 or centres.shape[1] != 2 or axes.shape != centres.shape or forces.shape[1] != len(centres):
+    if (
+        centres.ndim != 2
+        or centres.shape[1] != 2
+        or axes.shape != centres.shape
+        or forces.shape[1] != len(centres)
+    ):
         raise ValueError(
             f"centres (n, 2), semi-axes (n, 2) and forces (T, n) must agree, got "
             f"{centres.shape}, {axes.shape}, {forces.shape}"
@@ -102,7 +108,10 @@ def patch_pressure(
     for i, (centre, axis, reference_force) in enumerate(zip(centres, axes, reference)):
         delta = points - centre
         if layout.wrap_u_m is not None:
-            delta[..., 0] = np.mod(delta[..., 0] + layout.wrap_u_m / 2.0, layout.wrap_u_m) - layout.wrap_u_m / 2.0
+            delta[..., 0] = (
+                np.mod(delta[..., 0] + layout.wrap_u_m / 2.0, layout.wrap_u_m)
+                - layout.wrap_u_m / 2.0
+            )
         rho2 = np.sum((delta / axis) ** 2, axis=-1)
         near = np.flatnonzero(rho2.min(axis=1) < np.cbrt(forces[:, i].max() / reference_force) ** 2)
         levels, frames = np.unique(forces[:, i], return_inverse=True)

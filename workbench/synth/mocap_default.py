@@ -17,8 +17,9 @@ import functools
 import inspect
 import json
 import zlib
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -27,9 +28,9 @@ from workbench.geometry import RigidObject, make_object, objects, tools
 from workbench.io.mocap import write_motive_csv
 from workbench.parallel import parallel_map
 from workbench.synth.mocap_demonstration import (
+    UP,
     MocapObservation,
     ThumbBody,
-    UP,
     demonstrate,
     object_markers,
     observe,
@@ -46,7 +47,9 @@ SUBJECTS = ("s01", "s02", "s03", "s04")
 TRIALS = (1, 2, 3)
 #: Per object: its builder (for the dimensions), the object axis that points
 #: up when it rests on the table, and the grasp types demonstrated on it.
-OBJECTS: dict[str, tuple[Callable[..., RigidObject], tuple[float, float, float], tuple[str, ...]]] = {
+OBJECTS: dict[
+    str, tuple[Callable[..., RigidObject], tuple[float, float, float], tuple[str, ...]]
+] = {
     "sphere": (objects.sphere, (0.0, 0.0, 1.0), ("power_sphere", "precision_sphere")),
     "box": (objects.box, (0.0, 0.0, 1.0), ("medium_wrap", "three_finger_thumb")),
     "cylinder": (objects.cylinder, (0.0, 0.0, 1.0), ("medium_wrap", "four_finger_thumb")),
@@ -59,7 +62,9 @@ OBJECTS: dict[str, tuple[Callable[..., RigidObject], tuple[float, float, float],
 }
 #: Thumbnail cluster: three 9.5 mm markers on a plate, body coordinates
 #: (x along the thumb, z dorsal), m; a scalene triangle of 16-22 mm sides.
-THUMB_CLUSTER_M = np.array([[0.014, 0.002, 0.000], [-0.004, 0.009, 0.001], [-0.006, -0.007, -0.001]])
+THUMB_CLUSTER_M = np.array(
+    [[0.014, 0.002, 0.000], [-0.004, 0.009, 0.001], [-0.006, -0.007, -0.001]]
+)
 #: Pivot (cluster centroid, 9 mm above the nail plate) to pad surface, m:
 #: uniform over adult distal-phalanx thicknesses of 12-16 mm plus the plate.
 PAD_DEPTH_RANGE_M = (0.021, 0.025)
@@ -75,7 +80,7 @@ def dimensions(name: str) -> dict[str, float]:
     return {key: p.default for key, p in inspect.signature(builder).parameters.items()}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _object(name: str) -> RigidObject:
     """The object, built once per process (objects are immutable)."""
     return make_object(name, **dimensions(name))
@@ -89,14 +94,18 @@ def _rng(seed: int, *key: object) -> np.random.Generator:
 
 def thumb_body(seed: int, subject: str) -> ThumbBody:
     """The thumb body of one subject (pad depth drawn once per subject)."""
-    return ThumbBody.for_thumb(_rng(seed, "thumb", subject).uniform(*PAD_DEPTH_RANGE_M), THUMB_CLUSTER_M)
+    return ThumbBody.for_thumb(
+        _rng(seed, "thumb", subject).uniform(*PAD_DEPTH_RANGE_M), THUMB_CLUSTER_M
+    )
 
 
 def _file_name(subject: str, object_name: str, grasp_type: str, trial: int) -> str:
     return f"{subject}_{object_name}_{grasp_type}_t{trial}.csv"
 
 
-def _columns(observation: MocapObservation, time: np.ndarray) -> tuple[pd.DataFrame, dict[str, dict[str, str]]]:
+def _columns(
+    observation: MocapObservation, time: np.ndarray
+) -> tuple[pd.DataFrame, dict[str, dict[str, str]]]:
     """Recording columns and Motive names of the two bodies and their markers."""
     data: dict[str, np.ndarray] = {"time_s": time}
     names: dict[str, dict[str, str]] = {}
@@ -112,7 +121,11 @@ def _columns(observation: MocapObservation, time: np.ndarray) -> tuple[pd.DataFr
             prefix = f"{body}_marker{k + 1}"
             for axis, p in enumerate(("x_m", "y_m", "z_m")):
                 data[f"{prefix}.{p}"] = observation.markers[body][:, k, axis]
-            names[prefix] = {"name": f"{motive_name}:Marker{k + 1}", "type": "Marker", "id": f"{body_id}{k + 1:02d}"}
+            names[prefix] = {
+                "name": f"{motive_name}:Marker{k + 1}",
+                "type": "Marker",
+                "id": f"{body_id}{k + 1:02d}",
+            }
     return pd.DataFrame(data), names
 
 
@@ -124,15 +137,21 @@ def _make_file(item: tuple[Path, int, str, str, str, int]) -> dict[str, Any]:
     obj = _object(object_name)
     rest = rest_rotation(np.array(OBJECTS[object_name][1]), rng.uniform(-np.pi, np.pi))
     lowest = (rest.apply(obj.mesh.vertices) @ UP).min()
-    table_position = np.array([rng.uniform(-0.2, 0.2), TABLE_HEIGHT_M - lowest, rng.uniform(-0.2, 0.2)])
+    table_position = np.array(
+        [rng.uniform(-0.2, 0.2), TABLE_HEIGHT_M - lowest, rng.uniform(-0.2, 0.2)]
+    )
     body = thumb_body(seed, subject)
     placement = sample_placement(obj, grasp_type, rest, rng)
     markers = object_markers(obj, rest, rng, avoid_m=placement.point_m)
     demonstration = demonstrate(placement, body, rest, table_position, rng, rate_hz=RATE_HZ)
     noise = rng.uniform(*MARKER_NOISE_RANGE_M)
-    observation = observe(demonstration, {"thumb": body.markers, "object": markers}, rng, noise_m=noise)
+    observation = observe(
+        demonstration, {"thumb": body.markers, "object": markers}, rng, noise_m=noise
+    )
     samples, names = _columns(observation, demonstration.time_s)
-    write_motive_csv(samples, raw_dir / name, length_units="Millimeters", frame_rate_hz=RATE_HZ, names=names)
+    write_motive_csv(
+        samples, raw_dir / name, length_units="Millimeters", frame_rate_hz=RATE_HZ, names=names
+    )
     return {
         "file": name,
         "subject": subject,
@@ -201,7 +220,9 @@ def generate(
         "bodies": {"thumb": "thumb", "object": "object"},
         "files": {truth["file"]: truth for truth in truths},
     }
-    (Path(raw_dir) / "ground_truth.json").write_text(json.dumps(ground_truth, indent=1, sort_keys=True))
+    (Path(raw_dir) / "ground_truth.json").write_text(
+        json.dumps(ground_truth, indent=1, sort_keys=True)
+    )
     return pd.DataFrame(truths, columns=["file", "subject", "object", "grasp_type", "trial"])
 
 

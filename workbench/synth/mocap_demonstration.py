@@ -130,7 +130,10 @@ class ThumbBody:
         cluster = np.asarray(cluster_m, dtype=float)
         if cluster.ndim != 2 or cluster.shape[1] != 3 or len(cluster) < 3:
             raise ValueError(f"cluster_m must be (k >= 3, 3), got {cluster.shape}")
-        return cls(markers=cluster - cluster.mean(axis=0), contact_offset_m=np.array([0.0, 0.0, -pad_depth_m]))
+        return cls(
+            markers=cluster - cluster.mean(axis=0),
+            contact_offset_m=np.array([0.0, 0.0, -pad_depth_m]),
+        )
 
 
 @dataclass(frozen=True)
@@ -209,7 +212,9 @@ def thumb_rotation(normal: np.ndarray, direction: np.ndarray, body: ThumbBody) -
     normal = np.asarray(normal, dtype=float)
     direction = np.asarray(direction, dtype=float)
     rotation, _ = Rotation.align_vectors(
-        np.stack([-normal, direction]), np.stack([body.pad_normal, body.thumb_axis]), weights=[np.inf, 1.0]
+        np.stack([-normal, direction]),
+        np.stack([body.pad_normal, body.thumb_axis]),
+        weights=[np.inf, 1.0],
     )
     return rotation
 
@@ -238,15 +243,21 @@ def _outward_area(obj: RigidObject) -> np.ndarray:
     """Face areas, zero on the inward-facing shells of hollow parts (connected pieces of negative volume)."""
     mesh = obj.mesh
     weight = mesh.area_faces.copy()
-    for faces in trimesh.graph.connected_components(mesh.face_adjacency, nodes=np.arange(len(mesh.faces))):
+    for faces in trimesh.graph.connected_components(
+        mesh.face_adjacency, nodes=np.arange(len(mesh.faces))
+    ):
         if mesh.submesh([faces], append=True).volume < 0:
             weight[faces] = 0.0
     return weight
 
 
-def _surface_samples(obj: RigidObject, count: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+def _surface_samples(
+    obj: RigidObject, count: int, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
     """Uniform samples of the object's outward surface and their outward normals."""
-    points, faces = obj.mesh.sample(count, return_index=True, face_weight=_outward_area(obj), seed=rng)
+    points, faces = obj.mesh.sample(
+        count, return_index=True, face_weight=_outward_area(obj), seed=rng
+    )
     return points, obj.mesh.face_normals[faces]
 
 
@@ -258,7 +269,13 @@ def _exposed(obj: RigidObject, point: np.ndarray, normal: np.ndarray) -> bool:
     return not obj.mesh.ray.intersects_any((point + 1e-5 * normal)[None], normal[None])[0]
 
 
-def _pick(obj: RigidObject, points: np.ndarray, normals: np.ndarray, keep: np.ndarray, rng: np.random.Generator) -> int:
+def _pick(
+    obj: RigidObject,
+    points: np.ndarray,
+    normals: np.ndarray,
+    keep: np.ndarray,
+    rng: np.random.Generator,
+) -> int:
     """The first exposed candidate among ``keep`` in random order (rays are cast one by one, lazily)."""
     for choice in rng.permutation(np.flatnonzero(keep)):
         if _exposed(obj, points[choice], normals[choice]):
@@ -305,7 +322,9 @@ def sample_placement(
         In object coordinates; the point lies on the mesh surface.
     """
     if grasp_type not in GRASP_THUMB_ANGLE_DEG:
-        raise ValueError(f"unknown grasp type {grasp_type!r}; known: {sorted(GRASP_THUMB_ANGLE_DEG)}")
+        raise ValueError(
+            f"unknown grasp type {grasp_type!r}; known: {sorted(GRASP_THUMB_ANGLE_DEG)}"
+        )
     points, normals = _surface_samples(obj, n_candidates, rng)
     heights = rest.apply(points) @ UP - (rest.apply(obj.mesh.vertices) @ UP).min()
     keep = (rest.apply(normals) @ UP > -0.5) & (heights > clearance_m)
@@ -351,7 +370,10 @@ def demonstrate(
     rate_hz
         Capture rate (Motive: 120 Hz).
     """
-    durations = [rng.uniform(*bounds) for bounds in ((0.3, 0.5), (0.8, 1.3), (0.4, 0.8), (0.8, 1.2), (0.4, 0.6))]
+    durations = [
+        rng.uniform(*bounds)
+        for bounds in ((0.3, 0.5), (0.8, 1.3), (0.4, 0.8), (0.8, 1.2), (0.4, 0.6))
+    ]
     ends = np.cumsum(durations)
     time = np.arange(int(ends[-1] * rate_hz) + 1) / rate_hz
     final_rotation = rest * thumb_rotation(placement.normal, placement.direction, body)
@@ -359,14 +381,18 @@ def demonstrate(
     final_position = contact - final_rotation.apply(body.contact_offset_m)
     away = rest.apply(placement.normal) * rng.uniform(0.12, 0.18)
     away = away - rest.apply(placement.direction) * rng.uniform(0.04, 0.08)
-    tilt = Rotation.from_rotvec(rng.uniform(25.0, 45.0) * np.pi / 180 * _unit(rng.standard_normal(3)))
+    tilt = Rotation.from_rotvec(
+        rng.uniform(25.0, 45.0) * np.pi / 180 * _unit(rng.standard_normal(3))
+    )
     approach = minimum_jerk(phase(time, ends[0], durations[1]))
     slerp = Slerp([0.0, 1.0], Rotation.concatenate([tilt * final_rotation, final_rotation]))
     thumb_rotation_t = slerp(approach)
     thumb_position = final_position + np.outer(1.0 - approach, away)
     lift = minimum_jerk(phase(time, ends[2], durations[3]))
     lift_axis = np.cross(UP, rng.standard_normal(3))
-    lift_rotation = Rotation.from_rotvec(np.outer(lift, _unit(lift_axis) * np.deg2rad(rng.uniform(0.0, 10.0))))
+    lift_rotation = Rotation.from_rotvec(
+        np.outer(lift, _unit(lift_axis) * np.deg2rad(rng.uniform(0.0, 10.0)))
+    )
     lift_offset = np.outer(lift, UP * rng.uniform(0.08, 0.15))
     object_rotation = lift_rotation * rest
     # The hand carries both bodies rigidly about the contact point.
@@ -428,7 +454,9 @@ def object_markers(
         best = int(np.argmax(distance))
         candidate = best if distance[best] > -np.inf else None
     if len(chosen) < count:
-        raise ValueError(f"object {obj.name!r} has too little exposed upward surface for {count} markers")
+        raise ValueError(
+            f"object {obj.name!r} has too little exposed upward surface for {count} markers"
+        )
     stalks = marker_radius_m + rng.uniform(0.0, max_stalk_m, size=count)
     return points[chosen] + stalks[:, None] * normals[chosen]
 
@@ -469,7 +497,9 @@ def occlusion_mask(
     return hidden
 
 
-def solve_body_poses(observed: np.ndarray, model: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def solve_body_poses(
+    observed: np.ndarray, model: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rigid-body poses from observed markers: the least-squares (Kabsch) fit per frame.
 
     The solution of :meth:`scipy.spatial.transform.Rotation.align_vectors`
@@ -514,7 +544,10 @@ def solve_body_poses(observed: np.ndarray, model: np.ndarray) -> tuple[np.ndarra
     tracked = visible.sum(axis=1) >= 3
     quaternions = rotation.as_quat(canonical=True)
     fitted = np.einsum("tij,kj->tki", rotation.as_matrix(), model) + positions[:, None]
-    residual = np.linalg.norm(np.where(visible[..., None], fitted - points, 0.0), axis=2).sum(axis=1) / count[:, 0]
+    residual = (
+        np.linalg.norm(np.where(visible[..., None], fitted - points, 0.0), axis=2).sum(axis=1)
+        / count[:, 0]
+    )
     positions[~tracked] = np.nan
     quaternions[~tracked] = np.nan
     residual[~tracked] = np.nan
@@ -554,7 +587,9 @@ def observe(
         "object": (demonstration.object_position, demonstration.object_rotation),
     }
     n_frames = len(demonstration.time_s)
-    onset = np.where(demonstration.time_s >= demonstration.contact_start_s, onset_at_object, onset_free)
+    onset = np.where(
+        demonstration.time_s >= demonstration.contact_start_s, onset_at_object, onset_free
+    )
     observation = MocapObservation({}, {}, {}, {})
     for name, model in marker_models.items():
         position, rotation = poses[name]
@@ -564,5 +599,9 @@ def observe(
             noisy[occlusion_mask(n_frames, onset, mean_burst_frames, rng), k] = np.nan
         solved = solve_body_poses(noisy, model)
         observation.markers[name] = noisy
-        observation.positions[name], observation.quaternions[name], observation.marker_error_m[name] = solved
+        (
+            observation.positions[name],
+            observation.quaternions[name],
+            observation.marker_error_m[name],
+        ) = solved
     return observation

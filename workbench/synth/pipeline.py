@@ -20,9 +20,10 @@ files; the tracked dataset card ``datasets/<name>/README.md`` is left as it is.
 from __future__ import annotations
 
 import shutil
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any
 
 import pandas as pd
 
@@ -108,7 +109,9 @@ def make_datasets(
     for name in names:
         folder = out / name
         if force or not (folder / "dataset.json").exists():
-            make_dataset(available[name], folder, seed=seed, small=small, n_jobs=n_jobs, scheduler=scheduler)
+            make_dataset(
+                available[name], folder, seed=seed, small=small, n_jobs=n_jobs, scheduler=scheduler
+            )
         made[name] = folder
     return made
 
@@ -130,7 +133,9 @@ def make_dataset(
     raw = partial / "raw"
     raw.mkdir()
     try:
-        manifest = generator.generate(raw, seed, n_jobs, scheduler, **(generator.small if small else {}))
+        manifest = generator.generate(
+            raw, seed, n_jobs, scheduler, **(generator.small if small else {})
+        )
         manifest.to_csv(raw / "manifest.csv", index=False)
         labels = {row["file"]: _labels(row) for row in manifest.to_dict("records")}
         dataset = Dataset.create(

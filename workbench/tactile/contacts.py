@@ -44,8 +44,8 @@ paper's literal reading (separate normalisation, weight 1) misses by up to
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from sklearn.cluster import KMeans
@@ -89,7 +89,9 @@ class FrameContacts:
         return len(self.points)
 
 
-def normalise_observations(sheet_uv: np.ndarray, pressure: np.ndarray, spatial: str = "joint") -> np.ndarray:
+def normalise_observations(
+    sheet_uv: np.ndarray, pressure: np.ndarray, spatial: str = "joint"
+) -> np.ndarray:
     """The observations ``z = (x, y, P)`` of paper 004 Eq. 8, scaled into [0, 1] within the frame.
 
     Parameters
@@ -160,13 +162,17 @@ def extract_contacts(
     """
     pressure = np.asarray(pressure_kpa, dtype=float)
     if pressure.shape != (layout.n_tactels,):
-        raise ValueError(f"expected {layout.n_tactels} tactel pressures, got shape {pressure.shape}")
+        raise ValueError(
+            f"expected {layout.n_tactels} tactel pressures, got shape {pressure.shape}"
+        )
     if n_contacts < 1:
         raise ValueError(f"n_contacts must be at least 1, got {n_contacts}")
     active = np.flatnonzero(pressure > noise_floor_kpa)
     if active.size == 0:
         empty3 = np.empty((0, 3))
-        return FrameContacts(active, np.empty(0, int), np.empty((0, 2)), empty3, empty3, np.empty(0))
+        return FrameContacts(
+            active, np.empty(0, int), np.empty((0, 2)), empty3, empty3, np.empty(0)
+        )
     uv = layout.sheet_positions()[active]
     if layout.wrap_u_m is not None:
         uv = uv.copy()
@@ -181,7 +187,10 @@ def extract_contacts(
         with threadpool_limits(limits=1, user_api="openmp"):
             labels = KMeans(n_clusters=k, n_init=n_init, random_state=seed).fit_predict(z)
     counts = np.bincount(labels, minlength=k)
-    centroids = np.column_stack([np.bincount(labels, uv[:, i], minlength=k) for i in range(2)]) / counts[:, None]
+    centroids = (
+        np.column_stack([np.bincount(labels, uv[:, i], minlength=k) for i in range(2)])
+        / counts[:, None]
+    )
     if layout.wrap_u_m is not None:
         centroids[:, 0] = np.mod(centroids[:, 0], layout.wrap_u_m)
     points, normals = surface(centroids[:, 0], centroids[:, 1])

@@ -57,4 +57,6 @@ def iobject_grasp_type(grasp_id: str) -> IObjectGraspType:
     for grasp in IOBJECT_GRASP_TYPES:
         if grasp.id == grasp_id:
             return grasp
-    raise ValueError(f"unknown iObject grasp type {grasp_id!r}; known: {', '.join(g.id for g in IOBJECT_GRASP_TYPES)}")
+    raise ValueError(
+        f"unknown iObject grasp type {grasp_id!r}; known: {', '.join(g.id for g in IOBJECT_GRASP_TYPES)}"
+    )

@@ -40,7 +40,9 @@ def held_frames(total_pressure: np.ndarray, fraction: float = 0.8) -> np.ndarray
     return np.arange(starts[longest], stops[longest])
 
 
-def rise_time(time_s: np.ndarray, values: np.ndarray, *, low: float = 0.1, high: float = 0.9) -> float:
+def rise_time(
+    time_s: np.ndarray, values: np.ndarray, *, low: float = 0.1, high: float = 0.9
+) -> float:
     """Time for ``values`` to rise from ``low`` to ``high`` of their plateau (10-90 % rise time).
 
     The plateau is the median of the values at or above half their maximum

@@ -118,8 +118,15 @@ def _q1_measures(points: np.ndarray, normals: np.ndarray, **options: Any) -> Qua
     epsilon = grasp_epsilon_quality(points, normals, **options)
     nan = float("nan")
     return QualityMeasures(
-        q1=epsilon.q1, q2=nan, q3=nan, q4=nan, q5=nan, q6=nan, force_closure=epsilon.force_closure,
-        n_contacts=len(points), torque_scale=options["torque_scale"],
+        q1=epsilon.q1,
+        q2=nan,
+        q3=nan,
+        q4=nan,
+        q5=nan,
+        q6=nan,
+        force_closure=epsilon.force_closure,
+        n_contacts=len(points),
+        torque_scale=options["torque_scale"],
     )
 
 
@@ -159,7 +166,9 @@ def movement_quality(
         ``table`` has one row per evaluated frame: ``frame``, ``time_s`` and
         :data:`FRAME_QUALITY_COLUMNS`; ``contacts`` the frames' contacts in that order.
     """
-    results = [frame_quality(pressure_kpa[i], layout, n_contacts, surface, **options) for i in frames]
+    results = [
+        frame_quality(pressure_kpa[i], layout, n_contacts, surface, **options) for i in frames
+    ]
     table = pd.DataFrame([row for row, _ in results], columns=list(FRAME_QUALITY_COLUMNS))
     table.insert(0, "time_s", np.asarray(time_s)[frames])
     table.insert(0, "frame", np.asarray(frames, dtype=int))

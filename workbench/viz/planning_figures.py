@@ -22,7 +22,9 @@ def quality_surfaces(surfaces: dict[str, pd.DataFrame], title: str) -> Figure:
     for k, (label, surface) in enumerate(surfaces.items()):
         ax = fig.add_subplot(1, len(surfaces), k + 1, projection="3d")
         flexion, pitch = np.meshgrid(surface.columns.to_numpy(float), surface.index.to_numpy(float))
-        ax.plot_surface(pitch, flexion, surface.to_numpy(float), cmap="viridis", linewidth=0, antialiased=True)
+        ax.plot_surface(
+            pitch, flexion, surface.to_numpy(float), cmap="viridis", linewidth=0, antialiased=True
+        )
         ax.set_xlabel("thumb pitch θ33 (deg)")
         ax.set_ylabel("thumb flexion θ3 (deg)")
         ax.set_zlabel(label)
@@ -31,8 +33,9 @@ def quality_surfaces(surfaces: dict[str, pd.DataFrame], title: str) -> Figure:
     return fig
 
 
-def robustness_curves(table: pd.DataFrame, error: str, xlabel: str, *, scale: float = 1.0,
-                      stable_epsilon: float = 0.1) -> Figure:
+def robustness_curves(
+    table: pd.DataFrame, error: str, xlabel: str, *, scale: float = 1.0, stable_epsilon: float = 0.1
+) -> Figure:
     """Fig. 18 / 20: epsilon of each object's planned grasp against the error, with the stability line.
 
     Parameters
@@ -72,9 +75,13 @@ def planner_comparison(table: pd.DataFrame) -> Figure:
     fig = Figure(figsize=(max(7.0, 0.55 * len(table)), 6.0))
     axes = fig.subplots(2, 1, sharex=True)
     x = np.arange(len(table))
-    for ax, (ours, theirs, label) in zip(axes, (("best_epsilon", "baseline_best_epsilon", "best epsilon"),
-                                                ("thumb_offset_mm", "baseline_thumb_offset_mm",
-                                                 "thumb to demonstration (mm)"))):
+    for ax, (ours, theirs, label) in zip(
+        axes,
+        (
+            ("best_epsilon", "baseline_best_epsilon", "best epsilon"),
+            ("thumb_offset_mm", "baseline_thumb_offset_mm", "thumb to demonstration (mm)"),
+        ),
+    ):
         ax.bar(x - 0.2, table[ours], 0.4, label="thumb-constrained (003)")
         ax.bar(x + 0.2, table[theirs], 0.4, color="tab:gray", label="unconstrained (002 Fig. 7)")
         ax.set_ylabel(label)
@@ -95,8 +102,11 @@ def success_rates(summary: pd.DataFrame) -> Figure:
     fig = Figure(figsize=(max(7.0, 0.6 * len(summary)), 4.0))
     ax = fig.subplots()
     x = np.arange(len(summary))
-    for offset, column, label in ((-0.27, "p_force_closure", "force closure"), (0.0, "lift_rate", "lifted"),
-                                  (0.27, "success_rate", "all thresholds")):
+    for offset, column, label in (
+        (-0.27, "p_force_closure", "force closure"),
+        (0.0, "lift_rate", "lifted"),
+        (0.27, "success_rate", "all thresholds"),
+    ):
         ax.bar(x + offset, summary[column], 0.27, label=label)
     ax.set_xticks(x, summary["label"], rotation=60, ha="right", fontsize=7)
     ax.set_ylim(0, 1.05)
@@ -124,13 +134,20 @@ def pose_error_outcomes(samples: pd.DataFrame, labels: list[str]) -> Figure:
     for ax, label in zip(axes, labels):
         s = samples[samples["label"] == label]
         colors = np.where(s["success"].to_numpy(bool), "tab:green", "tab:red")
-        ax.scatter(s["x_m"] * 1e3, s["y_m"] * 1e3, s=8 + 4 * np.degrees(np.abs(s["phi_rad"])), c=colors,
-                   alpha=0.7)
+        ax.scatter(
+            s["x_m"] * 1e3,
+            s["y_m"] * 1e3,
+            s=8 + 4 * np.degrees(np.abs(s["phi_rad"])),
+            c=colors,
+            alpha=0.7,
+        )
         ax.set_title(label, fontsize=7)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=6)
     for ax in axes[n:]:
         ax.set_visible(False)
-    fig.supxlabel("x, y error (mm); green: success, red: failure; larger: larger rotation error", fontsize=8)
+    fig.supxlabel(
+        "x, y error (mm); green: success, red: failure; larger: larger rotation error", fontsize=8
+    )
     fig.set_layout_engine("tight")
     return fig

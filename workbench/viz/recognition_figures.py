@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
@@ -22,8 +22,13 @@ def embedding_3d(trajectories: Sequence[np.ndarray], labels: Sequence[str], titl
     ax = fig.add_subplot(projection="3d")
     seen = set()
     for trajectory, label in zip(trajectories, labels):
-        ax.plot(*np.asarray(trajectory)[:, :3].T, color=_rgb(colors, label), lw=0.6, alpha=0.6,
-                label=None if label in seen else label)
+        ax.plot(
+            *np.asarray(trajectory)[:, :3].T,
+            color=_rgb(colors, label),
+            lw=0.6,
+            alpha=0.6,
+            label=None if label in seen else label,
+        )
         seen.add(label)
     ax.set_title(title)
     ax.legend(fontsize=6, loc="upper left", ncol=2)
@@ -36,7 +41,7 @@ def neighbour_panels(examples: Sequence[dict]) -> Figure:
     Each example is a dict with ``title``, ``lpp_test`` (T, 3), ``lpp_neighbours`` (list of (T_i, 3)),
     ``lpp_labels``, ``lda_test`` (3,), ``lda_neighbours`` (k, 3), ``lda_labels``.
     """
-    labels = [l for e in examples for l in (*e["lpp_labels"], *e["lda_labels"])]
+    labels = [label for e in examples for label in (*e["lpp_labels"], *e["lda_labels"])]
     colors = label_colors(labels)
     fig = Figure(figsize=(10, 4.2 * len(examples)))
     for row, example in enumerate(examples):

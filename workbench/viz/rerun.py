@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import contextlib
 from collections import defaultdict
+from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Iterator, Sequence
 
 import matplotlib
 import numpy as np
@@ -61,7 +61,8 @@ def label_colors(labels: Sequence[str], palette: str = "tab20") -> dict[str, np.
     cmap = matplotlib.colormaps[palette]
     distinct = sorted(set(labels))
     return {
-        label: (np.array(cmap(i % cmap.N)[:3]) * 255).astype(np.uint8) for i, label in enumerate(distinct)
+        label: (np.array(cmap(i % cmap.N)[:3]) * 255).astype(np.uint8)
+        for i, label in enumerate(distinct)
     }
 
 
@@ -111,7 +112,9 @@ def log_points(
     """Log 3-D points (metres) with optional labels, colours and radii."""
     stream.log(
         entity,
-        rr.Points3D(np.asarray(points, dtype=np.float32), labels=labels, colors=colors, radii=radii),
+        rr.Points3D(
+            np.asarray(points, dtype=np.float32), labels=labels, colors=colors, radii=radii
+        ),
         static=static,
     )
 
@@ -129,7 +132,12 @@ def log_line_strips(
     """Log polylines, e.g. trajectories embedded in 3-D."""
     stream.log(
         entity,
-        rr.LineStrips3D([np.asarray(s, dtype=np.float32) for s in strips], labels=labels, colors=colors, radii=radii),
+        rr.LineStrips3D(
+            [np.asarray(s, dtype=np.float32) for s in strips],
+            labels=labels,
+            colors=colors,
+            radii=radii,
+        ),
         static=static,
     )
 
@@ -151,7 +159,9 @@ def log_mesh(
         rr.Mesh3D(
             vertex_positions=np.asarray(vertices, dtype=np.float32),
             triangle_indices=np.asarray(faces, dtype=np.uint32),
-            vertex_normals=None if vertex_normals is None else np.asarray(vertex_normals, dtype=np.float32),
+            vertex_normals=None
+            if vertex_normals is None
+            else np.asarray(vertex_normals, dtype=np.float32),
             vertex_colors=vertex_colors,
             albedo_factor=color,
         ),

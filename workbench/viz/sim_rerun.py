@@ -22,7 +22,7 @@ poses come from its motor values through :func:`workbench.sim.hand_link_poses`
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -37,8 +37,16 @@ from workbench.sim.dynamics import DynamicWorld
 from workbench.sim.replay import record_configuration
 from workbench.viz.rerun import log_arrows, log_mesh, log_points
 
-__all__ = ["SimulationRecorder", "cone_strips", "log_contacts", "log_hand_geometry", "log_hand_pose",
-           "log_object", "log_search", "log_transform"]
+__all__ = [
+    "SimulationRecorder",
+    "cone_strips",
+    "log_contacts",
+    "log_hand_geometry",
+    "log_hand_pose",
+    "log_object",
+    "log_search",
+    "log_transform",
+]
 
 #: Height of a drawn friction cone and length of a drawn normal, m.
 CONE_HEIGHT_M = 0.015
@@ -47,46 +55,93 @@ HAND_COLOR = (90, 120, 200, 255)
 CONTACT_COLOR = np.array([[230, 60, 40]], dtype=np.uint8)
 
 
-def log_transform(stream: rr.RecordingStream, entity: str, pose: np.ndarray, *, static: bool = False) -> None:
+def log_transform(
+    stream: rr.RecordingStream, entity: str, pose: np.ndarray, *, static: bool = False
+) -> None:
     """Log a 4 x 4 pose as the entity's transform (scalar-last quaternion)."""
     pose = np.asarray(pose, dtype=float)
-    stream.log(entity, rr.Transform3D(translation=pose[:3, 3],
-                                      quaternion=rr.Quaternion(xyzw=Rotation.from_matrix(pose[:3, :3]).as_quat())),
-               static=static)
+    stream.log(
+        entity,
+        rr.Transform3D(
+            translation=pose[:3, 3],
+            quaternion=rr.Quaternion(xyzw=Rotation.from_matrix(pose[:3, :3]).as_quat()),
+        ),
+        static=static,
+    )
 
 
-def log_object(stream: rr.RecordingStream, root: str, mesh: trimesh.Trimesh, *, pose: np.ndarray | None = None,
-               color: Sequence[int] = OBJECT_COLOR) -> None:
+def log_object(
+    stream: rr.RecordingStream,
+    root: str,
+    mesh: trimesh.Trimesh,
+    *,
+    pose: np.ndarray | None = None,
+    color: Sequence[int] = OBJECT_COLOR,
+) -> None:
     """Log the object's mesh (static, object frame) and, if given, a static object pose."""
-    log_mesh(stream, f"{root}/object/mesh", mesh.vertices, mesh.faces, vertex_normals=mesh.vertex_normals,
-             color=color)
+    log_mesh(
+        stream,
+        f"{root}/object/mesh",
+        mesh.vertices,
+        mesh.faces,
+        vertex_normals=mesh.vertex_normals,
+        color=color,
+    )
     if pose is not None:
         log_transform(stream, f"{root}/object", pose, static=True)
 
 
-def log_hand_geometry(stream: rr.RecordingStream, root: str, hand: HandSpec,
-                      color: Sequence[int] = HAND_COLOR) -> None:
+def log_hand_geometry(
+    stream: rr.RecordingStream, root: str, hand: HandSpec, color: Sequence[int] = HAND_COLOR
+) -> None:
     """Log the static link shapes of the hand, each in its link frame."""
     h = hand.palm_height
-    stream.log(f"{root}/hand/palm/geometry",
-               rr.Cylinders3D(lengths=[h], radii=[hand.palm_radius], centers=[[0.0, 0.0, h / 2]], colors=[color],
-                              fill_mode="solid"), static=True)
+    stream.log(
+        f"{root}/hand/palm/geometry",
+        rr.Cylinders3D(
+            lengths=[h],
+            radii=[hand.palm_radius],
+            centers=[[0.0, 0.0, h / 2]],
+            colors=[color],
+            fill_mode="solid",
+        ),
+        static=True,
+    )
     for finger in hand.fingers:
-        for part, length in (("proximal", finger.proximal_length), ("distal", finger.distal_length)):
-            stream.log(f"{root}/hand/{finger.name}_{part}/geometry",
-                       rr.Capsules3D(lengths=[length], radii=[hand.link_radius], colors=[color],
-                                     fill_mode="solid"), static=True)
+        for part, length in (
+            ("proximal", finger.proximal_length),
+            ("distal", finger.distal_length),
+        ):
+            stream.log(
+                f"{root}/hand/{finger.name}_{part}/geometry",
+                rr.Capsules3D(
+                    lengths=[length], radii=[hand.link_radius], colors=[color], fill_mode="solid"
+                ),
+                static=True,
+            )
 
 
-def log_hand_pose(stream: rr.RecordingStream, root: str, hand: HandSpec, wrist: np.ndarray, *, spread: float,
-                  thetas: Mapping[str, float]) -> None:
+def log_hand_pose(
+    stream: rr.RecordingStream,
+    root: str,
+    hand: HandSpec,
+    wrist: np.ndarray,
+    *,
+    spread: float,
+    thetas: Mapping[str, float],
+) -> None:
     """Log the transform of every hand link for one configuration at the current time."""
     for link, pose in hand_link_poses(hand, wrist, spread=spread, thetas=thetas).items():
         log_transform(stream, f"{root}/hand/{link}", pose)
 
 
-def cone_strips(points: np.ndarray, normals: np.ndarray, mu: float, n_edges: int = 8,
-                height: float = CONE_HEIGHT_M) -> list[np.ndarray]:
+def cone_strips(
+    points: np.ndarray,
+    normals: np.ndarray,
+    mu: float,
+    n_edges: int = 8,
+    height: float = CONE_HEIGHT_M,
+) -> list[np.ndarray]:
     """Line strips drawing each contact's linearised friction cone.
 
     The cone of contact ``i`` has its apex at ``points[i]`` and opens away
@@ -120,8 +175,15 @@ def cone_strips(points: np.ndarray, normals: np.ndarray, mu: float, n_edges: int
     return strips
 
 
-def log_contacts(stream: rr.RecordingStream, root: str, contacts: Contacts | None, *, mu: float, n_edges: int = 8,
-                 pose: np.ndarray | None = None) -> None:
+def log_contacts(
+    stream: rr.RecordingStream,
+    root: str,
+    contacts: Contacts | None,
+    *,
+    mu: float,
+    n_edges: int = 8,
+    pose: np.ndarray | None = None,
+) -> None:
     """Log contact points, inward normals and friction cones at the current time.
 
     Parameters
@@ -143,15 +205,33 @@ def log_contacts(stream: rr.RecordingStream, root: str, contacts: Contacts | Non
     if pose is not None:
         points = points @ pose[:3, :3].T + pose[:3, 3]
         normals = normals @ pose[:3, :3].T
-    log_points(stream, entity, points, labels=list(contacts.links), colors=CONTACT_COLOR, radii=0.002)
-    log_arrows(stream, f"{entity}/normals", points - CONE_HEIGHT_M * normals, CONE_HEIGHT_M * normals)
-    stream.log(f"{entity}/cones", rr.LineStrips3D([s.astype(np.float32) for s in cone_strips(points, normals, mu, n_edges)],
-                                                  radii=0.0004))
+    log_points(
+        stream, entity, points, labels=list(contacts.links), colors=CONTACT_COLOR, radii=0.002
+    )
+    log_arrows(
+        stream, f"{entity}/normals", points - CONE_HEIGHT_M * normals, CONE_HEIGHT_M * normals
+    )
+    stream.log(
+        f"{entity}/cones",
+        rr.LineStrips3D(
+            [s.astype(np.float32) for s in cone_strips(points, normals, mu, n_edges)], radii=0.0004
+        ),
+    )
 
 
-def log_search(stream: rr.RecordingStream, root: str, hand: HandSpec, mesh: trimesh.Trimesh,
-               candidates: pd.DataFrame, contacts: Sequence[Contacts], *, mu: float, n_edges: int = 8,
-               value: str = "epsilon", first_step: int = 0) -> int:
+def log_search(
+    stream: rr.RecordingStream,
+    root: str,
+    hand: HandSpec,
+    mesh: trimesh.Trimesh,
+    candidates: pd.DataFrame,
+    contacts: Sequence[Contacts],
+    *,
+    mu: float,
+    n_edges: int = 8,
+    value: str = "epsilon",
+    first_step: int = 0,
+) -> int:
     """Log candidates of a search, one per step of the ``step`` timeline.
 
     Parameters
@@ -210,8 +290,15 @@ class SimulationRecorder:
         Added to the simulation time (to lay several runs end to end).
     """
 
-    def __init__(self, stream: rr.RecordingStream, root: str, *, mu: float, n_edges: int = 8,
-                 time_offset_s: float = 0.0):
+    def __init__(
+        self,
+        stream: rr.RecordingStream,
+        root: str,
+        *,
+        mu: float,
+        n_edges: int = 8,
+        time_offset_s: float = 0.0,
+    ):
         self.stream, self.root, self.mu, self.n_edges = stream, root, mu, n_edges
         self.time_offset_s = float(time_offset_s)
         self.calls = 0
@@ -227,9 +314,21 @@ class SimulationRecorder:
         log_transform(stream, f"{self.root}/object", world_object)
         # measured joints, clipped to the hand's limits (a driven joint overshoots them by solver tolerances)
         spreads = [world.hand.joint_state(f.name, "spread") for f in hand.fingers if f.spreads]
-        spread = float(np.clip(np.mean(spreads), *hand.spread_limits)) if spreads else hand.spread_limits[0]
-        thetas = {f: float(np.clip(world.hand.theta(f), *hand.theta_limits)) for f in hand.finger_names}
+        spread = (
+            float(np.clip(np.mean(spreads), *hand.spread_limits))
+            if spreads
+            else hand.spread_limits[0]
+        )
+        thetas = {
+            f: float(np.clip(world.hand.theta(f), *hand.theta_limits)) for f in hand.finger_names
+        }
         log_hand_pose(stream, self.root, hand, world.hand.pose(), spread=spread, thetas=thetas)
         points, normals = world.contacts_in_object()
-        log_contacts(stream, self.root, Contacts(points, normals, ("hand",) * len(points), np.zeros(len(points))),
-                     mu=self.mu, n_edges=self.n_edges, pose=world_object)
+        log_contacts(
+            stream,
+            self.root,
+            Contacts(points, normals, ("hand",) * len(points), np.zeros(len(points))),
+            mu=self.mu,
+            n_edges=self.n_edges,
+            pose=world_object,
+        )

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
@@ -20,8 +20,16 @@ def region_vs_punctual_bars(table: pd.DataFrame) -> Figure:
     x = np.arange(len(table))
     for ax, q in zip(axes, ("q1", "q2")):
         for offset, kind, color in ((-0.2, "region", "tab:red"), (0.2, "punctual", "tab:blue")):
-            ax.bar(x + offset, table[f"{q}_{kind}_mean"], 0.4, yerr=table[f"{q}_{kind}_std"], color=color,
-                   alpha=0.7, label=f"{q.upper()} {kind}", capsize=2)
+            ax.bar(
+                x + offset,
+                table[f"{q}_{kind}_mean"],
+                0.4,
+                yerr=table[f"{q}_{kind}_std"],
+                color=color,
+                alpha=0.7,
+                label=f"{q.upper()} {kind}",
+                capsize=2,
+            )
             ax.plot(x + offset, table[f"paper_{q}_{kind}"], "k_", markersize=14, mew=2)
         ax.plot([], [], "k_", markersize=14, mew=2, label="paper 004")
         ax.set_xticks(x, [_LABELS.get(g, g) for g in table["grasp_type"]], fontsize=7)
@@ -38,7 +46,14 @@ def measures_by_type(per_recording: pd.DataFrame, measures: Sequence[str]) -> Fi
     fig = Figure(figsize=(4 * len(measures), 3.6))
     axes = fig.subplots(1, len(measures))
     for ax, measure in zip(np.atleast_1d(axes), measures):
-        ax.bar(np.arange(len(order)), stats[(measure, "mean")], yerr=stats[(measure, "std")], color="tab:green", alpha=0.7, capsize=2)
+        ax.bar(
+            np.arange(len(order)),
+            stats[(measure, "mean")],
+            yerr=stats[(measure, "std")],
+            color="tab:green",
+            alpha=0.7,
+            capsize=2,
+        )
         ax.set_xticks(np.arange(len(order)), [_LABELS.get(g, g) for g in order], fontsize=6)
         ax.set_title(measure.upper())
     fig.set_layout_engine("tight")
@@ -51,7 +66,14 @@ def correlation_bars(corr: pd.DataFrame) -> Figure:
     ax = fig.subplots()
     x = np.arange(len(corr))
     err = np.vstack([corr.pearson_r - corr.ci_low, corr.ci_high - corr.pearson_r])
-    ax.bar(x - 0.2, corr.pearson_r, 0.4, yerr=np.nan_to_num(err), capsize=2, label="reproduced (95 % CI)")
+    ax.bar(
+        x - 0.2,
+        corr.pearson_r,
+        0.4,
+        yerr=np.nan_to_num(err),
+        capsize=2,
+        label="reproduced (95 % CI)",
+    )
     ax.bar(x + 0.2, corr.paper_pearson_r, 0.4, color="tab:orange", label="paper 004")
     ax.set_xticks(x, corr.measure, rotation=30, fontsize=8)
     ax.set_ylabel("Pearson r with robustness ratings")
@@ -66,8 +88,18 @@ def q1_over_time(evolution: pd.DataFrame, rises: pd.DataFrame) -> Figure:
     fig = Figure(figsize=(8, 3.4))
     ax = fig.subplots()
     rise = rises.set_index("contacts")["rise_time_s"]
-    ax.plot(evolution.time_s, evolution.q1_region, color="tab:red", label=f"region (rise {rise['region']:.2f} s)")
-    ax.plot(evolution.time_s, evolution.q1_punctual, color="tab:blue", label=f"punctual (rise {rise['punctual']:.2f} s)")
+    ax.plot(
+        evolution.time_s,
+        evolution.q1_region,
+        color="tab:red",
+        label=f"region (rise {rise['region']:.2f} s)",
+    )
+    ax.plot(
+        evolution.time_s,
+        evolution.q1_punctual,
+        color="tab:blue",
+        label=f"punctual (rise {rise['punctual']:.2f} s)",
+    )
     ax.set_xlabel("time [s]")
     ax.set_ylabel("Q1")
     ax.legend(fontsize=8)

@@ -54,10 +54,26 @@ def log_movement(
     table = quality.table
     for frame, contacts in zip(table["frame"], quality.contacts):
         stream.set_time("time", duration=float(time_s[frame]))
-        log_points(stream, f"{entity}/tactels", positions, colors=pressure_colors(pressure_kpa[frame], vmax_kpa), radii=0.002)
-        log_points(stream, f"{entity}/contacts", contacts.points, radii=0.004, colors=np.array([[230, 60, 40]], dtype=np.uint8))
-        log_arrows(stream, f"{entity}/forces", contacts.points - contacts.normals * FORCE_ARROW_M_PER_N * contacts.forces_n[:, None],
-                   contacts.normals * FORCE_ARROW_M_PER_N * contacts.forces_n[:, None])
+        log_points(
+            stream,
+            f"{entity}/tactels",
+            positions,
+            colors=pressure_colors(pressure_kpa[frame], vmax_kpa),
+            radii=0.002,
+        )
+        log_points(
+            stream,
+            f"{entity}/contacts",
+            contacts.points,
+            radii=0.004,
+            colors=np.array([[230, 60, 40]], dtype=np.uint8),
+        )
+        log_arrows(
+            stream,
+            f"{entity}/forces",
+            contacts.points - contacts.normals * FORCE_ARROW_M_PER_N * contacts.forces_n[:, None],
+            contacts.normals * FORCE_ARROW_M_PER_N * contacts.forces_n[:, None],
+        )
     log_time_series(
         stream,
         series or f"series/{entity.rsplit('/', 1)[-1]}/q1",

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -45,7 +45,9 @@ def wrench_projections(wrenches: Mapping[str, np.ndarray], *, max_points: int = 
     return fig
 
 
-def coverage_curves(curves: Mapping[str, tuple[np.ndarray, np.ndarray]], k0: float, title: str) -> Figure:
+def coverage_curves(
+    curves: Mapping[str, tuple[np.ndarray, np.ndarray]], k0: float, title: str
+) -> Figure:
     """``Q(k)`` of several grasps for one task, with ``k0`` marked (000 Fig. 5c-e and 7f).
 
     Parameters
@@ -71,8 +73,13 @@ def coverage_curves(curves: Mapping[str, tuple[np.ndarray, np.ndarray]], k0: flo
     return fig
 
 
-def coverage_along_region(candidates: pd.DataFrame, tasks: Sequence[str], *, position: str = "distance_m",
-                          xlabel: str = "thumb placement: distance from the working end (tip or head) [m]") -> Figure:
+def coverage_along_region(
+    candidates: pd.DataFrame,
+    tasks: Sequence[str],
+    *,
+    position: str = "distance_m",
+    xlabel: str = "thumb placement: distance from the working end (tip or head) [m]",
+) -> Figure:
     """Best and mean ``Q(G, k0)`` of the valid candidates per thumb-placement height, one line per task."""
     fig = Figure(figsize=(6.5, 3.8))
     ax = fig.subplots()
@@ -103,8 +110,9 @@ def coverage_vs_epsilon(candidates: pd.DataFrame, tasks: Sequence[str]) -> Figur
     return fig
 
 
-def measures_by_grasp(table: pd.DataFrame, tasks: Sequence[str], measures: Sequence[str] = ("q_w", "q_e", "epsilon")
-                      ) -> Figure:
+def measures_by_grasp(
+    table: pd.DataFrame, tasks: Sequence[str], measures: Sequence[str] = ("q_w", "q_e", "epsilon")
+) -> Figure:
     """Each measure of the candidates of each task, in the order of their coverage (001 Fig. 5).
 
     ``table`` has ``task``, ``coverage_rank`` and the measure columns.
@@ -115,7 +123,12 @@ def measures_by_grasp(table: pd.DataFrame, tasks: Sequence[str], measures: Seque
     for ax, measure in zip(axes, measures):
         for i, task in enumerate(tasks):
             rows = table[table["task"] == task].sort_values("coverage_rank")
-            ax.bar(rows["coverage_rank"] + (i - (len(tasks) - 1) / 2) * width, rows[measure], width, label=task)
+            ax.bar(
+                rows["coverage_rank"] + (i - (len(tasks) - 1) / 2) * width,
+                rows[measure],
+                width,
+                label=task,
+            )
         ax.set_xlabel("grasp (by coverage rank)")
         ax.set_ylabel(measure)
         if measure == "q_e":
@@ -136,7 +149,12 @@ def rank_correlation_bars(corr: pd.DataFrame) -> Figure:
     x = np.arange(len(tasks))
     for i, label in enumerate(labels):
         rows = corr[np.array(pairs) == label].set_index("task").reindex(tasks)
-        ax.bar(x + (i - (len(labels) - 1) / 2) * width, rows["spearman_rho"].fillna(0.0), width, label=label)
+        ax.bar(
+            x + (i - (len(labels) - 1) / 2) * width,
+            rows["spearman_rho"].fillna(0.0),
+            width,
+            label=label,
+        )
     ax.set_xticks(x, tasks)
     ax.axhline(0, color="k", lw=0.5)
     ax.set_ylim(-1, 1)

@@ -24,15 +24,32 @@ from workbench.viz.rerun import log_arrows, log_line_strips, log_mesh, log_point
 FORCE_ARROW_M_PER_N = 0.005
 
 
-def _log_pose(stream: rr.RecordingStream, entity: str, position: np.ndarray, quaternion: np.ndarray) -> None:
-    stream.log(entity, rr.Transform3D(translation=np.asarray(position, dtype=np.float32),
-                                      quaternion=rr.Quaternion(xyzw=np.asarray(quaternion, dtype=np.float32))))
+def _log_pose(
+    stream: rr.RecordingStream, entity: str, position: np.ndarray, quaternion: np.ndarray
+) -> None:
+    stream.log(
+        entity,
+        rr.Transform3D(
+            translation=np.asarray(position, dtype=np.float32),
+            quaternion=rr.Quaternion(xyzw=np.asarray(quaternion, dtype=np.float32)),
+        ),
+    )
 
 
-def log_tool_motion(stream: rr.RecordingStream, entity: str, vertices: np.ndarray, faces: np.ndarray,
-                    time_s: np.ndarray, positions: np.ndarray, quaternions: np.ndarray, center_of_mass: np.ndarray,
-                    wrenches: np.ndarray | None = None, *, arrow_m_per_n: float = FORCE_ARROW_M_PER_N,
-                    series: str | None = None) -> None:
+def log_tool_motion(
+    stream: rr.RecordingStream,
+    entity: str,
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    time_s: np.ndarray,
+    positions: np.ndarray,
+    quaternions: np.ndarray,
+    center_of_mass: np.ndarray,
+    wrenches: np.ndarray | None = None,
+    *,
+    arrow_m_per_n: float = FORCE_ARROW_M_PER_N,
+    series: str | None = None,
+) -> None:
     """Log the tool's mesh once and its pose (and task force) at every sample.
 
     Parameters
@@ -58,27 +75,60 @@ def log_tool_motion(stream: rr.RecordingStream, entity: str, vertices: np.ndarra
         stream.set_time("time", duration=float(t))
         _log_pose(stream, entity, positions[i], quaternions[i])
         if wrenches is not None:
-            log_arrows(stream, f"{entity}/wrench", com, arrow_m_per_n * np.asarray(wrenches[i:i + 1, :3]),
-                       colors=np.array([[220, 60, 40]], dtype=np.uint8))
+            log_arrows(
+                stream,
+                f"{entity}/wrench",
+                com,
+                arrow_m_per_n * np.asarray(wrenches[i : i + 1, :3]),
+                colors=np.array([[220, 60, 40]], dtype=np.uint8),
+            )
     if wrenches is not None and series is not None:
-        log_time_series(stream, series, time_s, np.asarray(wrenches)[:, :3], names=["Fx", "Fy", "Fz"])
+        log_time_series(
+            stream, series, time_s, np.asarray(wrenches)[:, :3], names=["Fx", "Fy", "Fz"]
+        )
 
 
-def log_contacts(stream: rr.RecordingStream, entity: str, points: np.ndarray, normals: np.ndarray, *,
-                 normal_length_m: float = 0.02, label: str | None = None) -> None:
+def log_contacts(
+    stream: rr.RecordingStream,
+    entity: str,
+    points: np.ndarray,
+    normals: np.ndarray,
+    *,
+    normal_length_m: float = 0.02,
+    label: str | None = None,
+) -> None:
     """Log a grasp's contacts and their inward normals (static, in the frame of the parent entity)."""
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     normals = np.asarray(normals, dtype=float).reshape(-1, 3)
     labels = None if label is None else [label] * len(points)
-    log_points(stream, entity, points, labels=labels, radii=0.002, colors=np.array([[40, 120, 230]], dtype=np.uint8),
-               static=True)
-    log_arrows(stream, f"{entity}/normals", points - normal_length_m * normals, normal_length_m * normals,
-               static=True)
+    log_points(
+        stream,
+        entity,
+        points,
+        labels=labels,
+        radii=0.002,
+        colors=np.array([[40, 120, 230]], dtype=np.uint8),
+        static=True,
+    )
+    log_arrows(
+        stream,
+        f"{entity}/normals",
+        points - normal_length_m * normals,
+        normal_length_m * normals,
+        static=True,
+    )
 
 
-def log_arm_motion(stream: rr.RecordingStream, entity: str, time_s: np.ndarray, link_positions: np.ndarray,
-                   tool_positions: np.ndarray, tool_quaternions: np.ndarray, vertices: np.ndarray,
-                   faces: np.ndarray) -> None:
+def log_arm_motion(
+    stream: rr.RecordingStream,
+    entity: str,
+    time_s: np.ndarray,
+    link_positions: np.ndarray,
+    tool_positions: np.ndarray,
+    tool_quaternions: np.ndarray,
+    vertices: np.ndarray,
+    faces: np.ndarray,
+) -> None:
     """Log the arm executing a tool motion: its link polyline and the carried tool per sample.
 
     Parameters
@@ -97,6 +147,11 @@ def log_arm_motion(stream: rr.RecordingStream, entity: str, time_s: np.ndarray, 
     log_mesh(stream, f"{entity}/tool/mesh", vertices, faces, color=[170, 170, 190, 255])
     for i, t in enumerate(np.asarray(time_s, dtype=float)):
         stream.set_time("time", duration=float(t))
-        log_line_strips(stream, f"{entity}/links", [link_positions[i]], radii=0.01,
-                        colors=np.array([[90, 90, 90]], dtype=np.uint8))
+        log_line_strips(
+            stream,
+            f"{entity}/links",
+            [link_positions[i]],
+            radii=0.01,
+            colors=np.array([[90, 90, 90]], dtype=np.uint8),
+        )
         _log_pose(stream, f"{entity}/tool", tool_positions[i], tool_quaternions[i])
