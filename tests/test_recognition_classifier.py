@@ -244,3 +244,22 @@ def test_baseline_embeds_final_poses():
     np.testing.assert_allclose(
         distances[:, 0], np.linalg.norm(model.embedding_[indices[:, 0]] - embedded, axis=1)
     )
+
+
+@pytest.mark.parametrize(
+    ("estimator", "error", "name"),
+    [
+        (TrajectoryClassifier(metric="frechet"), ValueError, "metric"),
+        (TrajectoryClassifier(n_neighbors=0), ValueError, "n_neighbors"),
+        (TrajectoryClassifier(n_components=1.5), TypeError, "n_components"),
+        (TrajectoryClassifier(kernel_width=0.0), ValueError, "kernel_width"),
+        (TrajectoryClassifier(max_graph_points=1), ValueError, "max_graph_points"),
+        (TrajectoryClassifier(n_jobs=True), TypeError, "n_jobs"),
+        (TrajectoryClassifier(weight="gauss"), ValueError, "weight"),
+        (FinalPoseLDAClassifier(n_neighbors=-1), ValueError, "n_neighbors"),
+    ],
+)
+def test_fit_names_the_bad_hyperparameter(estimator, error, name):
+    X, y, _, _ = grasps(seed=1)
+    with pytest.raises(error, match=name):
+        estimator.fit(X, y)

@@ -146,3 +146,20 @@ def test_bad_arguments():
 
 def test_scikit_learn_estimator_checks():
     check_estimator(LocalityPreservingProjection(n_components=1))
+
+
+@pytest.mark.parametrize(
+    ("options", "error", "name"),
+    [
+        ({"radius": 0.0}, ValueError, "radius"),
+        ({"regularization": -1e-3}, ValueError, "regularization"),
+        ({"n_neighbors": "5"}, TypeError, "n_neighbors"),
+        ({"pca_components": 0}, ValueError, "pca_components"),
+    ],
+)
+def test_fit_names_the_bad_hyperparameter(options, error, name):
+    X = np.random.default_rng(0).normal(size=(20, 3))
+    with pytest.raises(error, match=name):
+        LocalityPreservingProjection(2, **options).fit(X)
+    # None is allowed for both optional parameters
+    LocalityPreservingProjection(2, radius=None, pca_components=None).fit(X)

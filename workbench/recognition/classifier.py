@@ -14,19 +14,18 @@ trajectories in every fold.
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Sequence
 
 import numpy as np
 from scipy.spatial.distance import cdist
-from sklearn.base import BaseEstimator, ClassifierMixin, _fit_context
+from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from .hausdorff import METRICS, hausdorff_neighbors, pairwise_hausdorff
+from .hyperparameters import Integer, OneOf, Real, check_hyperparameters
 from .knn import nearest_neighbors, neighbor_vote
 from .lpp import LocalityPreservingProjection
 from .trajectories import TrajectorySet, check_trajectories, pool_trajectories
@@ -155,17 +154,16 @@ class TrajectoryClassifier(_NearestTrajectories):
     Section 3 (LPP, Eqs. 1-3, kNN) and Section 5.1 (k = 5, three dimensions).
     """
 
-    _parameter_constraints: dict = {
-        "n_components": [Interval(numbers.Integral, 1, None, closed="left")],
-        "n_neighbors": [Interval(numbers.Integral, 1, None, closed="left")],
-        "graph_neighbors": [Interval(numbers.Integral, 1, None, closed="left")],
-        "weight": [StrOptions({"heat", "simple"})],
-        "kernel_width": [Interval(numbers.Real, 0, None, closed="neither"), None],
-        "metric": [StrOptions(set(METRICS))],
-        "pca_components": [Interval(numbers.Integral, 1, None, closed="left"), None],
-        "max_graph_points": [Interval(numbers.Integral, 2, None, closed="left"), None],
-        "random_state": ["random_state"],
-        "n_jobs": [numbers.Integral, None],
+    _hyperparameters = {
+        "n_components": Integer(1),
+        "n_neighbors": Integer(1),
+        "graph_neighbors": Integer(1),
+        "weight": OneOf({"heat", "simple"}),
+        "kernel_width": Real(0, strict=True, optional=True),
+        "metric": OneOf(METRICS),
+        "pca_components": Integer(1, optional=True),
+        "max_graph_points": Integer(2, optional=True),
+        "n_jobs": Integer(optional=True),
     }
 
     def __init__(
@@ -193,7 +191,6 @@ class TrajectoryClassifier(_NearestTrajectories):
         self.random_state = random_state
         self.n_jobs = n_jobs
 
-    @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y):
         """Fit the standardisation and LPP on the pooled samples of ``X``; keep the embedded trajectories.
 
@@ -207,6 +204,7 @@ class TrajectoryClassifier(_NearestTrajectories):
         -------
         self
         """
+        check_hyperparameters(self, self._hyperparameters)
         data = X if isinstance(X, TrajectorySet) else TrajectorySet(X)
         self.train_labels_ = self._fit_labels(data, y)
         pool = data.pooled()
@@ -276,16 +274,12 @@ class FinalPoseLDAClassifier(_NearestTrajectories):
     taxonomic problems", Annals of Eugenics 7, 1936.
     """
 
-    _parameter_constraints: dict = {
-        "n_components": [Interval(numbers.Integral, 1, None, closed="left")],
-        "n_neighbors": [Interval(numbers.Integral, 1, None, closed="left")],
-    }
+    _hyperparameters = {"n_components": Integer(1), "n_neighbors": Integer(1)}
 
     def __init__(self, n_components: int = 3, *, n_neighbors: int = 5):
         self.n_components = n_components
         self.n_neighbors = n_neighbors
 
-    @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y):
         """Fit LDA on the final poses of ``X``.
 
@@ -298,6 +292,7 @@ class FinalPoseLDAClassifier(_NearestTrajectories):
         -------
         self
         """
+        check_hyperparameters(self, self._hyperparameters)
         trajectories = check_trajectories(X)
         self.train_labels_ = self._fit_labels(trajectories, y)
         poses = np.stack([t[-1] for t in trajectories])

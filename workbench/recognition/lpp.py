@@ -18,8 +18,6 @@ random subset of the points.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
@@ -28,12 +26,12 @@ from sklearn.base import (
     BaseEstimator,
     ClassNamePrefixFeaturesOutMixin,
     TransformerMixin,
-    _fit_context,
 )
 from sklearn.decomposition import PCA
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
+
+from .hyperparameters import Integer, OneOf, Real, check_hyperparameters
 
 __all__ = ["LocalityPreservingProjection", "adjacency_graph"]
 
@@ -149,16 +147,15 @@ class LocalityPreservingProjection(
     X. He and P. Niyogi, "Locality preserving projections", NIPS 16, 2003, Section 2.2, Eq. (1).
     """
 
-    _parameter_constraints: dict = {
-        "n_components": [Interval(numbers.Integral, 1, None, closed="left")],
-        "n_neighbors": [Interval(numbers.Integral, 1, None, closed="left")],
-        "radius": [Interval(numbers.Real, 0, None, closed="neither"), None],
-        "weight": [StrOptions({"heat", "simple"})],
-        "kernel_width": [Interval(numbers.Real, 0, None, closed="neither"), None],
-        "pca_components": [Interval(numbers.Integral, 1, None, closed="left"), None],
-        "regularization": [Interval(numbers.Real, 0, None, closed="left")],
-        "max_graph_points": [Interval(numbers.Integral, 2, None, closed="left"), None],
-        "random_state": ["random_state"],
+    _hyperparameters = {
+        "n_components": Integer(1),
+        "n_neighbors": Integer(1),
+        "radius": Real(0, strict=True, optional=True),
+        "weight": OneOf({"heat", "simple"}),
+        "kernel_width": Real(0, strict=True, optional=True),
+        "pca_components": Integer(1, optional=True),
+        "regularization": Real(0),
+        "max_graph_points": Integer(2, optional=True),
     }
 
     def __init__(
@@ -184,7 +181,6 @@ class LocalityPreservingProjection(
         self.max_graph_points = max_graph_points
         self.random_state = random_state
 
-    @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y=None):
         """Fit the projection on the rows of ``X``.
 
@@ -197,6 +193,7 @@ class LocalityPreservingProjection(
         -------
         self
         """
+        check_hyperparameters(self, self._hyperparameters)
         X = validate_data(self, X, dtype=np.float64)
         if self.max_graph_points is not None and len(X) > self.max_graph_points:
             rng = check_random_state(self.random_state)
