@@ -24,3 +24,18 @@ def test_ci_runs_the_readme_test_command():
     _, tests = readme_commands()
     ci_lines = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()]
     assert tests in ci_lines
+
+
+def test_docs_cite_papers_a_clone_has():
+    """Papers are cited through the README's numbered list, never through a folder outside the clone."""
+    numbers = set(re.findall(r"^\| (\d{3}) \|", (ROOT / "README.md").read_text(), flags=re.M))
+    assert numbers == {"000", "001", "002", "003", "004"}
+    for path in [
+        *ROOT.glob("*.md"),
+        *ROOT.glob("datasets/**/*.md"),
+        *ROOT.glob("workbench/**/*.py"),
+    ]:
+        text = path.read_text()
+        assert "shared/papers" not in text, path
+        cited = set(re.findall(r"[Pp]apers? (\d{3})\b", text))
+        assert cited <= numbers, (path, cited - numbers)
