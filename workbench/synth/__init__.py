@@ -6,12 +6,7 @@ from explicit physical models (documented in each dataset card,
 deterministic for a seed and write the ground truth they used beside the files.
 """
 
-from workbench.synth.pipeline import (
-    Generator,
-    generators,
-    make_dataset,
-    make_datasets,
-    register_generator,
-)
+from workbench.synth.generator import Generator
+from workbench.synth.pipeline import generators, make_dataset, make_datasets
 
-__all__ = ["Generator", "generators", "make_dataset", "make_datasets", "register_generator"]
+__all__ = ["Generator", "generators", "make_dataset", "make_datasets"]

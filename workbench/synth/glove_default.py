@@ -32,6 +32,7 @@ import pandas as pd
 from workbench.io.glove import GLOVE_14_SENSORS, write_glove_5dt
 from workbench.io.glove_calibration import GloveCalibration
 from workbench.parallel import parallel_map
+from workbench.synth.generator import Generator
 from workbench.synth.glove_motion import (
     SAMPLE_RATE_HZ,
     SubjectStyle,
@@ -42,7 +43,6 @@ from workbench.synth.glove_motion import (
 from workbench.synth.glove_postures import GRASPS, OBJECTS, GloveObject
 from workbench.synth.glove_sensor import GloveFit, draw_glove_fit, glove_readings
 from workbench.synth.hand_protocol import SUBJECTS, select
-from workbench.synth.pipeline import Generator, register_generator
 
 __all__ = ["GENERATOR", "N_TRIALS", "SUBJECTS", "generate_glove_default"]
 
@@ -189,16 +189,14 @@ def generate_glove_default(
     return pd.DataFrame(truth)[["file", "subject", "object", "grasp_type", "trial"]]
 
 
-#: The registered generator.
-GENERATOR: Final[Generator] = register_generator(
-    Generator(
-        name="glove-default",
-        modality="glove",
-        description=(
-            "5DT Data Glove 14 Ultra demonstrations: 4 subjects, 18 objects, 12 grasp types (paper 003, Fig. 10), "
-            "5 trials, 100 Hz, from the open hand to the grasp"
-        ),
-        generate=generate_glove_default,
-        small={"subjects": ("s01", "s02"), "trials": (1, 2)},
-    )
+#: The generator of this dataset (listed in :mod:`workbench.synth.generators`).
+GENERATOR: Final[Generator] = Generator(
+    name="glove-default",
+    modality="glove",
+    description=(
+        "5DT Data Glove 14 Ultra demonstrations: 4 subjects, 18 objects, 12 grasp types (paper 003, Fig. 10), "
+        "5 trials, 100 Hz, from the open hand to the grasp"
+    ),
+    generate=generate_glove_default,
+    small={"subjects": ("s01", "s02"), "trials": (1, 2)},
 )

@@ -26,9 +26,9 @@ import pandas as pd
 from workbench.geometry import RigidObject, make_object
 from workbench.io.haptic import write_haptic_csv
 from workbench.parallel import parallel_map
+from workbench.synth.generator import Generator
 from workbench.synth.haptic_dynamics import HapticLog, TaskDesign, simulate
 from workbench.synth.haptic_tasks import RATE_HZ, TASKS, draw_style
-from workbench.synth.pipeline import Generator, register_generator
 
 NAME = "haptic-default"
 DEVICE = "PHANTOM Omni"
@@ -200,12 +200,10 @@ def generate(
     return pd.DataFrame(truths, columns=["file", "subject", "object", "task", "trial"])
 
 
-GENERATOR = register_generator(
-    Generator(
-        name=NAME,
-        modality="haptic",
-        description="Synthetic PHANTOM Omni logs of tool-use tasks: tool pose and hand-side wrench (papers 000, 001)",
-        generate=generate,
-        small={"subjects": ("s01",), "trials": (1,)},
-    )
+GENERATOR = Generator(
+    name=NAME,
+    modality="haptic",
+    description="Synthetic PHANTOM Omni logs of tool-use tasks: tool pose and hand-side wrench (papers 000, 001)",
+    generate=generate,
+    small={"subjects": ("s01",), "trials": (1,)},
 )

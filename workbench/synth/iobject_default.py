@@ -42,6 +42,7 @@ import pandas as pd
 from workbench.geometry.iobject import MASS_KG, iobject_layout
 from workbench.io.tactile import IOBJECT_SAMPLE_RATE_HZ, write_iobject_npz
 from workbench.parallel import parallel_map
+from workbench.synth.generator import Generator
 from workbench.synth.hand_protocol import SUBJECTS, select
 from workbench.synth.iobject_contacts import (
     PAD_REFERENCE_FORCE_N,
@@ -63,7 +64,6 @@ from workbench.synth.iobject_movement import (
     object_acceleration,
 )
 from workbench.synth.iobject_pressure import patch_pressure, tactel_counts
-from workbench.synth.pipeline import Generator, register_generator
 from workbench.tactile.grasp_types import IOBJECT_GRASP_TYPES
 
 __all__ = [
@@ -417,16 +417,14 @@ def generate_iobject_default(
     return manifest
 
 
-#: The registered generator.
-GENERATOR: Final[Generator] = register_generator(
-    Generator(
-        name="iobject-default",
-        modality="tactile",
-        description=(
-            "iObject tactile recordings: 4 subjects x 9 grasp types x 6 repetitions, 300 frames/s, "
-            "each a reach, grip, lift, 30 cm carry, place and release (paper 004)"
-        ),
-        generate=generate_iobject_default,
-        small={"subjects": ("s01",), "repetitions": (1, 2)},
-    )
+#: The generator of this dataset (listed in :mod:`workbench.synth.generators`).
+GENERATOR: Final[Generator] = Generator(
+    name="iobject-default",
+    modality="tactile",
+    description=(
+        "iObject tactile recordings: 4 subjects x 9 grasp types x 6 repetitions, 300 frames/s, "
+        "each a reach, grip, lift, 30 cm carry, place and release (paper 004)"
+    ),
+    generate=generate_iobject_default,
+    small={"subjects": ("s01",), "repetitions": (1, 2)},
 )

@@ -27,6 +27,7 @@ import pandas as pd
 from workbench.geometry import RigidObject, make_object, objects, tools
 from workbench.io.mocap import write_motive_csv
 from workbench.parallel import parallel_map
+from workbench.synth.generator import Generator
 from workbench.synth.mocap_demonstration import (
     UP,
     MocapObservation,
@@ -37,7 +38,6 @@ from workbench.synth.mocap_demonstration import (
     rest_rotation,
     sample_placement,
 )
-from workbench.synth.pipeline import Generator, register_generator
 
 NAME = "mocap-default"
 RATE_HZ = 120.0
@@ -226,12 +226,10 @@ def generate(
     return pd.DataFrame(truths, columns=["file", "subject", "object", "grasp_type", "trial"])
 
 
-GENERATOR = register_generator(
-    Generator(
-        name=NAME,
-        modality="mocap",
-        description="Synthetic OptiTrack Motive takes of a thumb placed on the planning objects (paper 003, Sec. 5.2)",
-        generate=generate,
-        small={"subjects": ("s01",), "trials": (1,)},
-    )
+GENERATOR = Generator(
+    name=NAME,
+    modality="mocap",
+    description="Synthetic OptiTrack Motive takes of a thumb placed on the planning objects (paper 003, Sec. 5.2)",
+    generate=generate,
+    small={"subjects": ("s01",), "trials": (1,)},
 )

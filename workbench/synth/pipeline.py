@@ -1,6 +1,6 @@
 """From generators to ingested datasets: ``workbench datasets make``.
 
-A :class:`Generator` writes raw files in an instrument's real format into a
+A :class:`~workbench.synth.generator.Generator` writes raw files in an instrument's real format into a
 folder and returns a manifest (one row per file: ``file`` plus the labels
 ``subject``, ``object``, ``grasp_type``, ``trial``, ``task`` that apply), and
 writes its ground truth beside the files (``ground_truth.*``). :func:`make_datasets`
@@ -20,64 +20,21 @@ files; the tracked dataset card ``datasets/<name>/README.md`` is left as it is.
 from __future__ import annotations
 
 import shutil
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
-
-import pandas as pd
 
 from workbench.data import Dataset, unique_folder
 from workbench.data.writer_lock import writer_lock
 from workbench.errors import UsageError
+from workbench.synth.generator import Generator
+from workbench.synth.generators import GENERATORS
 
 #: Items a generated folder holds besides the tracked card.
 _GENERATED = ("raw", "dataset.json", "catalog.parquet", "recordings")
 
 
-@dataclass(frozen=True)
-class Generator:
-    """A synthetic-demonstration generator.
-
-    Parameters
-    ----------
-    name
-        The dataset's name and folder (``"glove-default"``).
-    modality
-        The modality of the files it writes.
-    description
-        One line for ``dataset.json``; the card holds the full model.
-    generate
-        ``generate(raw_dir, seed, n_jobs, scheduler, **subset) -> manifest``
-        writes the files and the ground truth into ``raw_dir`` (deterministic
-        for a seed, whatever ``n_jobs``) and returns the manifest DataFrame.
-    small
-        The ``subset`` keywords of the small version (a few subjects and
-        trials) that ``make_datasets(small=True)`` writes for a quick look and
-        for the end-to-end tests.
-    """
-
-    name: str
-    modality: str
-    description: str
-    generate: Callable[..., pd.DataFrame]
-    small: Mapping[str, Any] = field(default_factory=dict)
-
-
-_GENERATORS: dict[str, Generator] = {}
-
-
-def register_generator(generator: Generator) -> Generator:
-    """Add a generator to the registry."""
-    _GENERATORS[generator.name] = generator
-    return generator
-
-
 def generators() -> dict[str, Generator]:
-    """The registered generators by name, in registration order."""
-    import workbench.synth.generators  # noqa: F401  (registers on import)
-
-    return dict(_GENERATORS)
+    """The generators by name, in the order ``workbench datasets make`` runs them."""
+    return dict(GENERATORS)
 
 
 def make_datasets(
