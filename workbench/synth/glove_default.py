@@ -189,7 +189,7 @@ def generate_glove_default(
     return pd.DataFrame(truth)[["file", "subject", "object", "grasp_type", "trial"]]
 
 
-#: The generator of this dataset (listed in :mod:`workbench.synth.generators`).
+#: The generator of this dataset (listed in :mod:`workbench.synth.generator_table`).
 GENERATOR: Final[Generator] = Generator(
     name="glove-default",
     modality="glove",

@@ -417,7 +417,7 @@ def generate_iobject_default(
     return manifest
 
 
-#: The generator of this dataset (listed in :mod:`workbench.synth.generators`).
+#: The generator of this dataset (listed in :mod:`workbench.synth.generator_table`).
 GENERATOR: Final[Generator] = Generator(
     name="iobject-default",
     modality="tactile",

@@ -26,7 +26,7 @@ from workbench.data import Dataset, unique_folder
 from workbench.data.writer_lock import writer_lock
 from workbench.errors import UsageError
 from workbench.synth.generator import Generator
-from workbench.synth.generators import GENERATORS
+from workbench.synth.generator_table import GENERATORS
 
 #: Items a generated folder holds besides the tracked card.
 _GENERATED = ("raw", "dataset.json", "catalog.parquet", "recordings")
