@@ -16,9 +16,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from workbench.data.grasp_types import HUMAN_GRASP_TYPES, to_robot_types
 from workbench.io.glove import GLOVE_14_SENSORS
 from workbench.recognition import (
-    HUMAN_GRASP_TYPES,
     METRICS,
     PROTOCOLS,
     FinalPoseLDAClassifier,
@@ -27,7 +27,6 @@ from workbench.recognition import (
     evaluate_protocol,
     per_class_rates,
     rate_table,
-    to_robot_types,
 )
 from workbench.report import Parameter
 from workbench.viz import recognition_figures as figures

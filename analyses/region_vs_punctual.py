@@ -21,18 +21,12 @@ import numpy as np
 import pandas as pd
 
 from workbench.data import Dataset
+from workbench.data.grasp_types import IOBJECT_GRASP_TYPES, iobject_grasp_type
 from workbench.data.layout import load_builtin_layout
 from workbench.geometry.iobject import CENTER_OF_MASS_M, iobject_mesh, shell_point
 from workbench.report import Parameter
 from workbench.stats import group_mean_correlation
-from workbench.tactile import (
-    IOBJECT_GRASP_TYPES,
-    MovementQuality,
-    hold_quality,
-    iobject_grasp_type,
-    movement_quality,
-    rise_time,
-)
+from workbench.tactile import MovementQuality, hold_quality, movement_quality, rise_time
 from workbench.viz import tactile_figures as figures
 from workbench.viz.rerun import log_markdown, log_mesh
 from workbench.viz.tactile_rerun import log_movement

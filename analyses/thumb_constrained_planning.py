@@ -31,8 +31,8 @@ import numpy as np
 import pandas as pd
 
 from workbench.data import Dataset
+from workbench.data.grasp_types import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
 from workbench.geometry import make_object
-from workbench.recognition.taxonomy import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
 from workbench.report import Parameter
 from workbench.sim import (
     BARRETT_BH8,

@@ -24,10 +24,11 @@ import numpy as np
 import pandas as pd
 
 from workbench.data import Dataset, load_builtin_layout
+from workbench.data.grasp_types import iobject_grasp_type
 from workbench.geometry.iobject import shell_point
 from workbench.parallel import parallel_map
 from workbench.report.parameters import parameter_defaults
-from workbench.tactile import extract_contacts, iobject_grasp_type
+from workbench.tactile import extract_contacts
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from workbench.data import MAX_TRIAL
+from workbench.data.grasp_types import HUMAN_GRASP_TYPES
 from workbench.errors import IngestError, UsageError
 from workbench.io.ingest import meta_resolver
 from workbench.io.metadata import (
@@ -19,7 +20,6 @@ from workbench.io.metadata import (
     read_manifest,
     recording_labels,
 )
-from workbench.recognition.taxonomy import HUMAN_GRASP_TYPES
 
 GRASP_TYPES = {"grasp_type": HUMAN_GRASP_TYPES}
 

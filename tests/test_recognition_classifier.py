@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 from sklearn.utils.estimator_checks import check_estimator
 
+from workbench.data.grasp_types import to_robot_types
 from workbench.recognition import (
     FinalPoseLDAClassifier,
     TrajectoryClassifier,
@@ -16,7 +17,6 @@ from workbench.recognition import (
     protocol_splitter,
     rate_table,
     recognition_rate,
-    to_robot_types,
 )
 
 

@@ -6,15 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from sklearn.neighbors import KNeighborsClassifier
 
-from workbench.recognition import (
-    HUMAN_GRASP_TYPES,
-    HUMAN_TO_ROBOT,
-    ROBOT_GRASP_TYPES,
-    knn_vote,
-    nearest_neighbors,
-    neighbor_vote,
-    to_robot_types,
-)
+from workbench.recognition import knn_vote, nearest_neighbors, neighbor_vote
 
 
 def test_majority_wins():
@@ -67,24 +59,3 @@ def test_bad_arguments():
         knn_vote(np.full((1, 3), np.nan), np.zeros(3), 1)
     with pytest.raises(ValueError, match="no training"):
         knn_vote(np.zeros((1, 0)), np.zeros(0), 1)
-
-
-def test_taxonomy_table_2():
-    assert len(HUMAN_GRASP_TYPES) == 12 and set(HUMAN_TO_ROBOT) == set(HUMAN_GRASP_TYPES)
-    assert set(HUMAN_TO_ROBOT.values()) == set(ROBOT_GRASP_TYPES)
-    robot = to_robot_types(list(HUMAN_GRASP_TYPES))
-    counts = {t: int(np.sum(robot == t)) for t in ROBOT_GRASP_TYPES}
-    assert counts == {
-        "power": 4,
-        "power_sphere": 2,
-        "precision": 4,
-        "precision_sphere": 1,
-        "lateral_pinch": 1,
-    }
-    assert to_robot_types(["tripod"])[0] == "precision_sphere"
-    assert to_robot_types(["lateral_pinch", "small_wrap"]).tolist() == ["lateral_pinch", "power"]
-    assert to_robot_types(np.array([], dtype=str)).shape == (0,)
-    with pytest.raises(ValueError, match="unknown"):
-        to_robot_types(["fist"])
-    with pytest.raises(TypeError):
-        HUMAN_TO_ROBOT["fist"] = "power"

@@ -6,11 +6,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from workbench.data.grasp_types import HUMAN_TO_ROBOT
 from workbench.geometry import make_object
 from workbench.sim import (
     BARRETT_BH8,
     GRASP_TYPES,
-    HUMAN_TO_ROBOT,
     GraspWorld,
     PlannedGrasp,
     QualitySettings,

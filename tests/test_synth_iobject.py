@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
+from workbench.data.grasp_types import IOBJECT_GRASP_TYPES, iobject_grasp_type
 from workbench.data.layout import load_builtin_layout
 from workbench.geometry.iobject import (
     CIRCUMFERENCE_M,
@@ -47,7 +48,6 @@ from workbench.synth.iobject_movement import (
     object_acceleration,
 )
 from workbench.synth.iobject_pressure import patch_pressure, tactel_counts
-from workbench.tactile.grasp_types import IOBJECT_GRASP_TYPES, iobject_grasp_type
 
 TYPE_IDS = [g.id for g in IOBJECT_GRASP_TYPES]
 LAYOUT = iobject_layout()

@@ -261,7 +261,7 @@ def test_occlusion_bursts_need_a_length_of_a_frame():
 
 
 def test_grasp_types_are_the_taxonomy_ids():
-    from workbench.recognition.taxonomy import HUMAN_GRASP_TYPES
+    from workbench.data.grasp_types import HUMAN_GRASP_TYPES
     from workbench.synth.mocap_demonstration import GRASP_THUMB_ANGLE_DEG
 
     assert set(GRASP_THUMB_ANGLE_DEG) == set(HUMAN_GRASP_TYPES)

@@ -7,10 +7,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from workbench.data.grasp_types import IOBJECT_GRASP_TYPES
 from workbench.data.layout import load_builtin_layout
 from workbench.geometry.iobject import CIRCUMFERENCE_M, shell_point
 from workbench.tactile import (
-    IOBJECT_GRASP_TYPES,
     extract_contacts,
     held_frames,
     normalise_observations,

@@ -128,7 +128,7 @@ def datasets() -> None:
 def datasets_list(folder: Path | None) -> None:
     """List the datasets in FOLDER (default: the project's datasets/)."""
     from workbench.data import Dataset
-    from workbench.report import project_root
+    from workbench.paths import project_root
 
     folder = folder or project_root() / "datasets"
     table = Table("dataset", "recordings", "modalities", "description")
@@ -198,7 +198,7 @@ def datasets_make(
     scheduler: str | None,
 ) -> None:
     """Generate the bundled synthetic datasets and ingest them."""
-    from workbench.report import project_root
+    from workbench.paths import project_root
     from workbench.synth import make_datasets
 
     out = out or project_root() / "datasets"
@@ -326,7 +326,7 @@ def ingest(
 
 def _grasp_types() -> dict[str, tuple[str, ...]]:
     """The grasp taxonomy's type ids, human and robot, for settling ambiguous file names."""
-    from workbench.recognition.taxonomy import HUMAN_GRASP_TYPES, ROBOT_GRASP_TYPES
+    from workbench.data.grasp_types import HUMAN_GRASP_TYPES, ROBOT_GRASP_TYPES
 
     return {"grasp_type": HUMAN_GRASP_TYPES + ROBOT_GRASP_TYPES}
 
@@ -380,7 +380,8 @@ def reproduce(
     and the command exits with status 1 once every study has run.
     """
     from workbench.errors import StudyError
-    from workbench.report import available_studies, build_report, project_root, run_study
+    from workbench.paths import project_root
+    from workbench.report import available_studies, build_report, run_study
     from workbench.synth import make_datasets
 
     root = project_root()
@@ -414,7 +415,8 @@ def reproduce(
 @command_options
 def report() -> None:
     """Rebuild reports/index.html from the studies' results."""
-    from workbench.report import build_report, project_root
+    from workbench.paths import project_root
+    from workbench.report import build_report
 
     click.echo(str(build_report(project_root() / "reports")))
 
@@ -425,7 +427,7 @@ def report() -> None:
 def view(study: str) -> None:
     """Open reports/STUDY/STUDY.rrd in the rerun viewer (needs a display)."""
     from workbench.errors import StudyError
-    from workbench.report import project_root
+    from workbench.paths import project_root
     from workbench.report.study import study_script
 
     root = project_root()

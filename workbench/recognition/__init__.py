@@ -4,8 +4,8 @@ LPP (:class:`LocalityPreservingProjection`), Hausdorff distances between traject
 (:func:`pairwise_hausdorff` and the single-pair functions), the k-nearest-neighbour vote
 (:func:`knn_vote`), the classifiers that compose them (:class:`TrajectoryClassifier`, and the
 final-pose LDA baseline :class:`FinalPoseLDAClassifier`), the cross-validation protocols and their
-summaries (:func:`evaluate_protocol`, :func:`rate_table`, ...), and the human and Barrett-hand grasp
-taxonomy (:data:`HUMAN_TO_ROBOT`, :func:`to_robot_types`).
+summaries (:func:`evaluate_protocol`, :func:`rate_table`, ...). The human and Barrett-hand grasp
+taxonomy is in :mod:`workbench.data.grasp_types`.
 """
 
 from .classifier import FinalPoseLDAClassifier, TrajectoryClassifier
@@ -31,28 +31,15 @@ from .protocols import (
     rate_table,
     recognition_rate,
 )
-from .taxonomy import (
-    HUMAN_GRASP_NAMES,
-    HUMAN_GRASP_TYPES,
-    HUMAN_TO_ROBOT,
-    ROBOT_GRASP_NAMES,
-    ROBOT_GRASP_TYPES,
-    to_robot_types,
-)
 from .trajectories import PooledTrajectories, TrajectorySet, check_trajectories, pool_trajectories
 
 __all__ = [
     "FinalPoseLDAClassifier",
-    "HUMAN_GRASP_NAMES",
-    "HUMAN_GRASP_TYPES",
-    "HUMAN_TO_ROBOT",
     "LocalityPreservingProjection",
     "METRICS",
     "PROTOCOLS",
     "PooledTrajectories",
     "ProtocolResult",
-    "ROBOT_GRASP_NAMES",
-    "ROBOT_GRASP_TYPES",
     "RateEstimate",
     "TrajectoryClassifier",
     "TrajectorySet",
@@ -74,5 +61,4 @@ __all__ = [
     "protocol_splitter",
     "rate_table",
     "recognition_rate",
-    "to_robot_types",
 ]

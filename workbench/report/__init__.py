@@ -10,7 +10,6 @@ from workbench.report.study import (
     StudyContext,
     available_studies,
     load_study,
-    project_root,
     run_study,
 )
 
@@ -21,7 +20,6 @@ __all__ = [
     "build_report",
     "load_study",
     "markdown_to_html",
-    "project_root",
     "resolve_parameters",
     "run_study",
     "table_html",

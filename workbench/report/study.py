@@ -40,26 +40,9 @@ import pandas as pd
 from workbench.data import Dataset, unique_folder, write_atomic
 from workbench.errors import StudyError, StudyUsageError, error_line
 from workbench.parallel import check_scheduler, parallel_map
+from workbench.paths import project_root
 from workbench.report.parameters import resolve_parameters
 from workbench.viz.rerun import study_recording
-
-ROOT_ENV = "WORKBENCH_ROOT"
-
-
-def project_root() -> Path:
-    """The folder holding ``analyses/``, ``datasets/`` and ``reports/``.
-
-    ``$WORKBENCH_ROOT`` if set; else the nearest folder at or above the current
-    one that has ``analyses/``; else the source tree the package was installed
-    from (an editable install).
-    """
-    if os.environ.get(ROOT_ENV):
-        return Path(os.environ[ROOT_ENV]).resolve()
-    here = Path.cwd().resolve()
-    for folder in (here, *here.parents):
-        if (folder / "analyses").is_dir() and (folder / "pyproject.toml").is_file():
-            return folder
-    return Path(__file__).resolve().parents[2]
 
 
 def available_studies(root: Path | None = None) -> list[str]:
@@ -85,7 +68,7 @@ class StudyContext:
     name
         The study's name (the script's stem).
     root
-        Project root (see :func:`project_root`).
+        Project root (see :func:`workbench.paths.project_root`).
     seed
         Base seed; studies derive every random choice from it.
     n_jobs, scheduler

@@ -29,7 +29,7 @@ from workbench.sim.closing import (
 )
 from workbench.sim.decomposition import convex_pieces, reduce_hull
 from workbench.sim.dynamics import CoupledDriver, DynamicsSettings, DynamicWorld, dynamic_close
-from workbench.sim.grasp_types import GRASP_TYPES, HUMAN_TO_ROBOT, GraspType, grasp_type
+from workbench.sim.grasp_types import GRASP_TYPES, GraspType, grasp_type
 from workbench.sim.hand_spec import BARRETT_BH8, FingerSpec, HandSpec
 from workbench.sim.kinematics import (
     finger_frames,
@@ -61,7 +61,6 @@ from workbench.sim.world import GraspWorld, SimObject
 __all__ = [
     "BARRETT_BH8",
     "GRASP_TYPES",
-    "HUMAN_TO_ROBOT",
     "UNCONSTRAINED",
     "ClosedGrasp",
     "Contacts",

@@ -1,19 +1,20 @@
-"""The robot grasp types of paper 003 (Table 2) as data for the planners.
+"""The simulated Barrett hand's configuration of each robot grasp type, as data for the planners.
 
-A :class:`GraspType` says which finger is the thumb, which fingers close
-against it, the spread preshape and whether the spread is searched (sphere
-types only, in a second stage), and the palm rule: power types must touch the
-object with the palm, precision types must not (paper 003, Sec. 5.1: "whether
-the grasp is a power grasp or not determines whether the object should be in
-contact with the palm; and whether the grasp is a sphere grasp or not
-determines whether the search subspace of the spread angle can be rejected").
-
-Human types map to robot types through
-:data:`workbench.recognition.taxonomy.HUMAN_TO_ROBOT` (Table 2), re-exported here.
+The robot grasp types and the human-to-robot mapping are the tables of
+:mod:`workbench.data.grasp_types` (Table 2 of Lin and Sun, "Robot grasp
+planning based on demonstrated grasp strategies", The International Journal of
+Robotics Research, 2015). A :class:`GraspType` says how the simulated hand
+performs one of them: which finger is the thumb, which fingers close against
+it, the spread preshape and whether the spread is searched (sphere types only,
+in a second stage), and the palm rule: power types must touch the object with
+the palm, precision types must not (Sec. 5.1: "whether the grasp is a power
+grasp or not determines whether the object should be in contact with the palm;
+and whether the grasp is a sphere grasp or not determines whether the search
+subspace of the spread angle can be rejected").
 
 References
 ----------
-.. [1] Paper 003, Sec. 4 (Eq. 10-11), Sec. 5.1 and Table 2.
+.. [1] Lin and Sun (2015), Sec. 4 (Eq. 10-11), Sec. 5.1 and Table 2.
 """
 
 from __future__ import annotations
@@ -22,9 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from workbench.recognition.taxonomy import HUMAN_TO_ROBOT
-
-__all__ = ["GRASP_TYPES", "HUMAN_TO_ROBOT", "GraspType", "grasp_type"]
+__all__ = ["GRASP_TYPES", "GraspType", "grasp_type"]
 
 PALM_RULES = ("required", "forbidden", "any")
 

@@ -145,7 +145,7 @@ class GraspSpec:
         return self.family == "precision"
 
 
-#: The 12 grasp types of paper 003, Fig. 10, by the ids of ``workbench.recognition.taxonomy``.
+#: The 12 grasp types of paper 003, Fig. 10, by the ids of ``workbench.data.grasp_types``.
 GRASPS: Final = MappingProxyType(
     {
         "large_wrap": GraspSpec("wrap", FINGERS, False, "wrap"),
@@ -253,7 +253,7 @@ def final_posture(grasp_type: str, grip_size_m: float, hand_scale: float = 1.0) 
     Parameters
     ----------
     grasp_type
-        One of :data:`GRASPS` (the ids of ``workbench.recognition.taxonomy``).
+        One of :data:`GRASPS` (the ids of ``workbench.data.grasp_types``).
     grip_size_m
         Diameter or thickness of the part the hand closes on, m.
     hand_scale

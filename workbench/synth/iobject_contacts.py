@@ -32,8 +32,8 @@ from typing import Final
 
 import numpy as np
 
+from workbench.data.grasp_types import iobject_grasp_type
 from workbench.geometry.iobject import CIRCUMFERENCE_M, HEIGHT_M, shell_point
-from workbench.tactile.grasp_types import iobject_grasp_type
 
 __all__ = ["ContactPatch", "HandPlacement", "grasp_patches"]
 
@@ -210,7 +210,7 @@ def grasp_patches(grasp_id: str, placement: HandPlacement = HandPlacement()) -> 
     Parameters
     ----------
     grasp_id
-        An id of :data:`workbench.tactile.grasp_types.IOBJECT_GRASP_TYPES` (``side_5`` ... ``top_2``).
+        An id of :data:`workbench.data.grasp_types.IOBJECT_GRASP_TYPES` (``side_5`` ... ``top_2``).
     placement
         Hand size and the shifts of the placement.
 

@@ -39,6 +39,7 @@ from typing import Any, Final
 import numpy as np
 import pandas as pd
 
+from workbench.data.grasp_types import IOBJECT_GRASP_TYPES
 from workbench.geometry.iobject import MASS_KG, iobject_layout
 from workbench.io.tactile import IOBJECT_SAMPLE_RATE_HZ, write_iobject_npz
 from workbench.parallel import parallel_map
@@ -64,7 +65,6 @@ from workbench.synth.iobject_movement import (
 )
 from workbench.synth.iobject_pressure import patch_pressure, tactel_counts
 from workbench.synth.pipeline import Generator, register_generator
-from workbench.tactile.grasp_types import IOBJECT_GRASP_TYPES
 
 __all__ = [
     "FRICTION_COEFFICIENT",

@@ -72,7 +72,7 @@ UP = np.array([0.0, 1.0, 0.0])
 
 #: Mean and standard deviation (degrees) of the thumb direction's angle from
 #: the object's axis in the tangent plane, per grasp type (the ids of
-#: ``workbench.recognition.taxonomy``): wraps put the thumb
+#: ``workbench.data.grasp_types``): wraps put the thumb
 #: round the object (90 deg), the adducted thumb and the lateral pinch lay it
 #: along the axis (0 deg), precision grasps vary widely.
 GRASP_THUMB_ANGLE_DEG: dict[str, tuple[float, float]] = {

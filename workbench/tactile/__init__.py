@@ -7,7 +7,6 @@ from workbench.tactile.contacts import (
     normalise_observations,
     region_contacts,
 )
-from workbench.tactile.grasp_types import IOBJECT_GRASP_TYPES, IObjectGraspType, iobject_grasp_type
 from workbench.tactile.phases import held_frames, rise_time
 from workbench.tactile.quality import (
     FRAME_QUALITY_COLUMNS,
@@ -21,12 +20,9 @@ from workbench.tactile.seam import unwrap
 __all__ = [
     "FRAME_QUALITY_COLUMNS",
     "FrameContacts",
-    "IOBJECT_GRASP_TYPES",
-    "IObjectGraspType",
     "MovementQuality",
     "frame_quality",
     "hold_quality",
-    "iobject_grasp_type",
     "movement_quality",
     "SurfaceMap",
     "extract_contacts",

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from workbench.tactile import IOBJECT_GRASP_TYPES
+from workbench.data.grasp_types import IOBJECT_GRASP_TYPES
 
 _LABELS = {g.id: g.label.replace(", ", "\n") for g in IOBJECT_GRASP_TYPES}
 
