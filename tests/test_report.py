@@ -6,8 +6,11 @@ import base64
 import json
 import textwrap
 
+import pandas as pd
 import pytest
+from conftest import make_glove_recording
 
+from workbench.data import Dataset
 from workbench.errors import StudyError
 from workbench.report import available_studies, build_report, markdown_to_html, run_study
 
@@ -124,6 +127,34 @@ def test_a_study_can_map_its_own_functions_over_worker_processes(tmp_path):
     )
     out = run_study("par", root=tmp_path, n_jobs=2)
     assert (out / "squares.csv").read_text().splitlines()[-1] == "5,25"
+
+
+def test_a_study_maps_over_catalog_rows_with_the_recordings_read_in_the_workers(tmp_path):
+    (tmp_path / "analyses").mkdir()
+    dataset = Dataset.create(tmp_path / "datasets" / "demo")
+    dataset.add([make_glove_recording(trial=k) for k in (1, 2, 3)])
+    (tmp_path / "analyses" / "rows.py").write_text(
+        textwrap.dedent(
+            """
+            import pandas as pd
+
+            def _trial_and_length(recording, scale):
+                return recording.meta.trial * scale, len(recording.time_s)
+
+            def run(ctx):
+                dataset = ctx.dataset("demo")
+                rows = dataset.catalog.sort_values("trial", ascending=False)
+                values = ctx.map_recordings(_trial_and_length, dataset, rows, 10, desc="rows")
+                table = pd.DataFrame(values, columns=["scaled", "n"]).assign(id=list(rows.recording_id))
+                ctx.table("rows", table, "rows")
+            """
+        )
+    )
+    out = run_study("rows", root=tmp_path, n_jobs=2)
+    table = pd.read_csv(out / "rows.csv")
+    catalog = dataset.catalog.set_index("recording_id")
+    assert table.scaled.tolist() == [30, 20, 10]
+    assert table.n.tolist() == catalog.loc[table.id, "n_samples"].tolist()
 
 
 def test_parameters_merge_overrides_and_refuse_unknown_ones(tmp_path):

@@ -31,6 +31,7 @@ import shutil
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -145,6 +146,41 @@ class StudyContext:
         """The parallel map with this run's ``n_jobs`` and ``scheduler``."""
         return parallel_map(func, items, n_jobs=self.n_jobs, scheduler=self.scheduler, desc=desc)
 
+    def map_recordings(
+        self,
+        func: Callable[..., Any],
+        dataset: Dataset,
+        rows: pd.DataFrame,
+        *args: Any,
+        desc: str,
+    ) -> list[Any]:
+        """``func(recording, *args)`` for the recording of every catalog row, in the workers.
+
+        Each worker opens ``dataset`` and reads the recording itself, so only
+        the dataset's path and the recording id travel to it.
+
+        Parameters
+        ----------
+        func
+            A function of a :class:`~workbench.data.Recording` and ``args``.
+        dataset
+            The dataset the rows come from (see :meth:`dataset`).
+        rows
+            Rows of the dataset's catalog (its ``recording_id`` column is used), in the order
+            of the results.
+        *args
+            Further arguments of ``func``, the same for every recording.
+        desc
+            Label of the progress bar.
+
+        Returns
+        -------
+        list
+            One result per row, in row order.
+        """
+        work = partial(_read_and_apply, func, str(dataset.path), args)
+        return self.map(work, list(rows["recording_id"]), desc=desc)
+
     # -- outputs ----------------------------------------------------------------
     @contextlib.contextmanager
     def rerun(self) -> Iterator[Any]:
@@ -239,6 +275,13 @@ class StudyContext:
             }
             text = json.dumps(record, indent=2) + "\n"
             write_atomic(self.failure_file, lambda tmp: Path(tmp).write_text(text))
+
+
+def _read_and_apply(
+    func: Callable[..., Any], dataset_path: str, args: tuple[Any, ...], recording_id: str
+) -> Any:
+    """The work of :meth:`StudyContext.map_recordings` on one recording."""
+    return func(Dataset.open(dataset_path).read(recording_id), *args)
 
 
 def written_by_study(folder: Path) -> str | None:
