@@ -59,15 +59,9 @@ def estimators(params: dict, seed: int) -> dict:
     }
 
 
-def load(dataset) -> tuple[list[np.ndarray], pd.DataFrame, list[np.ndarray]]:
-    """Trajectories (T_i x 14), their catalog rows, and their times."""
-    catalog = dataset.catalog.reset_index(drop=True)
-    recordings = [dataset.read(rid) for rid in catalog.recording_id]
-    return (
-        [r.values(list(GLOVE_14_SENSORS)) for r in recordings],
-        catalog,
-        [r.time_s for r in recordings],
-    )
+def _trajectory(recording) -> tuple[np.ndarray, np.ndarray]:
+    """A recording's trajectory (T x 14) and its times."""
+    return recording.values(list(GLOVE_14_SENSORS)), recording.time_s
 
 
 def examples(X: list[np.ndarray], catalog: pd.DataFrame, params: dict, seed: int) -> list[dict]:
@@ -102,7 +96,11 @@ def examples(X: list[np.ndarray], catalog: pd.DataFrame, params: dict, seed: int
 def run(ctx) -> None:
     ctx.title("Grasp-type recognition from glove trajectories (paper 003)")
     params = ctx.parameters(PARAMETERS)
-    X, catalog, times = load(ctx.dataset("glove-default"))
+    dataset = ctx.dataset("glove-default")
+    catalog = dataset.catalog.reset_index(drop=True)
+    X, times = map(
+        list, zip(*ctx.map_recordings(_trajectory, dataset, catalog, desc="trajectories"))
+    )
     y = catalog.grasp_type.to_numpy()
     groups = {
         "known_objects": None,

@@ -30,7 +30,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from workbench.data import Dataset
 from workbench.data.grasp_types import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
 from workbench.geometry import make_object
 from workbench.report import Parameter
@@ -123,31 +122,23 @@ def _grid(params: dict) -> SearchGrid:
     )
 
 
-def _placements(item: tuple[str, list[str], str], params: dict) -> list[dict]:
-    dataset_path, recording_ids, name = item
-    dataset, mesh = Dataset.open(dataset_path), make_object(name, **params["objects"][name]).mesh
-    rows = []
-    for recording_id in recording_ids:
-        recording = dataset.read(recording_id)
-        placement = demonstrated_placement(
-            recording,
-            mesh,
-            thumb_body=params["thumb_body"],
-            object_body=params["object_body"],
-            contact_offset_m=params["contact_offset_m"],
-            thumb_axis=params["thumb_axis"],
-        )
-        rows.append(
-            {
-                "recording_id": recording_id,
-                "source_file": Path(recording.meta.source_path).name,
-                "valid": placement.valid,
-                **{f"measured_{a}_m": v for a, v in zip("xyz", placement.measured_m)},
-                **{f"p{a}_m": v for a, v in zip("xyz", placement.point_m)},
-                **{f"d{a}": v for a, v in zip("xyz", placement.direction)},
-            }
-        )
-    return rows
+def _placement(recording, params: dict) -> dict:
+    mesh = make_object(recording.meta.object, **params["objects"][recording.meta.object]).mesh
+    placement = demonstrated_placement(
+        recording,
+        mesh,
+        thumb_body=params["thumb_body"],
+        object_body=params["object_body"],
+        contact_offset_m=params["contact_offset_m"],
+        thumb_axis=params["thumb_axis"],
+    )
+    return {
+        "source_file": Path(recording.meta.source_path).name,
+        "valid": placement.valid,
+        **{f"measured_{a}_m": v for a, v in zip("xyz", placement.measured_m)},
+        **{f"p{a}_m": v for a, v in zip("xyz", placement.point_m)},
+        **{f"d{a}": v for a, v in zip("xyz", placement.direction)},
+    }
 
 
 def _point(row: pd.Series) -> np.ndarray:
@@ -316,12 +307,10 @@ def run(ctx) -> None:
     params = ctx.parameters(PARAMETERS)
     dataset = ctx.dataset("mocap-default")
     catalog = dataset.catalog
-    items = [
-        (str(dataset.path), list(rows.recording_id), name)
-        for name, rows in catalog.groupby("object")
-    ]
-    per_object = ctx.map(partial(_placements, params=params), items, desc="thumb placements")
-    placements = pd.DataFrame([row for rows in per_object for row in rows])
+    found = ctx.map_recordings(_placement, dataset, catalog, params, desc="thumb placements")
+    placements = pd.DataFrame(
+        [{"recording_id": rid, **row} for rid, row in zip(catalog.recording_id, found)]
+    )
     truth = json.loads((dataset.path / "raw" / "ground_truth.json").read_text())
     recovery = recovery_table(placements, catalog, truth)
     ctx.table(
