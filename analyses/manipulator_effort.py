@@ -19,13 +19,15 @@ Outputs (``reports/manipulator_effort/``)
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 import pandas as pd
 
-from workbench.data import Dataset
 from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
 from workbench.grasp import TaskWrenchSet, k0
+from workbench.grasp.chosen_grasps import chosen_per_rule
 from workbench.grasp.disturbance import disturbance_sample
 from workbench.grasp.task_selection import (
     CoverageScore,
@@ -37,14 +39,7 @@ from workbench.grasp.task_selection import (
 )
 from workbench.report import Parameter
 from workbench.sim import QualitySettings, SearchGrid, SimObject, thumb_constrained_search
-from workbench.sim.arm_effort import Arm, Payload, manipulator_effort
-from workbench.sim.task_execution import (
-    arm_link_positions,
-    place_motion,
-    resample_motion,
-    start_configuration,
-    tool_in_hand,
-)
+from workbench.sim.task_execution import execute_grasp, task_motion, tool_in_hand
 from workbench.viz import task_figures as figures
 from workbench.viz.rerun import log_markdown
 from workbench.viz.task_rerun import log_arm_motion, log_tool_motion
@@ -111,76 +106,20 @@ PARAMETERS = {
 }
 
 
-def _disturbances(item: tuple[str, str, bool]) -> np.ndarray:
-    dataset_path, recording_id, gravity = item
-    recording = Dataset.open(dataset_path).read(recording_id)
+def _disturbances(recording, gravity: bool) -> np.ndarray:
     demo = demonstration(recording.samples, recording.meta.extra, include_gravity=gravity)
     return demo.disturbances if gravity else demo.disturbances[demo.contact]
 
 
-def _effort(item: dict) -> dict:
-    motion, grasp, tool, params = (
-        item["motion"],
-        item["grasp"],
-        make_object(item["tool"]),
-        item["params"],
-    )
-    with Arm(
-        position_tolerance_m=params["ik_position_tolerance_m"],
-        orientation_tolerance_rad=np.radians(params["ik_orientation_tolerance_deg"]),
-    ) as arm:
-        start, p_err, _ = start_configuration(
-            arm,
-            motion["positions"][0],
-            motion["quaternions"][0],
-            *grasp,
-            np.array(params["start_seeds"]),
-        )
-        effort = manipulator_effort(
-            arm,
-            motion["time_s"],
-            motion["positions"],
-            motion["quaternions"],
-            *grasp,
-            payload=Payload(tool.mass, np.array(tool.center_mass), np.array(tool.inertia)),
-            task_wrench_tool=motion["disturbances"],
-            initial_q=start,
-        )
-        links = arm_link_positions(arm, effort.q) if effort.feasible else None
-    return {
-        "feasible": effort.feasible,
-        "reason": effort.reason,
-        "q_e": effort.q_e,
-        "links": links,
-        "tau_rms_nm": float(np.sqrt(np.mean(effort.tau**2))) if effort.feasible else np.nan,
-    }
-
-
-def task_motion(dataset: Dataset, recording_id: str, task: dict, params: dict) -> dict:
-    """The executed part of a demonstration, moved into the arm's workspace."""
-    recording = dataset.read(recording_id)
+def _motion(recording, spec: dict, params: dict):
     demo = demonstration(recording.samples, recording.meta.extra, include_gravity=False)
-    lo, hi = task["window_s"]
-    keep = (demo.time_s >= lo) & (demo.time_s <= hi)
-    tool = make_object(task["tool"])
-    time_s, positions, quaternions, disturbances = resample_motion(
-        demo.time_s[keep] - demo.time_s[keep][0],
-        demo.positions[keep],
-        demo.quaternions[keep],
-        demo.disturbances[keep],
+    return task_motion(
+        demo,
+        spec["window_s"],
+        make_object(spec["tool"]).center_mass,
         params["ik_rate_hz"],
+        params["workspace_point_m"],
     )
-    positions, offset = place_motion(
-        positions, quaternions, tool.center_mass, params["workspace_point_m"]
-    )
-    return {
-        "recording_id": recording_id,
-        "time_s": time_s,
-        "positions": positions,
-        "quaternions": quaternions,
-        "disturbances": disturbances,
-        "offset": offset,
-    }
 
 
 def run(ctx) -> None:
@@ -191,12 +130,10 @@ def run(ctx) -> None:
     reference = ctx.reference("manipulator_effort_001.csv")
     tables, motions, tools = [], {}, {}
     for i, (task, spec) in enumerate(params["tasks"].items()):
-        ids = catalog[catalog.task == task].recording_id
+        rows = catalog[catalog.task == task]
         pooled = np.vstack(
-            ctx.map(
-                _disturbances,
-                [(str(dataset.path), rid, spec["gravity"]) for rid in ids],
-                desc=f"{task} recordings",
+            ctx.map_recordings(
+                _disturbances, dataset, rows, spec["gravity"], desc=f"{task} recordings"
             )
         )
         observations, _ = disturbance_sample(
@@ -240,7 +177,7 @@ def run(ctx) -> None:
             .head(params["n_candidates"])
             .reset_index(drop=True)
         )
-        motion = task_motion(dataset, ids.iloc[0], spec, params)
+        motion = _motion(dataset.read(rows.recording_id.iloc[0]), spec, params)
         grasps = [
             tool_in_hand(
                 r[["x_m", "y_m", "z_m"]].to_numpy(float),
@@ -248,25 +185,26 @@ def run(ctx) -> None:
             )
             for _, r in top.iterrows()
         ]
-        efforts = ctx.map(
-            _effort,
-            [
-                {"motion": motion, "grasp": g, "tool": spec["tool"], "params": params}
-                for g in grasps
-            ],
-            desc=f"{task} effort",
+        execute = partial(
+            execute_grasp,
+            motion,
+            tool=tool,
+            start_seeds=params["start_seeds"],
+            position_tolerance_m=params["ik_position_tolerance_m"],
+            orientation_tolerance_rad=np.radians(params["ik_orientation_tolerance_deg"]),
         )
+        efforts = ctx.map(execute, grasps, desc=f"{task} effort")
         table = top.assign(
             task=task,
             grasp=np.arange(1, len(top) + 1),
             k0=k_0,
-            feasible=[e["feasible"] for e in efforts],
-            reason=[e["reason"] for e in efforts],
-            q_e=[e["q_e"] for e in efforts],
-            tau_rms_nm=[e["tau_rms_nm"] for e in efforts],
+            feasible=[e.feasible for e in efforts],
+            reason=[e.reason for e in efforts],
+            q_e=[e.q_e for e in efforts],
+            tau_rms_nm=[e.tau_rms_nm for e in efforts],
         )
         tables.append(table)
-        motions[task] = (motion, grasps, [e["links"] for e in efforts])
+        motions[task] = (rows.recording_id.iloc[0], motion, [e.links for e in efforts])
         tools[task] = tool
     grasps_table = pd.concat(tables, ignore_index=True)
     columns = [
@@ -299,14 +237,14 @@ def run(ctx) -> None:
             [
                 {
                     "task": t,
-                    "recording_id": m["recording_id"],
-                    "duration_s": m["time_s"][-1],
-                    "n_samples": len(m["time_s"]),
-                    "offset_x_m": m["offset"][0],
-                    "offset_y_m": m["offset"][1],
-                    "offset_z_m": m["offset"][2],
+                    "recording_id": rid,
+                    "duration_s": m.time_s[-1],
+                    "n_samples": len(m.time_s),
+                    "offset_x_m": m.offset[0],
+                    "offset_y_m": m.offset[1],
+                    "offset_z_m": m.offset[2],
                 }
-                for t, (m, _, _) in motions.items()
+                for t, (rid, m, _) in motions.items()
             ]
         ),
         "Executed tool motion per task and the translation that puts it in the arm's workspace",
@@ -337,7 +275,9 @@ def run(ctx) -> None:
         weighted[["task", "grasp", "q_w", "q_e", "feasible", "score", "chosen"]],
         f"Weighted sum {params['weight']} Q_w' + {1 - params['weight']:.2g} (1 - Q_e') over the feasible candidates",
     )
-    chosen = chosen_table(grasps_table, two_stage, weighted, reference)
+    chosen = chosen_per_rule(grasps_table, two_stage, weighted).join(
+        reference.set_index("task"), on="task"
+    )
     ctx.table(
         "chosen", chosen, "Chosen grasp per task and rule, beside the paper's orders (Fig. 5)"
     )
@@ -375,18 +315,18 @@ def run(ctx) -> None:
             f"LR Mate 200iC of paper 001.\n\nParameters: `{params}`",
         )
         step = params["rerun_stride"]
-        for task, (motion, _grasps, links) in motions.items():
+        for task, (_rid, motion, links) in motions.items():
             tool = tools[task]
             log_tool_motion(
                 stream,
                 f"world/{task}/tool",
                 tool.mesh.vertices,
                 tool.mesh.faces,
-                motion["time_s"][::step],
-                motion["positions"][::step],
-                motion["quaternions"][::step],
+                motion.time_s[::step],
+                motion.positions[::step],
+                motion.quaternions[::step],
                 tool.center_mass,
-                motion["disturbances"][::step],
+                motion.disturbances[::step],
                 series=f"series/{task}/force",
             )
             picks = chosen[chosen.task == task].grasp.dropna().astype(int).unique()
@@ -395,48 +335,13 @@ def run(ctx) -> None:
                     log_arm_motion(
                         stream,
                         f"world/{task}/arm/grasp_{grasp}",
-                        motion["time_s"][::step],
+                        motion.time_s[::step],
                         links[grasp - 1][::step],
-                        motion["positions"][::step],
-                        motion["quaternions"][::step],
+                        motion.positions[::step],
+                        motion.quaternions[::step],
                         tool.mesh.vertices,
                         tool.mesh.faces,
                     )
-
-
-def chosen_table(
-    grasps: pd.DataFrame, two_stage: pd.DataFrame, weighted: pd.DataFrame, reference: pd.DataFrame
-) -> pd.DataFrame:
-    """Per task: the grasp chosen by Q_w alone, by Q_e alone (feasible), by the two-stage rule and the weighted sum."""
-    rows = []
-    for task, group in grasps.groupby("task", sort=False):
-        feasible = group[group.feasible]
-        picks = {
-            "q_w": group.sort_values("q_w", ascending=False).iloc[0],
-            "q_e": feasible.sort_values("q_e").iloc[0] if len(feasible) else None,
-            "two_stage": _chosen(two_stage, task),
-            "weighted": _chosen(weighted, task),
-        }
-        for rule, row in picks.items():
-            rows.append(
-                {
-                    "task": task,
-                    "rule": rule,
-                    "grasp": np.nan if row is None else int(row.grasp),
-                    "q_w": np.nan if row is None else row.q_w,
-                    "q_e": np.nan if row is None else row.q_e,
-                    "epsilon": np.nan if row is None else row.epsilon,
-                    "n_feasible": int(len(feasible)),
-                    "n_candidates": int(len(group)),
-                }
-            )
-    table = pd.DataFrame(rows)
-    return table.join(reference.set_index("task"), on="task")
-
-
-def _chosen(selection: pd.DataFrame, task: str) -> pd.Series | None:
-    rows = selection[(selection.task == task) & selection.chosen]
-    return rows.iloc[0] if len(rows) else None
 
 
 def discussion(grasps: pd.DataFrame, chosen: pd.DataFrame, corr: pd.DataFrame) -> str:

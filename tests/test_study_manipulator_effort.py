@@ -16,6 +16,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import compose_poses
+from workbench.grasp.chosen_grasps import chosen_per_rule
+from workbench.grasp.task_selection import Demonstration
 from workbench.report import run_study
 from workbench.sim.arm_effort import Arm, end_effector_trajectory
 from workbench.sim.task_execution import (
@@ -23,6 +25,7 @@ from workbench.sim.task_execution import (
     place_motion,
     resample_motion,
     start_configuration,
+    task_motion,
     tool_in_hand,
 )
 from workbench.synth.pipeline import make_datasets
@@ -79,6 +82,46 @@ def test_resample_motion_keeps_samples_and_interpolates():
         resample_motion(t[::-1], positions, quaternions, wrenches, 40.0)
     with pytest.raises(ValueError):
         resample_motion(t, positions, quaternions, wrenches, 0.0)
+
+
+def test_task_motion_cuts_resamples_and_places_the_window():
+    t = np.arange(11) * 0.1
+    positions = np.column_stack([t, np.zeros(11), np.zeros(11)])
+    quaternions = np.tile([0.0, 0.0, 0.0, 1.0], (11, 1))
+    disturbances = np.column_stack([t, np.zeros((11, 5))])
+    demo = Demonstration(t, positions, quaternions, disturbances, np.ones(11, dtype=bool))
+    com, target = np.array([0.0, 0.0, 0.1]), np.array([0.3, 0.0, 0.2])
+    motion = task_motion(demo, (0.15, 0.65), com, 20.0, target)
+    assert np.allclose(motion.time_s, np.arange(9) * 0.05)  # from 0, over the 0.4 s window
+    assert np.allclose(motion.disturbances[[0, -1], 0], [0.2, 0.6])  # the window's samples
+    assert np.allclose((motion.positions + com).mean(axis=0), target)
+    unplaced = np.column_stack([motion.time_s + 0.2, np.zeros((9, 2))])
+    assert np.allclose(motion.positions - motion.offset, unplaced)
+
+
+def test_chosen_per_rule_puts_each_rule_s_choice_beside_the_others():
+    grasps = pd.DataFrame(
+        {
+            "task": ["a", "a", "a", "b"],
+            "grasp": [1, 2, 3, 1],
+            "q_w": [0.9, 0.8, 0.7, 0.5],
+            "q_e": [np.nan, 2.0, 1.0, np.nan],
+            "epsilon": [0.1, 0.2, 0.3, 0.4],
+            "feasible": [False, True, True, False],
+        }
+    )
+    two_stage = grasps.assign(chosen=[False, True, False, False])
+    weighted = grasps.assign(chosen=[False, False, True, False])
+    chosen = chosen_per_rule(grasps, two_stage, weighted).set_index(["task", "rule"])
+    assert chosen.loc[("a", "q_w"), "grasp"] == 1 and chosen.loc[("a", "q_e"), "grasp"] == 3
+    assert chosen.loc[("a", "two_stage"), "grasp"] == 2
+    assert chosen.loc[("a", "weighted"), "q_e"] == 1.0
+    assert (
+        chosen.loc[("a", "q_w"), "n_feasible"] == 2
+        and chosen.loc[("a", "q_w"), "n_candidates"] == 3
+    )
+    assert chosen.loc[("b", "q_w"), "grasp"] == 1
+    assert chosen.loc[["b"]].drop(index=("b", "q_w")).grasp.isna().all()  # nothing feasible in b
 
 
 def test_start_configuration_reaches_a_reachable_pose_and_links_follow():

@@ -16,6 +16,9 @@ fixed before that, and this module fixes them the same way for every grasp:
   that seed, so the first pose is solved from several seeds, each refined by
   repeated solves, and the closest solution is kept (:func:`start_configuration`).
 
+:func:`task_motion` cuts the executed part out of a demonstration, resamples it
+and places it; :func:`execute_grasp` runs it with one grasp on a fresh arm.
+
 References
 ----------
 .. [1] Paper 001, Sec. II-C (wrist motion from the grasp and the instrument
@@ -24,19 +27,27 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.interpolate import interp1d
 from scipy.spatial.transform import Rotation, Slerp
 
-from workbench.geometry import invert_pose
-from workbench.sim.arm_effort import Arm, end_effector_trajectory
+from workbench.geometry import RigidObject, invert_pose
+from workbench.grasp.task_selection import Demonstration
+from workbench.sim.arm_effort import Arm, Payload, end_effector_trajectory, manipulator_effort
 from workbench.sim.engine import pybullet
 
 __all__ = [
+    "GraspExecution",
+    "TaskMotion",
     "arm_link_positions",
+    "execute_grasp",
     "place_motion",
     "resample_motion",
     "start_configuration",
+    "task_motion",
     "tool_in_hand",
 ]
 
@@ -216,3 +227,143 @@ def arm_link_positions(arm: Arm, q: np.ndarray) -> np.ndarray:
             )
             out[i, j + 1] = state[4]
     return out
+
+
+@dataclass(frozen=True)
+class TaskMotion:
+    """The tool motion an arm executes: resampled, and placed in the arm's workspace.
+
+    Attributes
+    ----------
+    time_s, positions, quaternions, disturbances
+        ``(T,)``, ``(T, 3)``, ``(T, 4)``, ``(T, 6)``: times from 0, the tool frame's pose in
+        the arm's base frame, and the disturbances on the tool (tool frame, N and N·m).
+    offset
+        ``(3,)`` translation that put the motion in the workspace (:func:`place_motion`), m.
+    """
+
+    time_s: np.ndarray
+    positions: np.ndarray
+    quaternions: np.ndarray
+    disturbances: np.ndarray
+    offset: np.ndarray
+
+
+def task_motion(
+    demo: Demonstration,
+    window_s: tuple[float, float],
+    center_of_mass_m: np.ndarray,
+    rate_hz: float,
+    target_m: np.ndarray,
+) -> TaskMotion:
+    """The part of a demonstration an arm executes, resampled and moved into its workspace.
+
+    Parameters
+    ----------
+    demo
+        The demonstration (:func:`workbench.grasp.task_selection.demonstration`).
+    window_s
+        ``(start, end)``: the samples kept, s of the demonstration's time (both ends included).
+    center_of_mass_m : array_like, shape (3,)
+        The tool's centre of mass in the tool frame, m.
+    rate_hz
+        Sample rate of the executed motion (:func:`resample_motion`).
+    target_m : array_like, shape (3,)
+        Where the motion's mean centre of mass goes in the arm's base frame (:func:`place_motion`), m.
+
+    Returns
+    -------
+    TaskMotion
+    """
+    lo, hi = window_s
+    keep = (demo.time_s >= lo) & (demo.time_s <= hi)
+    time_s, positions, quaternions, disturbances = resample_motion(
+        demo.time_s[keep] - demo.time_s[keep][0],
+        demo.positions[keep],
+        demo.quaternions[keep],
+        demo.disturbances[keep],
+        rate_hz,
+    )
+    positions, offset = place_motion(positions, quaternions, center_of_mass_m, target_m)
+    return TaskMotion(time_s, positions, quaternions, disturbances, offset)
+
+
+@dataclass(frozen=True)
+class GraspExecution:
+    """One grasp carried through a task motion by the arm.
+
+    Attributes
+    ----------
+    feasible
+        Whether the arm follows the whole motion.
+    reason
+        Why not, if it does not.
+    q_e
+        Manipulator effort (:func:`~workbench.sim.arm_effort.manipulator_effort`).
+    tau_rms_nm
+        Root mean square joint torque, N·m (NaN if infeasible).
+    links
+        ``(T, n_joints + 1, 3)`` link origins along the motion (:func:`arm_link_positions`),
+        None if infeasible.
+    """
+
+    feasible: bool
+    reason: str
+    q_e: float
+    tau_rms_nm: float
+    links: np.ndarray | None
+
+
+def execute_grasp(
+    motion: TaskMotion,
+    grasp: tuple[np.ndarray, np.ndarray],
+    tool: RigidObject,
+    *,
+    start_seeds: Sequence[Sequence[float]],
+    position_tolerance_m: float,
+    orientation_tolerance_rad: float,
+) -> GraspExecution:
+    """The effort of one grasp along a task motion, on an arm of its own.
+
+    Parameters
+    ----------
+    motion
+        The executed motion (:func:`task_motion`).
+    grasp
+        The tool's pose in the end-effector frame (:func:`tool_in_hand`).
+    tool
+        The grasped tool (its mass, centre of mass and inertia are the payload).
+    start_seeds
+        Joint configurations the first pose is solved from (:func:`start_configuration`).
+    position_tolerance_m, orientation_tolerance_rad
+        How closely inverse kinematics must reach each wrist pose (:class:`~workbench.sim.arm_effort.Arm`).
+
+    Returns
+    -------
+    GraspExecution
+    """
+    with Arm(
+        position_tolerance_m=position_tolerance_m,
+        orientation_tolerance_rad=orientation_tolerance_rad,
+    ) as arm:
+        start, _, _ = start_configuration(
+            arm, motion.positions[0], motion.quaternions[0], *grasp, np.array(start_seeds)
+        )
+        effort = manipulator_effort(
+            arm,
+            motion.time_s,
+            motion.positions,
+            motion.quaternions,
+            *grasp,
+            payload=Payload(tool.mass, np.array(tool.center_mass), np.array(tool.inertia)),
+            task_wrench_tool=motion.disturbances,
+            initial_q=start,
+        )
+        links = arm_link_positions(arm, effort.q) if effort.feasible else None
+    return GraspExecution(
+        feasible=effort.feasible,
+        reason=effort.reason,
+        q_e=effort.q_e,
+        tau_rms_nm=float(np.sqrt(np.mean(effort.tau**2))) if effort.feasible else np.nan,
+        links=links,
+    )
