@@ -51,8 +51,8 @@ from workbench.sim import (
     simulate_grasp,
     unconstrained_search,
 )
+from workbench.sim.execution_clearance import clear_grasps, grasp_descriptors
 from workbench.sim.replay import planned_grasp, replay_grasps
-from workbench.sim.table_clearance import table_clearance
 from workbench.viz import planning_figures as figures
 from workbench.viz.rerun import log_markdown
 from workbench.viz.sim_rerun import SimulationRecorder, log_search
@@ -121,76 +121,15 @@ def distribution(params: dict) -> PlanarPoseDistribution:
 
 
 def select_grasps(name: str, candidates: pd.DataFrame, params: dict) -> tuple[pd.DataFrame, dict]:
-    """The best force-closure grasp of each of the best approach directions whose hand clears the table.
-
-    The planner keeps the open hand of its approach and the closed hand above
-    the table; the execution starts ``approach_distance_m`` behind the grasp
-    pose with the fingers ``open_margin_deg`` more open
-    (:meth:`~workbench.sim.planned.PlannedGrasp.dynamic`), so that preshape
-    must clear the table at both ends of the (straight) simulated approach too.
-    ``table_clearance_m`` is the smallest of these clearances.
-
-    Returns the chosen grasps and the counts of candidates, candidates the
-    planner rejected below the table, force-closure candidates and those whose
-    execution also clears the table.
-    """
-    obj, margin = _object(name, params), np.radians(params["open_margin_deg"])
-    behind = DynamicsSettings().approach_distance_m
-    closure = candidates[(candidates["status"] == "ok") & candidates["force_closure"]]
-    clearances = []
-    for _, record in closure.iterrows():
-        plan = planned_grasp(record, UNCONSTRAINED)
-        start = plan.wrist.copy()
-        start[:3, 3] -= behind * start[:3, 2]
-        preshape = plan.preshape(BARRETT_BH8, margin)
-        clearances.append(
-            min(
-                record["table_clearance_m"],
-                *(
-                    table_clearance(obj, wrist, spread=plan.spread, thetas=preshape)
-                    for wrist in (plan.wrist, start)
-                ),
-            )
-        )
-    closure = closure.assign(table_clearance_m=clearances)
-    clear = closure[closure["table_clearance_m"] >= params["min_table_clearance_m"]]
-    best = clear.sort_values("epsilon", ascending=False, kind="stable").drop_duplicates("direction")
-    counts = {
-        "object": name,
-        "n_candidates": len(candidates),
-        "n_below_table": int((candidates["status"] == "table").sum()),
-        "n_force_closure": len(closure),
-        "n_clear_of_table": len(clear),
-        "n_directions_clear": clear["direction"].nunique(),
-    }
-    return best.head(params["grasps_per_object"]).assign(object=name).reset_index(drop=True), counts
-
-
-def descriptors(grasps: pd.DataFrame) -> pd.DataFrame:
-    """Paper 002 Sec. 4 grasp descriptors: type, preshape, start pose and approach direction (object frame)."""
-    rows = []
-    for _, g in grasps.iterrows():
-        plan = planned_grasp(g, UNCONSTRAINED)
-        approach = plan.wrist[:3, 2]
-        rows.append(
-            {
-                "label": g.label,
-                "object": g.object,
-                "grasp_type": "unconstrained (all fingers)",
-                "spread_deg": g.spread_deg,
-                "approach_x": approach[0],
-                "approach_y": approach[1],
-                "approach_z": approach[2],
-                "roll_deg": g.roll_deg,
-                "wrist_x_m": g.x_m,
-                "wrist_y_m": g.y_m,
-                "wrist_z_m": g.z_m,
-                "standoff_m": g.standoff_m,
-                "static_epsilon": g.epsilon,
-                "table_clearance_m": g.table_clearance_m,
-            }
-        )
-    return pd.DataFrame(rows)
+    """The grasps of one object to simulate, and the planner's counts (:func:`clear_grasps`)."""
+    best, counts = clear_grasps(
+        _object(name, params),
+        candidates,
+        min_clearance_m=params["min_table_clearance_m"],
+        n_grasps=params["grasps_per_object"],
+        open_margin=np.radians(params["open_margin_deg"]),
+    )
+    return best.assign(object=name).reset_index(drop=True), {"object": name, **counts}
 
 
 def success_vs_paper(summary: pd.DataFrame, reference: pd.DataFrame) -> pd.DataFrame:
@@ -281,7 +220,7 @@ def run(ctx) -> None:
     )
     ctx.table(
         "grasps",
-        descriptors(grasps),
+        grasp_descriptors(grasps),
         "Grasp descriptors (paper 002 Sec. 4) of the simulated grasps, object frame",
     )
     if grasps.empty:

@@ -8,6 +8,7 @@ import pytest
 
 from workbench.geometry import make_object
 from workbench.sim import BARRETT_BH8, DynamicWorld, SimObject, unconstrained_search
+from workbench.sim.execution_clearance import clear_grasps, execution_clearance, grasp_descriptors
 from workbench.sim.replay import record_configuration
 from workbench.sim.table_clearance import table_clearance
 
@@ -95,3 +96,27 @@ def test_standoffs_back_the_hand_off_along_the_approach(sphere):
 def test_bad_arguments_are_refused(sphere, bad):
     with pytest.raises(ValueError):
         unconstrained_search(sphere, n_directions=2, n_rolls=1, **bad)
+
+
+def test_clear_grasps_keep_the_best_of_each_direction_whose_execution_clears_the_table(
+    sphere, on_table
+):
+    margin = np.radians(20.0)
+    grasps, counts = clear_grasps(
+        sphere, on_table, min_clearance_m=CLEARANCE, n_grasps=3, open_margin=margin
+    )
+    closure = on_table[(on_table["status"] == "ok") & on_table["force_closure"]]
+    assert counts["n_candidates"] == len(on_table) and counts["n_force_closure"] == len(closure)
+    assert counts["n_below_table"] == int((on_table["status"] == "table").sum())
+    assert 0 < len(grasps) <= min(3, counts["n_directions_clear"])
+    assert counts["n_clear_of_table"] <= counts["n_force_closure"]
+    assert grasps["direction"].is_unique and grasps["epsilon"].is_monotonic_decreasing
+    assert (grasps["table_clearance_m"] >= CLEARANCE).all()
+    for _, g in grasps.iterrows():  # the execution can only lower the planner's clearance
+        planned = on_table.loc[g.name, "table_clearance_m"]
+        assert g["table_clearance_m"] == execution_clearance(sphere, on_table.loc[g.name], margin)
+        assert g["table_clearance_m"] <= planned
+    described = grasp_descriptors(grasps.assign(label="g", object="sphere"))
+    approach = described[["approach_x", "approach_y", "approach_z"]].to_numpy()
+    assert np.allclose(np.linalg.norm(approach, axis=1), 1.0)
+    assert (described["static_epsilon"].to_numpy() == grasps["epsilon"].to_numpy()).all()
