@@ -43,7 +43,7 @@ from workbench.sim import (
     thumb_position_robustness,
     unconstrained_search,
 )
-from workbench.sim.demonstration import demonstrated_placement
+from workbench.sim.demonstration import demonstrated_placement, placement_errors
 from workbench.sim.replay import planned_grasp, replay_grasps
 from workbench.sim.scoring import thumb_offset
 from workbench.viz import planning_figures as figures
@@ -201,19 +201,14 @@ def recovery_table(placements: pd.DataFrame, catalog: pd.DataFrame, truth: dict)
     )
     table = table.merge(true, on="source_file", how="left")
     xyz = list("xyz")
-    true_p = table[[f"true_p{a}_m" for a in xyz]].to_numpy()
-    table["measured_error_mm"] = 1e3 * np.linalg.norm(
-        table[[f"measured_{a}_m" for a in xyz]].to_numpy() - true_p, axis=1
+    errors = placement_errors(
+        *(
+            table[[pattern.format(a) for a in xyz]].to_numpy()
+            for pattern in ("measured_{}_m", "p{}_m", "d{}", "true_p{}_m", "true_d{}")
+        )
     )
-    table["surface_error_mm"] = 1e3 * np.linalg.norm(
-        table[[f"p{a}_m" for a in xyz]].to_numpy() - true_p, axis=1
-    )
-    cosine = np.sum(
-        table[[f"d{a}" for a in xyz]].to_numpy() * table[[f"true_d{a}" for a in xyz]].to_numpy(),
-        axis=1,
-    )
-    table["direction_error_deg"] = np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0)))
-    return table
+    names = ("measured_error_mm", "surface_error_mm", "direction_error_deg")
+    return table.assign(**dict(zip(names, errors)))
 
 
 def best_table(
@@ -222,25 +217,14 @@ def best_table(
     """Per object and grasp type: the thumb-constrained search beside the unconstrained baseline."""
     rows = []
     for (_, pair), result, baseline_offset in zip(pairs.iterrows(), results, baseline_offsets):
-        best, base = result.best, baselines[pair.object]
-        valid = result.candidates["status"] == "ok"
+        base = baselines[pair.object]
         rows.append(
             {
                 "object": pair.object,
                 "human_grasp_type": pair.grasp_type,
                 "robot_grasp_type": pair.robot_type,
                 "recording_id": pair.recording_id,
-                "n_evaluated": result.n_evaluated,
-                "n_valid": int(valid.sum()),
-                "n_stable": int(result.candidates["stable"].sum()),
-                "search_s": result.elapsed_s,
-                "best_epsilon": np.nan if best is None else best["epsilon"],
-                "best_volume": np.nan if best is None else best["volume"],
-                "best_stable": False if best is None else bool(best["stable"]),
-                "best_theta33_deg": np.nan if best is None else best["theta33_deg"],
-                "best_theta3_deg": np.nan if best is None else best["theta3_deg"],
-                "best_spread_deg": np.nan if best is None else best["spread_deg"],
-                "thumb_offset_mm": np.nan if best is None else 1e3 * best["thumb_offset_m"],
+                **result.summary(),
                 "baseline_n_evaluated": base.n_evaluated,
                 "baseline_s": base.elapsed_s,
                 "baseline_best_epsilon": np.nan if base.best is None else base.best["epsilon"],

@@ -19,7 +19,7 @@ from workbench.sim import (
     SimObject,
     thumb_constrained_search,
 )
-from workbench.sim.demonstration import body_prefix
+from workbench.sim.demonstration import body_prefix, placement_errors
 from workbench.sim.replay import planned_grasp, record_configuration, replay_grasps
 from workbench.sim.scoring import thumb_offset
 from workbench.sim.table_clearance import table_clearance
@@ -155,3 +155,16 @@ def test_body_prefix_from_the_capture_names():
     assert body_prefix(recording, "object") == "cup" and body_prefix(recording, "THUMB") == "thumb"
     with pytest.raises(ValueError, match="rigid bodies: \\['Object', 'Thumb'\\]"):
         body_prefix(recording, "Thumb:Marker1")
+
+
+def test_placement_errors_are_distances_and_angles():
+    true_point = np.array([[0.0, 0.0, 0.04], [0.03, 0.0, 0.0]])
+    measured = true_point + [[0.0, 0.0, 0.01], [0.003, 0.004, 0.0]]
+    on_surface = true_point + [[0.002, 0.0, 0.0], [0.0, 0.0, 0.0]]
+    true_direction = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    direction = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0 + 1e-12]])  # rounding past 1 is clipped
+    measured_mm, surface_mm, angle_deg = placement_errors(
+        measured, on_surface, direction, true_point, true_direction
+    )
+    assert np.allclose(measured_mm, [10.0, 5.0]) and np.allclose(surface_mm, [2.0, 0.0])
+    assert np.allclose(angle_deg, [90.0, 0.0])

@@ -15,6 +15,7 @@ from workbench.sim import (
     PlannedGrasp,
     QualitySettings,
     SearchGrid,
+    SearchResult,
     SimObject,
     grasp_quality,
     grasp_type,
@@ -81,6 +82,21 @@ def test_antipodal_precision_grasp_of_a_sphere_is_stable(precision):
     assert not best["palm_contact"]
     assert best["theta_F1_deg"] == pytest.approx(best["theta_F2_deg"], abs=0.5)
     assert precision.candidates["stable"].sum() > 10
+
+
+def test_summary_is_the_search_in_one_row(precision):
+    summary, best = precision.summary(), precision.best
+    assert summary["n_evaluated"] == precision.n_evaluated
+    assert summary["n_valid"] == int((precision.candidates["status"] == "ok").sum())
+    assert summary["n_stable"] == int(precision.candidates["stable"].sum())
+    assert summary["search_s"] == precision.elapsed_s
+    assert summary["best_epsilon"] == best["epsilon"] and summary["best_stable"]
+    assert summary["thumb_offset_mm"] == pytest.approx(1e3 * best["thumb_offset_m"])
+    none_valid = SearchResult(
+        precision.candidates.assign(status="rejected"), "precision", precision.elapsed_s
+    ).summary()
+    assert none_valid["n_valid"] == 0 and not none_valid["best_stable"]
+    assert np.isnan(none_valid["best_epsilon"]) and np.isnan(none_valid["thumb_offset_mm"])
 
 
 def test_ranking_and_palm_rules(precision, sphere):

@@ -26,7 +26,7 @@ from workbench.data import Recording
 from workbench.io.mocap_derived import thumb_placement
 from workbench.sim.surface import surface_points_normals
 
-__all__ = ["DemonstratedPlacement", "body_prefix", "demonstrated_placement"]
+__all__ = ["DemonstratedPlacement", "body_prefix", "demonstrated_placement", "placement_errors"]
 
 
 @dataclass(frozen=True)
@@ -124,3 +124,33 @@ def demonstrated_placement(
     length = np.linalg.norm(tangent)
     direction = tangent / length if length > 1e-6 else nan
     return DemonstratedPlacement(measured.point_m, point[0], normal[0], direction, measured.time_s)
+
+
+def placement_errors(
+    measured_m: ArrayLike,
+    point_m: ArrayLike,
+    direction: ArrayLike,
+    true_point_m: ArrayLike,
+    true_direction: ArrayLike,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """How far recovered thumb placements lie from the true ones.
+
+    Parameters
+    ----------
+    measured_m, point_m, direction : array_like, shape (n, 3)
+        Recovered placements (:class:`DemonstratedPlacement`): measured point, point on the
+        surface and thumb direction, object frame.
+    true_point_m, true_direction : array_like, shape (n, 3)
+        The true placements.
+
+    Returns
+    -------
+    measured_error_mm, surface_error_mm, direction_error_deg : numpy.ndarray, shape (n,)
+        Distances of the measured point and of the surface point to the true point, mm, and the
+        angle between the directions, degrees.
+    """
+    true_point = np.asarray(true_point_m)
+    measured_error = 1e3 * np.linalg.norm(np.asarray(measured_m) - true_point, axis=1)
+    surface_error = 1e3 * np.linalg.norm(np.asarray(point_m) - true_point, axis=1)
+    cosine = np.sum(np.asarray(direction) * np.asarray(true_direction), axis=1)
+    return measured_error, surface_error, np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0)))

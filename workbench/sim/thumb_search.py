@@ -259,6 +259,32 @@ class SearchResult:
         valid = self.candidates[self.candidates["status"] == "ok"]
         return valid.iloc[0] if len(valid) else None
 
+    def summary(self) -> dict[str, float | int | bool]:
+        """The search in one row: candidates evaluated, valid and stable, time, and the best candidate.
+
+        Returns
+        -------
+        dict
+            ``n_evaluated``, ``n_valid``, ``n_stable``, ``search_s``, then of the best candidate
+            ``best_epsilon``, ``best_volume``, ``best_stable``, ``best_theta33_deg``,
+            ``best_theta3_deg``, ``best_spread_deg`` and ``thumb_offset_mm`` (its thumb's
+            distance to the placement); NaN (``best_stable`` False) when no candidate is valid.
+        """
+        best = self.best
+        return {
+            "n_evaluated": self.n_evaluated,
+            "n_valid": int((self.candidates["status"] == "ok").sum()),
+            "n_stable": int(self.candidates["stable"].sum()),
+            "search_s": self.elapsed_s,
+            "best_epsilon": np.nan if best is None else best["epsilon"],
+            "best_volume": np.nan if best is None else best["volume"],
+            "best_stable": False if best is None else bool(best["stable"]),
+            "best_theta33_deg": np.nan if best is None else best["theta33_deg"],
+            "best_theta3_deg": np.nan if best is None else best["theta3_deg"],
+            "best_spread_deg": np.nan if best is None else best["spread_deg"],
+            "thumb_offset_mm": np.nan if best is None else 1e3 * best["thumb_offset_m"],
+        }
+
     def surface(self, placement: int = 0, value: str = "epsilon") -> pd.DataFrame:
         """A quality surface over pitch (rows) and flexion (columns) for one placement (Fig. 21).
 
