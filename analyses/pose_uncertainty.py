@@ -52,10 +52,10 @@ from workbench.sim import (
     unconstrained_search,
 )
 from workbench.sim.execution_clearance import clear_grasps, grasp_descriptors
-from workbench.sim.replay import planned_grasp, replay_grasps
+from workbench.sim.replay import planned_grasp
 from workbench.viz import planning_figures as figures
 from workbench.viz.rerun import log_markdown
-from workbench.viz.sim_rerun import SimulationRecorder, log_search
+from workbench.viz.sim_rerun import SimulationRecorder, log_replayed_search
 
 PARAMETERS = {
     # paper 002, Sec. 3.1 and Fig. 7: primitive shapes (and a superquadric, the paper's object model, Eq. 1-3);
@@ -302,16 +302,12 @@ def run(ctx) -> None:
         log_markdown(stream, "notes", f"# Pose uncertainty\n\nParameters: `{params}`")
         for name in names:
             chosen = grasps[grasps["object"] == name]
-            log_search(
+            log_replayed_search(
                 stream,
                 f"grasps/{name}",
                 BARRETT_BH8,
-                _object(name, params).mesh,
+                _object(name, params),
                 chosen,
-                [
-                    c.contacts
-                    for c in replay_grasps(_object(name, params), [r for _, r in chosen.iterrows()])
-                ],
                 mu=quality.mu,
                 n_edges=quality.n_edges,
             )

@@ -48,7 +48,7 @@ from workbench.sim.replay import planned_grasp, replay_grasps
 from workbench.sim.scoring import thumb_offset
 from workbench.viz import planning_figures as figures
 from workbench.viz.rerun import log_markdown
-from workbench.viz.sim_rerun import log_search
+from workbench.viz.sim_rerun import log_replayed_search, log_search
 
 PARAMETERS = {
     # mocap-default card (Files): the rigid bodies are Motive's `Thumb` and `Object`; the object body's frame is
@@ -440,16 +440,12 @@ def run(ctx) -> None:
         sweep = surface_result.candidates[surface_result.candidates["stage"] == 1].sort_values(
             ["theta33_deg", "theta3_deg"]
         )
-        log_search(
+        log_replayed_search(
             stream,
             f"search/{name}_{gtype}",
             BARRETT_BH8,
-            _object(name, params).mesh,
+            _object(name, params),
             sweep,
-            [
-                g.contacts
-                for g in replay_grasps(_object(name, params), [r for _, r in sweep.iterrows()])
-            ],
             mu=params["mu"],
             n_edges=params["n_edges"],
         )
@@ -457,16 +453,12 @@ def run(ctx) -> None:
             top = result.candidates[result.candidates["status"] == "ok"].head(
                 params["n_logged_best"]
             )
-            log_search(
+            log_replayed_search(
                 stream,
                 f"best/{name}_{human}_{gtype}",
                 BARRETT_BH8,
-                _object(name, params).mesh,
+                _object(name, params),
                 top,
-                [
-                    g.contacts
-                    for g in replay_grasps(_object(name, params), [r for _, r in top.iterrows()])
-                ],
                 mu=params["mu"],
                 n_edges=params["n_edges"],
             )

@@ -21,7 +21,13 @@ from workbench.sim import (
 from workbench.sim.closing import Contacts
 from workbench.sim.replay import record_configuration, replay_grasps
 from workbench.viz.rerun import read_rrd, study_recording
-from workbench.viz.sim_rerun import SimulationRecorder, cone_strips, log_contacts, log_search
+from workbench.viz.sim_rerun import (
+    SimulationRecorder,
+    cone_strips,
+    log_contacts,
+    log_replayed_search,
+    log_search,
+)
 
 H = BARRETT_BH8
 
@@ -108,6 +114,28 @@ def test_search_round_trip(tmp_path, sphere, search):
     assert [len(s) for s in strips] == [9 * len(c.contacts) for c in closed]
     epsilon = [v[0] for v in _column(chunks["/series/scene/epsilon"], "Scalars:scalars")]
     assert np.allclose(epsilon, candidates["epsilon"])
+
+
+def test_replayed_search_logs_the_replayed_contacts(tmp_path, sphere, search):
+    candidates = search.candidates[search.candidates["status"] == "ok"].head(3)
+    closed = replay_grasps(sphere, [r for _, r in candidates.iterrows()])
+    paths = {"given": tmp_path / "given.rrd", "replayed": tmp_path / "replayed.rrd"}
+    with study_recording("test", paths["given"]) as stream:
+        log_search(
+            stream, "scene", H, sphere.mesh, candidates, [c.contacts for c in closed], mu=0.9
+        )
+    with study_recording("test", paths["replayed"]) as stream:
+        end = log_replayed_search(stream, "scene", H, sphere, candidates, mu=0.9)
+    assert end == len(candidates)
+    given, replayed = (read_rrd(path) for path in paths.values())
+    for entity, column in (
+        ("/scene/hand/contacts", "Points3D:positions"),
+        ("/scene/hand/contacts/cones", "LineStrips3D:strips"),
+    ):
+        logged = _column(replayed[entity], column)
+        assert len(logged) == len(candidates)
+        for a, b in zip(_column(given[entity], column), logged):
+            assert np.array_equal(np.asarray(a, dtype=object), np.asarray(b, dtype=object))
 
 
 def test_log_search_checks_lengths(tmp_path, sphere, search):

@@ -34,7 +34,8 @@ from workbench.grasp import friction_cone_edges
 from workbench.sim import HandSpec, hand_link_poses
 from workbench.sim.closing import Contacts
 from workbench.sim.dynamics import DynamicWorld
-from workbench.sim.replay import record_configuration
+from workbench.sim.replay import record_configuration, replay_grasps
+from workbench.sim.world import SimObject
 from workbench.viz.rerun import log_arrows, log_mesh, log_points
 
 __all__ = [
@@ -44,6 +45,7 @@ __all__ = [
     "log_hand_geometry",
     "log_hand_pose",
     "log_object",
+    "log_replayed_search",
     "log_search",
     "log_transform",
 ]
@@ -269,6 +271,47 @@ def log_search(
         stream.log(f"series/{root}/{value}", rr.Scalars([float(record[value])]))
         step += 1
     return step
+
+
+def log_replayed_search(
+    stream: rr.RecordingStream,
+    root: str,
+    hand: HandSpec,
+    obj: SimObject,
+    candidates: pd.DataFrame,
+    *,
+    mu: float,
+    n_edges: int = 8,
+) -> int:
+    """:func:`log_search` of planner rows whose contacts are found by replaying them on ``obj``.
+
+    Parameters
+    ----------
+    root
+        Scene root of this search.
+    hand, obj
+        The hand and the object the rows were planned on (object frame = world frame).
+    candidates
+        Planner rows in the order to show them (:func:`workbench.sim.replay.replay_grasps`).
+    mu, n_edges
+        Friction cone drawn at each contact.
+
+    Returns
+    -------
+    int
+        The step after the last one logged.
+    """
+    closed = replay_grasps(obj, [r for _, r in candidates.iterrows()], hand=hand)
+    return log_search(
+        stream,
+        root,
+        hand,
+        obj.mesh,
+        candidates,
+        [g.contacts for g in closed],
+        mu=mu,
+        n_edges=n_edges,
+    )
 
 
 class SimulationRecorder:
