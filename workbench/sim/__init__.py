@@ -17,6 +17,8 @@ Modules, from the description of the hand to the studies' building blocks:
 * :mod:`~workbench.sim.planned`, :mod:`~workbench.sim.robustness` - size and
   thumb-position errors (003 Sec. 5.4);
   :mod:`~workbench.sim.uncertainty` - pose uncertainty by dynamic sampling (002).
+* :mod:`~workbench.sim.table_clearance`, :mod:`~workbench.sim.execution_clearance` - the hand
+  above the table the object rests on, planned and executed; grasp descriptors (002).
 """
 
 from workbench.sim.baseline import UNCONSTRAINED, approach_directions, unconstrained_search
