@@ -30,9 +30,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from workbench.data import Dataset
+from workbench.data.grasp_types import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
 from workbench.geometry import make_object
-from workbench.recognition.taxonomy import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
 from workbench.report import Parameter
 from workbench.sim import (
     BARRETT_BH8,
@@ -44,12 +43,12 @@ from workbench.sim import (
     thumb_position_robustness,
     unconstrained_search,
 )
-from workbench.sim.demonstration import demonstrated_placement
+from workbench.sim.demonstration import demonstrated_placement, placement_errors
 from workbench.sim.replay import planned_grasp, replay_grasps
 from workbench.sim.scoring import thumb_offset
 from workbench.viz import planning_figures as figures
 from workbench.viz.rerun import log_markdown
-from workbench.viz.sim_rerun import log_search
+from workbench.viz.sim_rerun import log_replayed_search, log_search
 
 PARAMETERS = {
     # mocap-default card (Files): the rigid bodies are Motive's `Thumb` and `Object`; the object body's frame is
@@ -123,31 +122,23 @@ def _grid(params: dict) -> SearchGrid:
     )
 
 
-def _placements(item: tuple[str, list[str], str], params: dict) -> list[dict]:
-    dataset_path, recording_ids, name = item
-    dataset, mesh = Dataset.open(dataset_path), make_object(name, **params["objects"][name]).mesh
-    rows = []
-    for recording_id in recording_ids:
-        recording = dataset.read(recording_id)
-        placement = demonstrated_placement(
-            recording,
-            mesh,
-            thumb_body=params["thumb_body"],
-            object_body=params["object_body"],
-            contact_offset_m=params["contact_offset_m"],
-            thumb_axis=params["thumb_axis"],
-        )
-        rows.append(
-            {
-                "recording_id": recording_id,
-                "source_file": Path(recording.meta.source_path).name,
-                "valid": placement.valid,
-                **{f"measured_{a}_m": v for a, v in zip("xyz", placement.measured_m)},
-                **{f"p{a}_m": v for a, v in zip("xyz", placement.point_m)},
-                **{f"d{a}": v for a, v in zip("xyz", placement.direction)},
-            }
-        )
-    return rows
+def _placement(recording, params: dict) -> dict:
+    mesh = make_object(recording.meta.object, **params["objects"][recording.meta.object]).mesh
+    placement = demonstrated_placement(
+        recording,
+        mesh,
+        thumb_body=params["thumb_body"],
+        object_body=params["object_body"],
+        contact_offset_m=params["contact_offset_m"],
+        thumb_axis=params["thumb_axis"],
+    )
+    return {
+        "source_file": Path(recording.meta.source_path).name,
+        "valid": placement.valid,
+        **{f"measured_{a}_m": v for a, v in zip("xyz", placement.measured_m)},
+        **{f"p{a}_m": v for a, v in zip("xyz", placement.point_m)},
+        **{f"d{a}": v for a, v in zip("xyz", placement.direction)},
+    }
 
 
 def _point(row: pd.Series) -> np.ndarray:
@@ -210,19 +201,14 @@ def recovery_table(placements: pd.DataFrame, catalog: pd.DataFrame, truth: dict)
     )
     table = table.merge(true, on="source_file", how="left")
     xyz = list("xyz")
-    true_p = table[[f"true_p{a}_m" for a in xyz]].to_numpy()
-    table["measured_error_mm"] = 1e3 * np.linalg.norm(
-        table[[f"measured_{a}_m" for a in xyz]].to_numpy() - true_p, axis=1
+    errors = placement_errors(
+        *(
+            table[[pattern.format(a) for a in xyz]].to_numpy()
+            for pattern in ("measured_{}_m", "p{}_m", "d{}", "true_p{}_m", "true_d{}")
+        )
     )
-    table["surface_error_mm"] = 1e3 * np.linalg.norm(
-        table[[f"p{a}_m" for a in xyz]].to_numpy() - true_p, axis=1
-    )
-    cosine = np.sum(
-        table[[f"d{a}" for a in xyz]].to_numpy() * table[[f"true_d{a}" for a in xyz]].to_numpy(),
-        axis=1,
-    )
-    table["direction_error_deg"] = np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0)))
-    return table
+    names = ("measured_error_mm", "surface_error_mm", "direction_error_deg")
+    return table.assign(**dict(zip(names, errors)))
 
 
 def best_table(
@@ -231,25 +217,14 @@ def best_table(
     """Per object and grasp type: the thumb-constrained search beside the unconstrained baseline."""
     rows = []
     for (_, pair), result, baseline_offset in zip(pairs.iterrows(), results, baseline_offsets):
-        best, base = result.best, baselines[pair.object]
-        valid = result.candidates["status"] == "ok"
+        base = baselines[pair.object]
         rows.append(
             {
                 "object": pair.object,
                 "human_grasp_type": pair.grasp_type,
                 "robot_grasp_type": pair.robot_type,
                 "recording_id": pair.recording_id,
-                "n_evaluated": result.n_evaluated,
-                "n_valid": int(valid.sum()),
-                "n_stable": int(result.candidates["stable"].sum()),
-                "search_s": result.elapsed_s,
-                "best_epsilon": np.nan if best is None else best["epsilon"],
-                "best_volume": np.nan if best is None else best["volume"],
-                "best_stable": False if best is None else bool(best["stable"]),
-                "best_theta33_deg": np.nan if best is None else best["theta33_deg"],
-                "best_theta3_deg": np.nan if best is None else best["theta3_deg"],
-                "best_spread_deg": np.nan if best is None else best["spread_deg"],
-                "thumb_offset_mm": np.nan if best is None else 1e3 * best["thumb_offset_m"],
+                **result.summary(),
                 "baseline_n_evaluated": base.n_evaluated,
                 "baseline_s": base.elapsed_s,
                 "baseline_best_epsilon": np.nan if base.best is None else base.best["epsilon"],
@@ -316,12 +291,10 @@ def run(ctx) -> None:
     params = ctx.parameters(PARAMETERS)
     dataset = ctx.dataset("mocap-default")
     catalog = dataset.catalog
-    items = [
-        (str(dataset.path), list(rows.recording_id), name)
-        for name, rows in catalog.groupby("object")
-    ]
-    per_object = ctx.map(partial(_placements, params=params), items, desc="thumb placements")
-    placements = pd.DataFrame([row for rows in per_object for row in rows])
+    found = ctx.map_recordings(_placement, dataset, catalog, params, desc="thumb placements")
+    placements = pd.DataFrame(
+        [{"recording_id": rid, **row} for rid, row in zip(catalog.recording_id, found)]
+    )
     truth = json.loads((dataset.path / "raw" / "ground_truth.json").read_text())
     recovery = recovery_table(placements, catalog, truth)
     ctx.table(
@@ -467,16 +440,12 @@ def run(ctx) -> None:
         sweep = surface_result.candidates[surface_result.candidates["stage"] == 1].sort_values(
             ["theta33_deg", "theta3_deg"]
         )
-        log_search(
+        log_replayed_search(
             stream,
             f"search/{name}_{gtype}",
             BARRETT_BH8,
-            _object(name, params).mesh,
+            _object(name, params),
             sweep,
-            [
-                g.contacts
-                for g in replay_grasps(_object(name, params), [r for _, r in sweep.iterrows()])
-            ],
             mu=params["mu"],
             n_edges=params["n_edges"],
         )
@@ -484,16 +453,12 @@ def run(ctx) -> None:
             top = result.candidates[result.candidates["status"] == "ok"].head(
                 params["n_logged_best"]
             )
-            log_search(
+            log_replayed_search(
                 stream,
                 f"best/{name}_{human}_{gtype}",
                 BARRETT_BH8,
-                _object(name, params).mesh,
+                _object(name, params),
                 top,
-                [
-                    g.contacts
-                    for g in replay_grasps(_object(name, params), [r for _, r in top.iterrows()])
-                ],
                 mu=params["mu"],
                 n_edges=params["n_edges"],
             )

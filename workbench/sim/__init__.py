@@ -17,6 +17,8 @@ Modules, from the description of the hand to the studies' building blocks:
 * :mod:`~workbench.sim.planned`, :mod:`~workbench.sim.robustness` - size and
   thumb-position errors (003 Sec. 5.4);
   :mod:`~workbench.sim.uncertainty` - pose uncertainty by dynamic sampling (002).
+* :mod:`~workbench.sim.table_clearance`, :mod:`~workbench.sim.execution_clearance` - the hand
+  above the table the object rests on, planned and executed; grasp descriptors (002).
 """
 
 from workbench.sim.baseline import UNCONSTRAINED, approach_directions, unconstrained_search
@@ -29,7 +31,7 @@ from workbench.sim.closing import (
 )
 from workbench.sim.decomposition import convex_pieces, reduce_hull
 from workbench.sim.dynamics import CoupledDriver, DynamicsSettings, DynamicWorld, dynamic_close
-from workbench.sim.grasp_types import GRASP_TYPES, HUMAN_TO_ROBOT, GraspType, grasp_type
+from workbench.sim.grasp_types import GRASP_TYPES, GraspType, grasp_type
 from workbench.sim.hand_spec import BARRETT_BH8, FingerSpec, HandSpec
 from workbench.sim.kinematics import (
     finger_frames,
@@ -61,7 +63,6 @@ from workbench.sim.world import GraspWorld, SimObject
 __all__ = [
     "BARRETT_BH8",
     "GRASP_TYPES",
-    "HUMAN_TO_ROBOT",
     "UNCONSTRAINED",
     "ClosedGrasp",
     "Contacts",
