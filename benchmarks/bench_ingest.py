@@ -29,9 +29,9 @@ import pandas as pd
 import pyarrow as pa
 
 from workbench.data.layout import load_builtin_layout
-from workbench.io.registry import read_recording
+from workbench.io import read_recording
 from workbench.io.tactile import IOBJECT_SAMPLE_RATE_HZ, write_iobject_csv
-from workbench.io.tactile_calibration import DEFAULT_CALIBRATION
+from workbench.io.tactile.calibration import DEFAULT_CALIBRATION
 
 
 def build_file(path: Path, n_frames: int, seed: int = 0) -> Path:

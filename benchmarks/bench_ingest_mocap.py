@@ -38,7 +38,6 @@ _MEMORY_PROBE = """
 import sys, threading
 import pandas as pd
 from workbench.io import read_recording
-import workbench.io.readers
 
 def anonymous():
     with open("/proc/self/status") as handle:

@@ -22,6 +22,7 @@ from workbench.data import Recording, load_builtin_layout, write_layout
 from workbench.errors import IngestError
 from workbench.io import get_format, read_recording
 from workbench.io import tactile as tactile_io
+from workbench.io.tactile import frames as tactile_frames
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 _HAPTIC_COLUMNS = {
@@ -210,13 +211,13 @@ def test_a_file_names_no_layout_outside_its_folder(tmp_path_factory, segments, a
         lines[1] = f"# layout: {reference}"
         path.write_text("\n".join(lines))
     opened = []
-    read_layout = tactile_io.read_layout
+    read_layout = tactile_frames.read_layout
 
     def spy(name):
         opened.append(Path(name).resolve())
         return read_layout(name)
 
-    tactile_io.read_layout = spy
+    tactile_frames.read_layout = spy
     try:
         recording = read_recording(path, "tactile")
     except IngestError as error:
@@ -224,5 +225,5 @@ def test_a_file_names_no_layout_outside_its_folder(tmp_path_factory, segments, a
     else:
         assert recording.meta.extra["layout"]["name"] == "iobject"
     finally:
-        tactile_io.read_layout = read_layout
+        tactile_frames.read_layout = read_layout
     assert all(p.is_relative_to(folder.resolve()) for p in opened), opened

@@ -12,15 +12,15 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from workbench.errors import FormatError, IngestError
+from workbench.io import get_format, parse_options, read_recording
 from workbench.io.glove import GLOVE_14_SENSORS, SENSORS_5DT, read_glove_5dt, write_glove_5dt
-from workbench.io.glove_calibration import (
+from workbench.io.glove.calibration import (
     GloveCalibration,
     read_glove_calibration,
     session_calibration,
     write_glove_calibration,
 )
-from workbench.io.glove_columns import GloveColumnMap, read_glove_csv, read_glove_spec
-from workbench.io.registry import get_format, parse_options, read_recording
+from workbench.io.glove.columns import GloveColumnMap, read_glove_csv, read_glove_spec
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples" / "glove"
 

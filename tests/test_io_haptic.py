@@ -13,14 +13,9 @@ from scipy.spatial.transform import Rotation
 
 from workbench.errors import FormatError, IngestError, UsageError
 from workbench.io import detect_format, get_format, parse_options, read_recording
-from workbench.io.haptic import (
-    COLUMNS,
-    parse_delimiter,
-    parse_mapping,
-    parse_vector,
-    read_haptic_csv,
-    write_haptic_csv,
-)
+from workbench.io.haptic import read_haptic_csv, write_haptic_csv
+from workbench.io.haptic.wrench_log import COLUMNS
+from workbench.io.options import parse_delimiter, parse_mapping, parse_vector
 
 SAMPLES = Path(__file__).parents[1] / "datasets" / "samples" / "haptic"
 PHANTOM = SAMPLES / "phantom_hammer_strike.csv"

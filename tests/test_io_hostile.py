@@ -14,15 +14,15 @@ import pytest
 from workbench.data import Recording, RecordingMeta, load_builtin_layout, write_layout
 from workbench.data.units import KNOWN_UNITS, PLAUSIBLE_RANGES, plausible_range
 from workbench.errors import IngestError, ValidationError
-from workbench.io import get_format, read_recording
+from workbench.io import get_format, parse_options, read_recording
 from workbench.io import tactile as tactile_io
-from workbench.io.registry import parse_options
 from workbench.io.tactile import (
     MAX_RECORDING_BYTES,
     read_iobject_npy,
     read_iobject_npz,
     write_iobject_csv,
 )
+from workbench.io.tactile import frames as tactile_frames
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 BAD = Path(__file__).parent / "data" / "bad"
@@ -127,7 +127,7 @@ def test_a_header_cannot_name_a_file_outside_its_folder(layouts, monkeypatch, re
     (layouts / "link_out.csv").symlink_to(layouts.parent / "outside.csv")
     reference = reference.format(outside=layouts.parent / "outside.csv")
     opened = []
-    monkeypatch.setattr(tactile_io, "read_layout", lambda p: opened.append(p))
+    monkeypatch.setattr(tactile_frames, "read_layout", lambda p: opened.append(p))
     with pytest.raises(IngestError) as info:
         read_recording(_frames(layouts, reference), "tactile")
     assert (info.value.path, info.value.line, info.value.field) == (

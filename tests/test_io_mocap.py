@@ -11,10 +11,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+from workbench.data.pose_columns import entities, unique_prefixes
 from workbench.errors import FormatError, IngestError, UsageError
 from workbench.io import detect_format, read_recording
 from workbench.io.mocap import read_c3d, read_motive_csv, write_c3d, write_motive_csv
-from workbench.io.pose_columns import entities, unique_prefixes
 
 SAMPLES = Path(__file__).parents[1] / "datasets" / "samples" / "mocap"
 MOTIVE_MM = SAMPLES / "motive_thumb_mug_mm.csv"

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.data import Recording, RecordingMeta
+from workbench.geometry.body_frames import ThumbPlacement, body_in_frame, thumb_placement
 from workbench.io import read_recording
-from workbench.io.mocap import ThumbPlacement, body_in_frame, thumb_placement
 
 SAMPLE = Path(__file__).parents[1] / "datasets" / "samples" / "mocap" / "motive_thumb_mug_mm.csv"
 FIELDS = ("qx", "qy", "qz", "qw", "x_m", "y_m", "z_m")

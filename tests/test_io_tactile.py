@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from workbench.data.layout import TactileLayout, load_builtin_layout, tactel_name, write_layout
 from workbench.errors import FormatError, IngestError
-from workbench.io.registry import read_recording
+from workbench.io import read_recording
 from workbench.io.tactile import (
     read_iobject_csv,
     read_iobject_npy,
@@ -21,7 +21,7 @@ from workbench.io.tactile import (
     write_iobject_npy,
     write_iobject_npz,
 )
-from workbench.io.tactile_calibration import (
+from workbench.io.tactile.calibration import (
     DEFAULT_CALIBRATION,
     TactileCalibration,
     read_tactile_calibration,

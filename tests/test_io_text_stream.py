@@ -153,7 +153,6 @@ import sys, json, tracemalloc
 import numpy as np, pandas as pd, pyarrow as pa
 from workbench.io import read_recording
 from workbench.io.mocap import write_motive_csv
-import workbench.io.readers
 
 n = 100_000
 rng = np.random.default_rng(0)

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from workbench.io import read_recording
 from workbench.io.glove import GLOVE_14_SENSORS
-from workbench.io.glove_calibration import GloveCalibration
+from workbench.io.glove.calibration import GloveCalibration
 from workbench.recognition.taxonomy import HUMAN_GRASP_TYPES
 from workbench.synth.glove_default import N_TRIALS, SUBJECTS, generate_glove_default
 from workbench.synth.glove_motion import (

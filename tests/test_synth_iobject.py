@@ -20,7 +20,7 @@ from workbench.geometry.iobject import (
 )
 from workbench.grasp import primitive_wrenches
 from workbench.io import read_recording
-from workbench.io.tactile_calibration import DEFAULT_CALIBRATION
+from workbench.io.tactile.calibration import DEFAULT_CALIBRATION
 from workbench.synth.iobject_contacts import HandPlacement, grasp_patches
 from workbench.synth.iobject_default import (
     FRICTION_COEFFICIENT,

@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import make_object
+from workbench.geometry.body_frames import thumb_placement
 from workbench.io import read_recording
-from workbench.io.mocap import thumb_placement
 from workbench.synth import mocap_default
 from workbench.synth.mocap_demonstration import (
     UP,

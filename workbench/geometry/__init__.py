@@ -9,10 +9,13 @@ Modules: :mod:`~workbench.geometry.frames` (rigid poses over time),
 :mod:`~workbench.geometry.dual_quaternion` (paper 002, planar pose uncertainty),
 :mod:`~workbench.geometry.primitives` (meshes),
 :mod:`~workbench.geometry.rigid_object` (mass properties and features),
-:mod:`~workbench.geometry.tools` (pencil, knife, hammer, ...) and
-:mod:`~workbench.geometry.objects` (the ``make_object`` registry).
+:mod:`~workbench.geometry.tools` (pencil, knife, hammer, ...),
+:mod:`~workbench.geometry.objects` (the ``make_object`` registry),
+:mod:`~workbench.geometry.body_frames` (tracked bodies in each other's frames, the
+thumb on the object) and :mod:`~workbench.geometry.vectors` (checked unit vectors).
 """
 
+from workbench.geometry.body_frames import ThumbPlacement, body_in_frame, thumb_placement
 from workbench.geometry.dual_quaternion import (
     PlanarPoseDistribution,
     dq_apply,
@@ -47,12 +50,15 @@ from workbench.geometry.primitives import (
 )
 from workbench.geometry.rigid_object import Part, RigidObject
 from workbench.geometry.superquadric import Superquadric
+from workbench.geometry.vectors import unit_vector
 
 __all__ = [
     "Part",
     "PlanarPoseDistribution",
     "RigidObject",
     "Superquadric",
+    "ThumbPlacement",
+    "body_in_frame",
     "box_mesh",
     "compose_poses",
     "cone_mesh",
@@ -78,8 +84,10 @@ __all__ = [
     "shell_point",
     "shell_uv",
     "sphere_mesh",
+    "thumb_placement",
     "torus_mesh",
     "transform_directions",
     "transform_points",
     "tube_mesh",
+    "unit_vector",
 ]

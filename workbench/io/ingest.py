@@ -21,8 +21,8 @@ from pathlib import Path
 from typing import Any
 
 from workbench.data import DEFAULT_WAIT_S, AddResult, Dataset, Recording
+from workbench.io.dispatch import read_recording
 from workbench.io.metadata import match_manifest, merge_meta, parse_meta_pairs, parse_name_pattern
-from workbench.io.registry import read_recording
 from workbench.parallel import parallel_imap
 
 

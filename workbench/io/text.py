@@ -50,8 +50,10 @@ from workbench.io.metadata import recording_labels
 __all__ = [
     "build_recording",
     "data_row_line",
+    "distinct_names",
     "key_value",
     "read_header_lines",
+    "read_header_lines_checked",
     "read_numeric_arrow",
     "read_numeric_columns",
     "read_numeric_table",
@@ -103,6 +105,25 @@ def read_header_lines(path: str | Path, n: int) -> list[str]:
                 raw = raw[len(_BOM) :]
             lines.append(_decode(raw, path, number).rstrip("\r\n"))
     return lines
+
+
+def read_header_lines_checked(path: str | Path, n: int) -> list[str]:
+    """Up to ``n`` header lines; a carriage return inside a line is refused (the csv module cannot split it)."""
+    lines = read_header_lines(path, n)
+    for number, line in enumerate(lines, start=1):
+        if "\r" in line:
+            raise IngestError("carriage return inside a line", path=path, line=number)
+    return lines
+
+
+def distinct_names(names: list[str], path: str | Path, line: int) -> list[str]:
+    """The header row's names, refused when one appears twice."""
+    seen: set[str] = set()
+    for name in names:
+        if name in seen:
+            raise IngestError("column name appears twice", path=path, line=line, field=name)
+        seen.add(name)
+    return names
 
 
 def split_fields(line: str, delimiter: str = ",") -> list[str]:

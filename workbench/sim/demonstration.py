@@ -1,6 +1,6 @@
 """The thumb placement a demonstration gives the planner.
 
-A motion-capture take of a thumb on an object (:mod:`workbench.io.mocap_derived`)
+A motion-capture take of a thumb on an object (:mod:`workbench.geometry.body_frames`)
 yields the thumb-pad point and thumb direction in the object frame; the
 planner needs a point on the object's surface, its outward normal and a thumb
 direction in the tangent plane (paper 003, Sec. 4.1 and 5.2). The rigid
@@ -23,7 +23,7 @@ import trimesh
 from numpy.typing import ArrayLike
 
 from workbench.data import Recording
-from workbench.io.mocap_derived import thumb_placement
+from workbench.geometry.body_frames import thumb_placement
 from workbench.sim.surface import surface_points_normals
 
 __all__ = ["DemonstratedPlacement", "body_prefix", "demonstrated_placement"]
@@ -98,7 +98,7 @@ def demonstrated_placement(
     thumb_body, object_body
         Capture names of the rigid bodies (see :func:`body_prefix`).
     contact_offset_m, thumb_axis
-        Thumb-body conventions (:func:`~workbench.io.mocap_derived.thumb_placement`).
+        Thumb-body conventions (:func:`~workbench.geometry.body_frames.thumb_placement`).
     at_time_s
         Instant to read; None for the last sample where both are tracked.
 

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from workbench.geometry.vectors import unit_vector
 from workbench.sim.hand_spec import FingerSpec, HandSpec
 
 __all__ = [
@@ -174,16 +175,6 @@ def thumb_tip_transform(
     return finger_frames(hand, thumb or hand.thumb, spread=spread, theta=theta3).tip
 
 
-def _unit(vector, what: str) -> np.ndarray:
-    v = np.asarray(vector, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{what} must be a finite 3-vector, got shape {v.shape}")
-    length = np.linalg.norm(v)
-    if length == 0:
-        raise ValueError(f"{what} must be non-zero")
-    return v / length
-
-
 def placement_frame(point, normal, direction, theta33: float, tip_radius: float) -> np.ndarray:
     """``A33(theta33)``: the thumb fingertip frame at a placement (paper 003, Eq. 6-7).
 
@@ -222,8 +213,8 @@ def placement_frame(point, normal, direction, theta33: float, tip_radius: float)
     ValueError
         If ``direction`` is (nearly) parallel to ``normal``.
     """
-    n = _unit(normal, "normal")
-    d = _unit(direction, "direction")
+    n = unit_vector(normal, "normal")
+    d = unit_vector(direction, "direction")
     d = d - (d @ n) * n
     if np.linalg.norm(d) < 1e-6:
         raise ValueError("the thumb direction must not be parallel to the surface normal")

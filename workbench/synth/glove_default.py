@@ -29,8 +29,9 @@ from typing import Any, Final
 import numpy as np
 import pandas as pd
 
+from workbench.docstrings import fill_doc
 from workbench.io.glove import GLOVE_14_SENSORS, write_glove_5dt
-from workbench.io.glove_calibration import GloveCalibration
+from workbench.io.glove.calibration import GloveCalibration
 from workbench.parallel import parallel_map
 from workbench.synth.glove_motion import (
     SAMPLE_RATE_HZ,
@@ -110,6 +111,7 @@ def _subject_truth(name: str, params: _Subject) -> dict[str, Any]:
     }
 
 
+@fill_doc
 def generate_glove_default(
     raw_dir: Path,
     seed: int,
@@ -124,12 +126,9 @@ def generate_glove_default(
 
     Parameters
     ----------
-    raw_dir
-        Existing folder for the files.
-    seed
-        Seed of every random choice (module docstring).
-    n_jobs, scheduler
-        Passed to :func:`workbench.parallel.parallel_map`.
+    %(raw_dir)s
+    %(seed)s
+    %(n_jobs_scheduler)s
     subjects, objects, trials
         Restrict the dataset to these subjects (of :data:`SUBJECTS`), object
         names (of ``glove_postures.OBJECTS``) and trial numbers (1 ..

@@ -15,7 +15,7 @@ has
 * an imperfect calibration: the subject calibrates by holding the flat, spread
   hand and the fist, which reach only part of the ideal 0 and 1 bend, and the
   5DT software then scales ``(raw - raw_min) / (raw_max - raw_min)`` clipped
-  to [0, 1] (:class:`workbench.io.glove_calibration.GloveCalibration`);
+  to [0, 1] (:class:`workbench.io.glove.calibration.GloveCalibration`);
 * white read-out noise of a few counts, then rounding to whole counts.
 """
 
@@ -27,7 +27,7 @@ from typing import Final
 import numpy as np
 
 from workbench.io.glove import GLOVE_14_SENSORS
-from workbench.io.glove_calibration import GloveCalibration
+from workbench.io.glove.calibration import GloveCalibration
 from workbench.synth.glove_postures import FINGERS, sensor_index
 
 __all__ = ["GloveFit", "draw_glove_fit", "glove_readings"]

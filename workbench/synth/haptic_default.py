@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from workbench.docstrings import fill_doc
 from workbench.geometry import RigidObject, make_object
 from workbench.io.haptic import write_haptic_csv
 from workbench.parallel import parallel_map
@@ -143,6 +144,7 @@ def _make_file(item: tuple[Path, int, str, str, int]) -> tuple[dict[str, Any], p
     return truth, table
 
 
+@fill_doc
 def generate(
     raw_dir: Path,
     seed: int,
@@ -157,14 +159,9 @@ def generate(
 
     Parameters
     ----------
-    raw_dir
-        Output folder (exists).
-    seed
-        Root seed; a file's generator derives from it and the file's name, and
-        a subject's style from it and the subject, so a file's bytes depend
-        neither on ``n_jobs`` nor on which other files are made.
-    n_jobs, scheduler
-        Passed to :func:`workbench.parallel.parallel_map`.
+    %(raw_dir)s
+    %(seed)s
+    %(n_jobs_scheduler)s
     subjects, tasks, trials
         Restrict the dataset (default: all of :data:`SUBJECTS`,
         :data:`~workbench.synth.haptic_tasks.TASKS`, :data:`TRIALS`).

@@ -39,6 +39,7 @@ from typing import Any, Final
 import numpy as np
 import pandas as pd
 
+from workbench.docstrings import fill_doc
 from workbench.geometry.iobject import MASS_KG, iobject_layout
 from workbench.io.tactile import IOBJECT_SAMPLE_RATE_HZ, write_iobject_npz
 from workbench.parallel import parallel_map
@@ -333,6 +334,7 @@ def _write(item: _Item) -> dict[str, Any]:
     return _truth(item.path.name, item.subject, item.repetition, sim, item.hand.safety_margin)
 
 
+@fill_doc
 def generate_iobject_default(
     raw_dir: Path,
     seed: int,
@@ -347,12 +349,9 @@ def generate_iobject_default(
 
     Parameters
     ----------
-    raw_dir
-        Existing folder for the files.
-    seed
-        Seed of every random choice (module docstring).
-    n_jobs, scheduler
-        Passed to :func:`workbench.parallel.parallel_map`.
+    %(raw_dir)s
+    %(seed)s
+    %(n_jobs_scheduler)s
     subjects, grasp_types, repetitions
         Restrict the dataset to these subjects (of :data:`SUBJECTS`), grasp
         type ids and repetitions (1 .. :data:`N_REPETITIONS`); ``None``: all.

@@ -17,7 +17,7 @@ The sensor (:func:`tactel_counts`): the foam's local sensitivity differs a
 little from tactel to tactel (paper 004, Sec. IV-B: "minor variations in the
 output between tactels"), so a tactel sees its pressure times its sensitivity;
 the reading follows the hyperbolic curve of the tactile reader's calibration
-(:class:`workbench.io.tactile_calibration.TactileCalibration`, by default the
+(:class:`workbench.io.tactile.calibration.TactileCalibration`, by default the
 documented one the reader inverts), plus white ADC noise, rounded and clipped
 to the 12-bit range.
 """
@@ -30,7 +30,7 @@ from typing import Final
 import numpy as np
 
 from workbench.data.layout import TactileLayout
-from workbench.io.tactile_calibration import DEFAULT_CALIBRATION, TactileCalibration
+from workbench.io.tactile.calibration import DEFAULT_CALIBRATION, TactileCalibration
 
 __all__ = ["patch_pressure", "tactel_counts"]
 

@@ -7,7 +7,7 @@ millimetres, blank cells where occluded, written by
 (``ground_truth.json``) gives per file the object and its dimensions, the
 thumb placement (contact point on the surface and thumb direction, object
 frame, m) and the thumb body's ``contact_offset_m`` and ``thumb_axis`` to pass
-to :func:`workbench.io.mocap.thumb_placement`. Parameters and their physical
+to :func:`workbench.geometry.body_frames.thumb_placement`. Parameters and their physical
 reasons: ``datasets/mocap-default/README.md``.
 """
 
@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from workbench.docstrings import fill_doc
 from workbench.geometry import RigidObject, make_object, objects, tools
 from workbench.io.mocap import write_motive_csv
 from workbench.parallel import parallel_map
@@ -174,6 +175,7 @@ def _make_file(item: tuple[Path, int, str, str, str, int]) -> dict[str, Any]:
     }
 
 
+@fill_doc
 def generate(
     raw_dir: Path,
     seed: int,
@@ -188,13 +190,9 @@ def generate(
 
     Parameters
     ----------
-    raw_dir
-        Output folder (exists).
-    seed
-        Root seed; each file's generator derives from it and the file's name,
-        so a file's bytes do not depend on ``n_jobs`` or on which others are made.
-    n_jobs, scheduler
-        Passed to :func:`workbench.parallel.parallel_map`.
+    %(raw_dir)s
+    %(seed)s
+    %(n_jobs_scheduler)s
     subjects, object_names, trials
         Restrict the dataset (default: all of :data:`SUBJECTS`,
         :data:`OBJECTS`, :data:`TRIALS`).

@@ -25,7 +25,7 @@ the Kabsch fit), and is missing when fewer than three are visible, as Motive
 reports it.
 
 The thumb body's frame follows the convention of
-:func:`workbench.io.mocap.thumb_placement`: ``x`` points along the thumb (base
+:func:`workbench.geometry.body_frames.thumb_placement`: ``x`` points along the thumb (base
 to tip, the thumb direction), ``z`` out of the thumbnail (dorsal), so the pad
 normal is ``-z``; the pivot is the centroid of the cluster's markers and the
 pad contact point is ``contact_offset_m`` in body coordinates.
@@ -48,6 +48,7 @@ import trimesh
 from scipy.spatial.transform import Rotation, Slerp
 
 from workbench.geometry import RigidObject
+from workbench.geometry.vectors import unit_vector
 from workbench.synth.hand_motion import minimum_jerk, phase
 
 __all__ = [
@@ -100,7 +101,7 @@ class ThumbBody:
     markers
         ``(k, 3)`` marker centres; their centroid is the pivot (the origin).
     contact_offset_m
-        ``(3,)`` pad contact point (what :func:`~workbench.io.mocap.thumb_placement`
+        ``(3,)`` pad contact point (what :func:`~workbench.geometry.body_frames.thumb_placement`
         takes as ``contact_offset_m``).
     thumb_axis
         ``(3,)`` unit axis along the thumb (``thumb_axis`` there).
@@ -382,7 +383,7 @@ def demonstrate(
     away = rest.apply(placement.normal) * rng.uniform(0.12, 0.18)
     away = away - rest.apply(placement.direction) * rng.uniform(0.04, 0.08)
     tilt = Rotation.from_rotvec(
-        rng.uniform(25.0, 45.0) * np.pi / 180 * _unit(rng.standard_normal(3))
+        rng.uniform(25.0, 45.0) * np.pi / 180 * unit_vector(rng.standard_normal(3), "tilt axis")
     )
     approach = minimum_jerk(phase(time, ends[0], durations[1]))
     slerp = Slerp([0.0, 1.0], Rotation.concatenate([tilt * final_rotation, final_rotation]))
@@ -391,7 +392,7 @@ def demonstrate(
     lift = minimum_jerk(phase(time, ends[2], durations[3]))
     lift_axis = np.cross(UP, rng.standard_normal(3))
     lift_rotation = Rotation.from_rotvec(
-        np.outer(lift, _unit(lift_axis) * np.deg2rad(rng.uniform(0.0, 10.0)))
+        np.outer(lift, unit_vector(lift_axis, "lift axis") * np.deg2rad(rng.uniform(0.0, 10.0)))
     )
     lift_offset = np.outer(lift, UP * rng.uniform(0.08, 0.15))
     object_rotation = lift_rotation * rest
@@ -405,10 +406,6 @@ def demonstrate(
         contact_start_s=float(ends[1]),
         lift_start_s=float(ends[2]),
     )
-
-
-def _unit(vector: np.ndarray) -> np.ndarray:
-    return vector / np.linalg.norm(vector)
 
 
 def object_markers(

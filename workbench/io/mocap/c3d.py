@@ -9,7 +9,7 @@ channels are not read.
 
 Recording columns: ``time_s`` (``(frame - first frame) / POINT:RATE``), then
 per point ``<marker>.x_m .y_m .z_m`` in label order, prefixes slugified from
-``POINT:LABELS`` (see :mod:`workbench.io.pose_columns`). Coordinates are
+``POINT:LABELS`` (see :mod:`workbench.data.pose_columns`). Coordinates are
 converted from ``POINT:UNITS`` (``mm``, ``cm`` or ``m``) to metres. A point
 whose residual is negative was not reconstructed in that frame: ``NaN``.
 ``sample_rate_hz`` is the point rate; ``extra`` holds ``markers`` (prefixes),
@@ -31,10 +31,10 @@ import numpy as np
 import pandas as pd
 
 from workbench.data import Recording
+from workbench.data.pose_columns import POSITION, column_units, entities, unique_prefixes
 from workbench.data.units import to_si
+from workbench.docstrings import fill_doc
 from workbench.errors import IngestError
-from workbench.io.pose_columns import POSITION, column_units, entities, unique_prefixes
-from workbench.io.registry import Format, register_format
 from workbench.io.text import build_recording
 
 FORMAT_ID: Final = "c3d"
@@ -82,6 +82,7 @@ def _points(path: Path) -> tuple[list[str], np.ndarray, float, int, str]:
     return labels, points, rate, first, units
 
 
+@fill_doc
 def read_c3d(path: str | Path, *, meta: Mapping[str, Any] | None = None) -> Recording:
     """Read the markers of a C3D file into a mocap Recording.
 
@@ -89,8 +90,7 @@ def read_c3d(path: str | Path, *, meta: Mapping[str, Any] | None = None) -> Reco
     ----------
     path
         The C3D file.
-    meta
-        Labels to attach (subject, object, grasp_type, trial, task, device).
+    %(meta)s
 
     Returns
     -------
@@ -206,15 +206,3 @@ def write_c3d(
         writer.write(buffer)
     Path(path).write_bytes(buffer.getvalue())
     return Path(path)
-
-
-C3D = register_format(
-    Format(
-        id=FORMAT_ID,
-        modality="mocap",
-        read=read_c3d,
-        sniff=sniff_c3d,
-        description="C3D motion-capture file (markers), read with the c3d package",
-        extensions=(".c3d",),
-    )
-)

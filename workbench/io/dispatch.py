@@ -1,11 +1,6 @@
-"""The registry of file formats: one reader per format, found by id or by content.
+"""Reading a file with the right reader: formats found by id or by content.
 
-Each reader module registers its formats with :func:`register_format`. A
-:class:`Format` names its modality, a short id (``"motive-csv"``), the function
-that reads a file into a :class:`~workbench.data.Recording`, a ``sniff``
-function that says whether a file's first bytes identify the format, and the
-reader options the command line may pass (``-o key=value``) with the converter
-that turns each option's text into its value.
+The formats are the rows of :data:`~workbench.io.format_table.FORMATS`.
 
 :func:`read_recording` is the one entry point the command line and the
 synthetic-data pipeline use: it detects the format when none is given, refuses a
@@ -14,78 +9,26 @@ file that is not what ``format`` says, and adds the caller's metadata labels.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from workbench.data import MODALITIES, Recording
 from workbench.errors import FormatError, UsageError
+from workbench.io.format_table import FORMATS, Format
 
 #: How many bytes of a file ``sniff`` functions see.
 SNIFF_BYTES = 4096
 
 
-@dataclass(frozen=True)
-class Format:
-    """A file format the workbench can read.
-
-    Parameters
-    ----------
-    id
-        Short, stable id used with ``--format`` (``"iobject-npz"``).
-    modality
-        One of :data:`~workbench.data.MODALITIES`.
-    read
-        ``read(path, *, meta=None, **options) -> Recording``; ``meta`` holds the
-        caller's labels (subject, object, grasp_type, trial, task, ...).
-    sniff
-        ``sniff(head: bytes, path: Path) -> bool``: True when the first
-        :data:`SNIFF_BYTES` bytes identify this format (not merely permit it).
-    description
-        One line for ``workbench ingest --help`` and ``datasets/FORMATS.md``.
-    options
-        Reader options accepted from the command line: name -> converter from text.
-    extensions
-        File name endings the format usually has (informative).
-    detectable
-        False for generic formats (a delimited log described by a column map)
-        whose content cannot identify them: they are used only when named.
-    """
-
-    id: str
-    modality: str
-    read: Callable[..., Recording]
-    sniff: Callable[[bytes, Path], bool]
-    description: str
-    options: Mapping[str, Callable[[str], Any]] = field(default_factory=dict)
-    extensions: tuple[str, ...] = ()
-    detectable: bool = True
-
-
-_FORMATS: dict[str, Format] = {}
-
-
-def register_format(fmt: Format) -> Format:
-    """Add a format to the registry (ids are unique)."""
-    if fmt.modality not in MODALITIES:
-        raise ValueError(f"unknown modality {fmt.modality!r}")
-    if fmt.id in _FORMATS and _FORMATS[fmt.id] is not fmt:
-        raise ValueError(f"format id {fmt.id!r} is registered twice")
-    _FORMATS[fmt.id] = fmt
-    return fmt
-
-
 def formats(modality: str | None = None) -> list[Format]:
-    """Registered formats, optionally of one modality, in registration order."""
-    _load_readers()
-    return [f for f in _FORMATS.values() if modality is None or f.modality == modality]
+    """The formats of :data:`~workbench.io.format_table.FORMATS`, optionally of one modality, in table order."""
+    return [f for f in FORMATS.values() if modality is None or f.modality == modality]
 
 
 def get_format(format_id: str, modality: str | None = None) -> Format:
     """The format with this id; a :class:`UsageError` lists the valid ids otherwise."""
-    _load_readers()
-    fmt = _FORMATS.get(format_id)
+    fmt = FORMATS.get(format_id)
     if fmt is None or (modality is not None and fmt.modality != modality):
         valid = ", ".join(f.id for f in formats(modality))
         raise UsageError(
@@ -102,7 +45,7 @@ def detect_format(path: str | Path, modality: str | None = None) -> Format:
     Raises
     ------
     FormatError
-        If no registered format (of ``modality``) recognises the file, or the
+        If no format (of ``modality``) recognises the file, or the
         file is empty or unreadable.
     """
     path = Path(path)
@@ -188,8 +131,3 @@ def _head(path: Path) -> bytes:
     if not head:
         raise FormatError("file is empty", path=path)
     return head
-
-
-def _load_readers() -> None:
-    """Import the reader modules so that their formats are registered."""
-    import workbench.io.readers  # noqa: F401  (registers on import)

@@ -1,4 +1,4 @@
-"""What a mocap recording says about a grasp: the thumb relative to the object.
+"""Frames of tracked bodies: one rigid body in the frame of another, and the thumb on the object.
 
 Lin & Sun (IJRR 2015, Sec. 4 and 5.2) take the thumb placement of a human
 grasp from motion capture, with reflective markers on the thumb and on the
@@ -32,8 +32,9 @@ import pandas as pd
 from numpy.typing import ArrayLike
 
 from workbench.data import Recording
+from workbench.data.pose_columns import POSITION, QUATERNION, entities
 from workbench.geometry.frames import relative_pose, transform_directions, transform_points
-from workbench.io.pose_columns import POSITION, QUATERNION, entities
+from workbench.geometry.vectors import unit_vector
 
 
 @dataclass(frozen=True)
@@ -74,7 +75,7 @@ def body_in_frame(recording: Recording, body: str, frame_body: str) -> pd.DataFr
     ----------
     recording
         A mocap recording with both bodies (columns as in
-        :mod:`workbench.io.pose_columns`).
+        :mod:`workbench.data.pose_columns`).
     body
         Prefix of the moving body (e.g. ``"thumb"``).
     frame_body
@@ -99,16 +100,6 @@ def body_in_frame(recording: Recording, body: str, frame_body: str) -> pd.DataFr
         np.column_stack([recording.time_s, position, quaternion]),
         columns=["time_s", *POSITION, *QUATERNION],
     )
-
-
-def _unit_vector(vector: ArrayLike, name: str) -> np.ndarray:
-    vector = np.asarray(vector, dtype=float)
-    if vector.shape != (3,) or not np.all(np.isfinite(vector)):
-        raise ValueError(f"{name} must be three finite numbers, got {vector!r}")
-    norm = np.linalg.norm(vector)
-    if norm == 0:
-        raise ValueError(f"{name} must not be the zero vector")
-    return vector / norm
 
 
 def thumb_placement(
@@ -159,7 +150,7 @@ def thumb_placement(
     offset = np.asarray(contact_offset_m, dtype=float)
     if offset.shape != (3,) or not np.all(np.isfinite(offset)):
         raise ValueError(f"contact_offset_m must be three finite numbers, got {contact_offset_m!r}")
-    axis = _unit_vector(thumb_axis, "thumb_axis")
+    axis = unit_vector(thumb_axis, "thumb_axis")
     if at_time_s is not None and not np.isfinite(at_time_s):
         raise ValueError(f"at_time_s must be finite, got {at_time_s!r}")
     relative = body_in_frame(recording, thumb, object)

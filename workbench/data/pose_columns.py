@@ -25,7 +25,7 @@ from typing import Final
 
 import numpy as np
 
-from workbench.data import slug
+from workbench.data.recording_id import slug
 
 QUATERNION: Final[tuple[str, ...]] = ("qx", "qy", "qz", "qw")
 POSITION: Final[tuple[str, ...]] = ("x_m", "y_m", "z_m")

@@ -32,7 +32,7 @@ Motive's documentation names the order but not whether the axes are those of
 the body (intrinsic) or of the world (extrinsic), so the reader refuses such a
 file until the option ``euler=intrinsic`` or ``euler=extrinsic`` says which.
 
-Recording columns (:mod:`workbench.io.pose_columns`): ``time_s``, then per
+Recording columns (:mod:`workbench.data.pose_columns`): ``time_s``, then per
 rigid body ``<body>.qx .qy .qz .qw .x_m .y_m .z_m`` (and ``.marker_error_m``
 when exported), per marker ``<marker>.x_m .y_m .z_m`` (and
 ``.marker_quality``), in file order. The frame number column is not kept.
@@ -64,9 +64,7 @@ import pyarrow.csv as pacsv
 from scipy.spatial.transform import Rotation
 
 from workbench.data import Recording
-from workbench.data.units import to_si
-from workbench.errors import FormatError, IngestError, UsageError
-from workbench.io.pose_columns import (
+from workbench.data.pose_columns import (
     POSITION,
     QUATERNION,
     column_units,
@@ -74,7 +72,10 @@ from workbench.io.pose_columns import (
     first_bad_quaternion,
     unique_prefixes,
 )
-from workbench.io.registry import Format, register_format
+from workbench.data.units import to_si
+from workbench.docstrings import fill_doc
+from workbench.errors import FormatError, IngestError, UsageError
+from workbench.io.options import parse_boolean
 from workbench.io.text import (
     build_recording,
     data_row_line,
@@ -317,6 +318,7 @@ def _check_quaternions(samples: pd.DataFrame, bodies: list[str], path: Path) -> 
             )
 
 
+@fill_doc
 def read_motive_csv(
     path: str | Path,
     *,
@@ -330,8 +332,7 @@ def read_motive_csv(
     ----------
     path
         The export.
-    meta
-        Labels to attach (subject, object, grasp_type, trial, task, device).
+    %(meta)s
     euler
         ``"intrinsic"`` or ``"extrinsic"``: how to read an Euler rotation type
         (needed only for such files).
@@ -452,7 +453,7 @@ def write_motive_csv(
     ----------
     data
         A mocap Recording, or a DataFrame with ``time_s`` and columns named as
-        in :mod:`workbench.io.pose_columns` (values in metres, NaN for occluded).
+        in :mod:`workbench.data.pose_columns` (values in metres, NaN for occluded).
     path
         Where to write.
     length_units
@@ -567,21 +568,5 @@ def write_motive_csv(
     return path
 
 
-def _boolean(text: str) -> bool:
-    lowered = text.strip().lower()
-    if lowered not in ("true", "false", "1", "0", "yes", "no"):
-        raise ValueError(f"expected true or false, got {text!r}")
-    return lowered in ("true", "1", "yes")
-
-
-MOTIVE_CSV = register_format(
-    Format(
-        id=FORMAT_ID,
-        modality="mocap",
-        read=read_motive_csv,
-        sniff=sniff_motive_csv,
-        description="OptiTrack Motive CSV export (format 1.2x): rigid bodies and markers, mm or m",
-        options={"euler": str, "check_frame_count": _boolean},
-        extensions=(".csv",),
-    )
-)
+#: Command-line options of ``motive-csv`` (``-o name=value``) and their converters.
+OPTIONS: Final = {"euler": str, "check_frame_count": parse_boolean}

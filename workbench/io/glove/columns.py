@@ -7,7 +7,7 @@ unit (or, without a time column, the sample rate), which columns are which
 sensors, whether the values are raw readings (and the sensor's raw range) or
 already scaled to 0 (open) .. 1 (closed), the delimiter, whether a header row
 names the columns and how many lines precede the table. The 5DT reader
-(:mod:`workbench.io.glove`) is this reader with the map its header implies.
+(:mod:`workbench.io.glove.fivedt`) is this reader with the map its header implies.
 
 Column-map (spec) file
 ----------------------
@@ -35,7 +35,7 @@ Reading
   ``extra["time_origin_s"]``); without a time column sample ``k`` is at
   ``k / sample_rate_hz``;
 - raw values must lie within ``raw_range`` and are scaled with a
-  :class:`~workbench.io.glove_calibration.GloveCalibration` (a calibration
+  :class:`~workbench.io.glove.calibration.GloveCalibration` (a calibration
   file, or the session's own per-sensor minimum and maximum);
 - scaled values must lie within [-0.25, 1.25] (a little outside 0..1 is
   calibration drift and kept as recorded; far outside is not a scaled value);
@@ -56,22 +56,17 @@ import pandas as pd
 
 from workbench.data import Recording, to_si
 from workbench.data.units import plausible_range
+from workbench.docstrings import fill_doc
 from workbench.errors import IngestError
+from workbench.io.column_map import read_mapped_columns
 from workbench.io.file_references import key_line, referenced_file
-from workbench.io.glove_calibration import (
+from workbench.io.glove.calibration import (
     GloveCalibration,
     read_glove_calibration,
     session_calibration,
 )
-from workbench.io.text import (
-    build_recording,
-    data_row_line,
-    read_fields_file,
-    read_header_lines,
-    read_numeric_table,
-    shift_to_start,
-    split_fields,
-)
+from workbench.io.options import parse_boolean
+from workbench.io.text import build_recording, read_fields_file, shift_to_start
 
 __all__ = [
     "SCALED_LIMITS",
@@ -283,60 +278,28 @@ def read_glove_columns(
     """
     path = Path(path)
     cm = column_map
-    header_line = cm.skip_lines + 1
-    first_data_line = header_line + (1 if cm.header else 0)
-    if cm.header:
-        table = read_numeric_table(path, skip_lines=cm.skip_lines, delimiter=cm.delimiter)
-    else:
-        first = read_header_lines(path, cm.skip_lines + 1)[cm.skip_lines :]
-        if not first or not first[0].strip():
-            raise IngestError("no data rows", path=path, line=first_data_line)
-        width = len(split_fields(first[0], cm.delimiter))
-        table = read_numeric_table(
-            path,
-            skip_lines=cm.skip_lines,
-            delimiter=cm.delimiter,
-            names=[f"column_{i}" for i in range(width)],
-        )
-    names = list(table.columns)
-
-    def column_name(column: str | int, role: str) -> str:
-        if isinstance(column, int):
-            if column >= len(names):
-                raise IngestError(
-                    f"{role} column {column} does not exist; the file has {len(names)} columns",
-                    path=path,
-                    line=header_line,
-                    field=role,
-                )
-            return names[column]
-        if column not in names:
-            raise IngestError(
-                f"{role} column is missing", path=path, line=header_line, field=column
-            )
-        return column
-
-    def row_line(row: int) -> int:
-        return data_row_line(path, first_data_line, row)
-
     sensors = list(cm.sensors)
-    columns = [column_name(c, s) for s, c in cm.sensors.items()]
-    values = table[columns].to_numpy(dtype=float)
+    mapping = dict(cm.sensors)
+    if cm.time_column is not None:
+        mapping["time_s"] = cm.time_column
+    mapped = read_mapped_columns(
+        path, mapping, skip_lines=cm.skip_lines, delimiter=cm.delimiter, header=cm.header
+    )
+    columns = [mapped.sources[s] for s in sensors]
+    values = mapped.samples[sensors].to_numpy(dtype=float)
 
     calibration = None
     if cm.values == "raw":
-        _check_raw_values(values, columns, cm, path, row_line)
+        _check_raw_values(values, columns, cm, path, mapped.row_line)
         calibration = _calibration(cm, values, sensors)
         values = calibration.scale(values, sensors)
 
-    file_fields = dict(zip(sensors, columns))
     if cm.time_column is None:
-        time_s = np.arange(len(table)) / float(cm.sample_rate_hz)
+        time_s = np.arange(len(values)) / float(cm.sample_rate_hz)
         origin = 0.0
     else:
         _, factor = to_si(cm.time_unit)
-        file_fields["time_s"] = column_name(cm.time_column, "time")
-        time_s = table[file_fields["time_s"]].to_numpy(dtype=float) * factor
+        time_s = mapped.samples["time_s"].to_numpy(dtype=float) * factor
         origin = shift_to_start(time_s)
     samples = pd.DataFrame(values, columns=sensors)
     samples.insert(0, "time_s", time_s)
@@ -360,8 +323,8 @@ def read_glove_columns(
         device=cm.device,
         sample_rate_hz=cm.sample_rate_hz,
         extra=meta_extra,
-        row_line=row_line,
-        file_fields=file_fields,
+        row_line=mapped.row_line,
+        file_fields=mapped.sources,
     )
 
 
@@ -415,15 +378,6 @@ def _sensors(text: str) -> dict[str, str | int]:
     return pairs
 
 
-def _boolean(text: str) -> bool:
-    value = text.strip().lower()
-    if value in ("true", "yes", "1"):
-        return True
-    if value in ("false", "no", "0"):
-        return False
-    raise ValueError(f"expected true or false, got {text!r}")
-
-
 def _range(text: str) -> tuple[float, float]:
     parts = [float(p) for p in text.split(",")]
     if len(parts) != 2:
@@ -441,13 +395,14 @@ OPTIONS: dict[str, Any] = {
     "values": str,
     "raw_range": _range,
     "delimiter": str,
-    "header": _boolean,
+    "header": parse_boolean,
     "skip_lines": int,
     "device": str,
     "calibration": str,
 }
 
 
+@fill_doc
 def read_glove_csv(
     path: str | Path,
     *,
@@ -461,8 +416,7 @@ def read_glove_csv(
     ----------
     path
         The log.
-    meta
-        The caller's labels (subject, object, grasp_type, trial, task, device).
+    %(meta)s
     spec
         A column-map file or :class:`GloveColumnMap`; optional when ``fields``
         give the whole map.

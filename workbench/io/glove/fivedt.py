@@ -1,4 +1,4 @@
-"""Data-glove logs: the 5DT Data Glove 14 Ultra (``5dt-csv``) and column-mapped logs (``glove-csv``).
+"""Data-glove logs of the 5DT Data Glove 14 Ultra: format ``5dt-csv``.
 
 The grasp-recognition study records hand motions with a right-handed 5DT Data
 Glove 14 Ultra: 14 fibre-optic bend sensors over the MCP and PIP (IP for the
@@ -37,14 +37,9 @@ per sample::
 
 Raw values are scaled with a per-sensor minimum and maximum from a calibration
 file (reader option ``calibration``) or from the session itself
-(:mod:`workbench.io.glove_calibration`); the calibration used is recorded in
+(:mod:`workbench.io.glove.calibration`); the calibration used is recorded in
 ``extra["calibration"]``, the hand in ``extra["hand"]``. Times are shifted to
 start at 0 (``extra["time_origin_s"]`` keeps the original start).
-
-Format ``glove-csv``
---------------------
-Any delimited log described by a column map: see :mod:`workbench.io.glove_columns`.
-It cannot be detected from the content and is used only when named.
 """
 
 from __future__ import annotations
@@ -57,17 +52,15 @@ import numpy as np
 import pandas as pd
 
 from workbench.data import Recording
+from workbench.docstrings import fill_doc
 from workbench.errors import IngestError
-from workbench.io.glove_columns import OPTIONS as GLOVE_CSV_OPTIONS
-from workbench.io.glove_columns import GloveColumnMap, read_glove_columns, read_glove_csv
-from workbench.io.registry import Format, register_format
+from workbench.io.glove.columns import GloveColumnMap, read_glove_columns
 from workbench.io.text import key_value, read_header_lines, split_fields
 
 __all__ = [
     "GLOVE_14_SENSORS",
     "SENSORS_5DT",
     "read_glove_5dt",
-    "read_glove_csv",
     "sniff_glove_5dt",
     "write_glove_5dt",
 ]
@@ -176,6 +169,7 @@ def _parse_header(path: Path) -> dict[str, Any]:
     return header
 
 
+@fill_doc
 def read_glove_5dt(
     path: str | Path,
     *,
@@ -188,10 +182,9 @@ def read_glove_5dt(
     ----------
     path
         The log.
-    meta
-        The caller's labels (subject, object, grasp_type, trial, task, device).
+    %(meta)s
     calibration
-        Calibration file for raw logs (:mod:`workbench.io.glove_calibration`);
+        Calibration file for raw logs (:mod:`workbench.io.glove.calibration`);
         ``None`` calibrates each sensor on the session's own minimum and maximum.
 
     Returns
@@ -340,29 +333,3 @@ def write_glove_5dt(
     path = Path(path)
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
-
-
-register_format(
-    Format(
-        id="5dt-csv",
-        modality="glove",
-        read=read_glove_5dt,
-        sniff=sniff_glove_5dt,
-        description="5DT Data Glove 14 Ultra log: five '#' header lines, time and 14 sensors, raw or scaled",
-        options={"calibration": str},
-        extensions=(".csv", ".txt"),
-    )
-)
-
-register_format(
-    Format(
-        id="glove-csv",
-        modality="glove",
-        read=read_glove_csv,
-        sniff=lambda head, path: True,
-        description="delimited glove log described by a column map (spec=FILE.toml or options)",
-        options=GLOVE_CSV_OPTIONS,
-        extensions=(".csv", ".tsv", ".txt"),
-        detectable=False,
-    )
-)

@@ -1,0 +1,177 @@
+"""The file formats the workbench reads: one table, written out here.
+
+Each :class:`Format` names its modality, a short id (``"motive-csv"``), the
+function that reads a file into a :class:`~workbench.data.Recording`, a
+``sniff`` function that says whether a file's first bytes identify the format,
+and the reader options the command line may pass (``-o key=value``) with the
+converter that turns each option's text into its value. :data:`FORMATS` lists
+them all, in the order detection tries them; importing :mod:`workbench.io` is
+enough to use any of them. ``datasets/FORMATS.md`` documents every row.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, Final
+
+from workbench.data import MODALITIES, Recording
+from workbench.io.glove import columns as glove_columns
+from workbench.io.glove import fivedt
+from workbench.io.haptic import columns as haptic_columns
+from workbench.io.haptic import ft, phantom
+from workbench.io.mocap import c3d, motive
+from workbench.io.tactile import iobject_csv, iobject_npy, iobject_npz
+
+__all__ = ["FORMATS", "Format"]
+
+
+@dataclass(frozen=True)
+class Format:
+    """A file format the workbench can read.
+
+    Parameters
+    ----------
+    id
+        Short, stable id used with ``--format`` (``"iobject-npz"``).
+    modality
+        One of :data:`~workbench.data.MODALITIES`.
+    read
+        ``read(path, *, meta=None, **options) -> Recording``; ``meta`` holds the
+        caller's labels (subject, object, grasp_type, trial, task, ...).
+    sniff
+        ``sniff(head: bytes, path: Path) -> bool``: True when the first
+        :data:`~workbench.io.dispatch.SNIFF_BYTES` bytes identify this format
+        (not merely permit it).
+    description
+        One line for ``workbench ingest --help`` and ``datasets/FORMATS.md``.
+    options
+        Reader options accepted from the command line: name -> converter from text.
+    extensions
+        File name endings the format usually has (informative).
+    detectable
+        False for generic formats (a delimited log described by a column map)
+        whose content cannot identify them: they are used only when named.
+
+    Raises
+    ------
+    ValueError
+        If ``modality`` is not one of :data:`~workbench.data.MODALITIES`.
+    """
+
+    id: str
+    modality: str
+    read: Callable[..., Recording]
+    sniff: Callable[[bytes, Path], bool]
+    description: str
+    options: Mapping[str, Callable[[str], Any]] = field(default_factory=dict)
+    extensions: tuple[str, ...] = ()
+    detectable: bool = True
+
+    def __post_init__(self) -> None:
+        if self.modality not in MODALITIES:
+            raise ValueError(f"unknown modality {self.modality!r}")
+
+
+def _any_file(head: bytes, path: Path) -> bool:
+    """A column map can describe any delimited file: the content never contradicts it."""
+    return True
+
+
+_TABLE: Final[tuple[Format, ...]] = (
+    Format(
+        id="5dt-csv",
+        modality="glove",
+        read=fivedt.read_glove_5dt,
+        sniff=fivedt.sniff_glove_5dt,
+        description="5DT Data Glove 14 Ultra log: five '#' header lines, time and 14 sensors, raw or scaled",
+        options={"calibration": str},
+        extensions=(".csv", ".txt"),
+    ),
+    Format(
+        id="glove-csv",
+        modality="glove",
+        read=glove_columns.read_glove_csv,
+        sniff=_any_file,
+        description="delimited glove log described by a column map (spec=FILE.toml or options)",
+        options=glove_columns.OPTIONS,
+        extensions=(".csv", ".tsv", ".txt"),
+        detectable=False,
+    ),
+    Format(
+        id="haptic-csv",
+        modality="haptic",
+        read=phantom.read_haptic_csv,
+        sniff=phantom.sniff_haptic_csv,
+        description="grasp-workbench haptic log v1 (PHANTOM Omni / CHAI3D style): tool pose, wrench, contact",
+        extensions=(".csv",),
+    ),
+    Format(
+        id="ft-csv",
+        modality="haptic",
+        read=ft.read_ft_csv,
+        sniff=ft.sniff_ft_csv,
+        description="ATI-style force/torque sensor CSV (Fx..Tz in N/N*m or lbf/lbf-in)",
+        options=ft.OPTIONS,
+        extensions=(".csv",),
+    ),
+    Format(
+        id="haptic-columns",
+        modality="haptic",
+        read=haptic_columns.read_haptic_columns,
+        sniff=haptic_columns.sniff_text,
+        description="any delimited haptic log, described by a column map (-o columns=time_s=t,fx_n=Fx,...)",
+        options=haptic_columns.OPTIONS,
+        extensions=(".csv", ".txt", ".tsv"),
+        detectable=False,
+    ),
+    Format(
+        id="c3d",
+        modality="mocap",
+        read=c3d.read_c3d,
+        sniff=c3d.sniff_c3d,
+        description="C3D motion-capture file (markers), read with the c3d package",
+        extensions=(".c3d",),
+    ),
+    Format(
+        id="motive-csv",
+        modality="mocap",
+        read=motive.read_motive_csv,
+        sniff=motive.sniff_motive_csv,
+        description="OptiTrack Motive CSV export (format 1.2x): rigid bodies and markers, mm or m",
+        options=motive.OPTIONS,
+        extensions=(".csv",),
+    ),
+    Format(
+        id="iobject-csv",
+        modality="tactile",
+        read=iobject_csv.read_iobject_csv,
+        sniff=iobject_csv.sniff_iobject_csv,
+        description="iObject tactile frames as CSV: five '#' header lines, frame, time and one column per tactel",
+        options=iobject_csv.OPTIONS,
+        extensions=(".csv",),
+    ),
+    Format(
+        id="iobject-npz",
+        modality="tactile",
+        read=iobject_npz.read_iobject_npz,
+        sniff=iobject_npz.sniff_iobject_npz,
+        description="iObject tactile frames as a NumPy archive: time_s and counts (frames x rows x columns)",
+        options=iobject_npz.OPTIONS,
+        extensions=(".npz",),
+    ),
+    Format(
+        id="iobject-npy",
+        modality="tactile",
+        read=iobject_npy.read_iobject_npy,
+        sniff=iobject_npy.sniff_iobject_npy,
+        description="iObject tactile frames as a .npy array of counts (frames x rows x columns) at a stated rate",
+        options=iobject_npy.OPTIONS,
+        extensions=(".npy",),
+    ),
+)
+
+#: Every format by id, in the order detection tries them (read-only).
+FORMATS: Final[Mapping[str, Format]] = MappingProxyType({fmt.id: fmt for fmt in _TABLE})

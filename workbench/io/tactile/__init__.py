@@ -1,0 +1,36 @@
+"""Tactile frames: one module per format, the layout and calibration they share.
+
+- :mod:`~workbench.io.tactile.iobject_csv`: ``iobject-csv``, frames as CSV;
+- :mod:`~workbench.io.tactile.iobject_npz`: ``iobject-npz``, a NumPy archive;
+- :mod:`~workbench.io.tactile.iobject_npy`: ``iobject-npy``, a NumPy array of counts;
+- :mod:`~workbench.io.tactile.frames`: the Recording every format becomes
+  (tactels of a layout, in kPa), layouts named by files, and the checks;
+- :mod:`~workbench.io.tactile.calibration`: ADC counts to kPa.
+"""
+
+from workbench.io.tactile.calibration import (
+    DEFAULT_CALIBRATION,
+    TactileCalibration,
+    read_tactile_calibration,
+    write_tactile_calibration,
+)
+from workbench.io.tactile.frames import IOBJECT_SAMPLE_RATE_HZ, MAX_RECORDING_BYTES, resolve_layout
+from workbench.io.tactile.iobject_csv import read_iobject_csv, write_iobject_csv
+from workbench.io.tactile.iobject_npy import read_iobject_npy, write_iobject_npy
+from workbench.io.tactile.iobject_npz import read_iobject_npz, write_iobject_npz
+
+__all__ = [
+    "DEFAULT_CALIBRATION",
+    "IOBJECT_SAMPLE_RATE_HZ",
+    "MAX_RECORDING_BYTES",
+    "TactileCalibration",
+    "read_iobject_csv",
+    "read_iobject_npy",
+    "read_iobject_npz",
+    "read_tactile_calibration",
+    "resolve_layout",
+    "write_iobject_csv",
+    "write_iobject_npy",
+    "write_iobject_npz",
+    "write_tactile_calibration",
+]
