@@ -1,4 +1,4 @@
-"""datasets/FORMATS.md lists every registered format with its options."""
+"""datasets/FORMATS.md lists every format of the table with its options."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from workbench.io import formats
 FORMATS_MD = Path(__file__).resolve().parents[1] / "datasets" / "FORMATS.md"
 
 
-def test_every_registered_format_is_documented():
+def test_every_format_is_documented():
     text = FORMATS_MD.read_text()
     for fmt in formats():
         row = next((line for line in text.splitlines() if line.startswith(f"| `{fmt.id}` |")), None)
