@@ -39,6 +39,11 @@ docdict["tactile_calibration"] = """calibration
     Calibration file or object (default
     :data:`~workbench.io.tactile.calibration.DEFAULT_CALIBRATION`)."""
 
+docdict["max_bytes"] = """max_bytes
+    Most bytes the file's arrays may take as float64 (default
+    :data:`~workbench.io.tactile.frames.MAX_RECORDING_BYTES`), checked from their
+    headers before anything is read or decompressed."""
+
 docdict["wrench_frame_options"] = """wrench_frame, wrench_point_m
     Where the log's wrench is expressed: in the ``"world"`` or the ``"tool"``
     axes, with torques about this point of the tool, in tool coordinates (m)."""

@@ -162,9 +162,7 @@ def read_iobject_npy(
         Frame rate; frame ``k`` is at ``k / sample_rate_hz``.
     values
         ``"counts"`` or ``"kPa"``: what the array holds.
-    max_bytes
-        Most bytes the array may take as float64 (:data:`MAX_RECORDING_BYTES`),
-        checked from its header before it is read.
+    %(max_bytes)s
 
     Returns
     -------

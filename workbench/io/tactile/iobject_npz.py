@@ -116,9 +116,7 @@ def read_iobject_npz(
     layout
         Layout to use instead of the archive's ``layout`` (default ``iobject``).
     %(tactile_calibration)s
-    max_bytes
-        Most bytes the members may take as float64 (:data:`MAX_RECORDING_BYTES`),
-        checked from their headers before they are decompressed.
+    %(max_bytes)s
 
     Returns
     -------
