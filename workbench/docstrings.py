@@ -35,6 +35,9 @@ docdict: Final[dict[str, str]] = {}
 docdict["meta"] = """meta
     The caller's labels (subject, object, grasp_type, trial, task, device)."""
 
+docdict["destination"] = """path
+    The file to write; overwritten."""
+
 docdict["tactile_calibration"] = """calibration
     Calibration file or object (default
     :data:`~workbench.io.tactile.calibration.DEFAULT_CALIBRATION`)."""

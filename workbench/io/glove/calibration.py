@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from workbench.data import file_sha256
+from workbench.docstrings import fill_doc
 from workbench.errors import IngestError
 from workbench.io.text import read_fields_file
 
@@ -193,6 +194,7 @@ def read_glove_calibration(path: str | Path) -> GloveCalibration:
         raise IngestError(str(exc), path=path) from None
 
 
+@fill_doc
 def write_glove_calibration(
     calibration: GloveCalibration, path: str | Path, *, glove: str | None = None
 ) -> Path:
@@ -202,8 +204,7 @@ def write_glove_calibration(
     ----------
     calibration
         The calibration to store.
-    path
-        Destination; overwritten.
+    %(destination)s
     glove
         Optional name of the glove.
 

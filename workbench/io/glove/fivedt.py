@@ -224,6 +224,7 @@ def read_glove_5dt(
     )
 
 
+@fill_doc
 def write_glove_5dt(
     data: Recording | pd.DataFrame | np.ndarray,
     path: str | Path,
@@ -243,8 +244,7 @@ def write_glove_5dt(
         A glove Recording (its :data:`GLOVE_14_SENSORS` columns, times, rate and
         hand), a DataFrame with those columns (and ``time_s`` if present), or an
         array ``(n_samples, 14)`` in :data:`GLOVE_14_SENSORS` order.
-    path
-        Destination; overwritten.
+    %(destination)s
     time_s
         Sample times in seconds (overrides those of ``data``); ``None`` and no
         times in ``data``: the log has no time column (``time_unit: none``) and

@@ -48,9 +48,7 @@ from workbench.io.text import (
 )
 
 __all__ = ["OPTIONS", "read_ft_csv", "sniff_ft_csv"]
-
 _ATI_AXES: Final = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
-
 _CELL_UNIT = re.compile(r"^(?P<name>[^()\[\]]*?)\s*(?:[(\[](?P<unit>[^()\[\]]*)[)\]])?$")
 
 
@@ -172,7 +170,8 @@ def read_ft_csv(
     Returns
     -------
     Recording
-        Modality ``haptic``, format ``ft-csv``; see the module docstring.
+        Modality ``haptic``, format ``ft-csv``; columns and ``extra`` as in
+        :mod:`workbench.io.haptic`.
 
     Raises
     ------

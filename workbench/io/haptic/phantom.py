@@ -56,9 +56,7 @@ from workbench.io.text import (
 )
 
 __all__ = ["MAGIC", "read_haptic_csv", "sniff_haptic_csv", "write_haptic_csv"]
-
 MAGIC: Final = "# grasp-workbench haptic log v1"
-
 _REQUIRED_KEYS: Final = frozenset(
     {"wrench_frame", "wrench_point_m", "tool_name", "tool_mass_kg", "tool_com_m"}
 )
@@ -137,7 +135,7 @@ def read_haptic_csv(path: str | Path, *, meta: Mapping[str, Any] | None = None) 
     Returns
     -------
     Recording
-        Modality ``haptic``; see the module docstring for columns and ``extra``.
+        Modality ``haptic``; columns and ``extra`` as in :mod:`workbench.io.haptic`.
 
     Raises
     ------
@@ -171,6 +169,7 @@ def read_haptic_csv(path: str | Path, *, meta: Mapping[str, Any] | None = None) 
     )
 
 
+@fill_doc
 def write_haptic_csv(
     data: Recording | Mapping[str, ArrayLike],
     path: str | Path,
@@ -188,8 +187,7 @@ def write_haptic_csv(
     data
         A haptic Recording, or a mapping (e.g. a DataFrame) from the
         recording's column names to equal-length arrays in SI units.
-    path
-        Where to write.
+    %(destination)s
     device, rate_hz
         Written when known; default: the Recording's ``device`` and ``sample_rate_hz``.
     wrench_frame, wrench_point_m, tool

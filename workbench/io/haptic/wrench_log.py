@@ -31,11 +31,8 @@ POSE: Final[tuple[str, ...]] = (
     "tool.qz",
     "tool.qw",
 )
-
 FORCE: Final[tuple[str, ...]] = ("fx_n", "fy_n", "fz_n")
-
 TORQUE: Final[tuple[str, ...]] = ("tx_nm", "ty_nm", "tz_nm")
-
 WRENCH: Final[tuple[str, ...]] = FORCE + TORQUE
 
 #: Every recording column in the order readers return them.
@@ -50,7 +47,6 @@ UNITS: Final[dict[str, str]] = {
     **{c: "N*m" for c in TORQUE},
     "contact": "1",
 }
-
 WRENCH_FRAMES: Final[tuple[str, ...]] = ("world", "tool")
 
 #: How many lines the readers search for the end of a header.

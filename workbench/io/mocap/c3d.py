@@ -142,6 +142,7 @@ def read_c3d(path: str | Path, *, meta: Mapping[str, Any] | None = None) -> Reco
     )
 
 
+@fill_doc
 def write_c3d(
     data: Recording | pd.DataFrame,
     path: str | Path,
@@ -157,8 +158,7 @@ def write_c3d(
         A mocap Recording or a DataFrame with ``time_s`` and marker columns
         ``<marker>.x_m .y_m .z_m`` (metres, NaN where not seen); rigid bodies
         are refused, C3D has no place for their orientation.
-    path
-        Where to write.
+    %(destination)s
     point_units
         ``"mm"`` or ``"m"``.
     frame_rate_hz

@@ -437,6 +437,7 @@ def _header_line(
     return header
 
 
+@fill_doc
 def write_motive_csv(
     data: Recording | pd.DataFrame,
     path: str | Path,
@@ -454,8 +455,7 @@ def write_motive_csv(
     data
         A mocap Recording, or a DataFrame with ``time_s`` and columns named as
         in :mod:`workbench.data.pose_columns` (values in metres, NaN for occluded).
-    path
-        Where to write.
+    %(destination)s
     length_units
         ``"Meters"``, ``"Centimeters"`` or ``"Millimeters"``; default: the
         source header's units for a Recording read from Motive, else ``"Meters"``.

@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 
 from workbench.data import file_sha256
+from workbench.docstrings import fill_doc
 from workbench.errors import IngestError
 from workbench.io.text import read_fields_file
 
@@ -285,6 +286,7 @@ def read_tactile_calibration(path: str | Path) -> TactileCalibration:
         ) from None
 
 
+@fill_doc
 def write_tactile_calibration(calibration: TactileCalibration, path: str | Path) -> Path:
     """Write a calibration file (format in the module docstring), deterministically.
 
@@ -292,8 +294,7 @@ def write_tactile_calibration(calibration: TactileCalibration, path: str | Path)
     ----------
     calibration
         The parameters to store.
-    path
-        Destination; overwritten.
+    %(destination)s
 
     Returns
     -------

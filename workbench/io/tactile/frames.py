@@ -67,12 +67,11 @@ IOBJECT_SAMPLE_RATE_HZ: Final[float] = 300.0
 #: headers before anything is decompressed or read; the reader option ``max_bytes`` raises it.
 MAX_RECORDING_BYTES: Final[int] = 1 << 30
 
-VALUES = ("counts", "kPa")
-
-DEVICE = "iObject"
-
+#: What a file's readings may be: ADC counts or pressures.
+VALUES: Final = ("counts", "kPa")
+#: The device of iObject recordings (an ``.npz`` archive may name another).
+DEVICE: Final = "iObject"
 _CHUNK_VALUES = 1 << 17
-
 _MAX_EXACT_INTEGER = 2.0**53
 
 

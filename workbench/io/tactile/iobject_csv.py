@@ -59,11 +59,8 @@ from workbench.io.text import (
 )
 
 __all__ = ["OPTIONS", "read_iobject_csv", "sniff_iobject_csv", "write_iobject_csv"]
-
 _TITLE = "# iObject tactile frames"
-
 _HEADER_KEYS = ("layout", "sample_rate_hz", "time_unit", "values")
-
 _N_HEADER = 1 + len(_HEADER_KEYS)
 
 
@@ -221,6 +218,7 @@ def _copy_column(column: pa.ChunkedArray, out: np.ndarray) -> None:
         start += len(chunk)
 
 
+@fill_doc
 def write_iobject_csv(
     time_s: np.ndarray | None,
     counts: np.ndarray,
@@ -242,8 +240,7 @@ def write_iobject_csv(
     counts
         Readings, shape ``(T, n_rows, n_cols)`` of the layout's grid: integer
         ADC counts (``values="counts"``, what the device logs) or kPa.
-    path
-        Destination; overwritten.
+    %(destination)s
     frame
         Frame counter (default ``0 .. T-1``).
     layout

@@ -204,6 +204,7 @@ def read_iobject_npy(
     )
 
 
+@fill_doc
 def write_iobject_npy(
     counts: np.ndarray, path: str | Path, *, layout: str | Path = "iobject"
 ) -> Path:
@@ -213,8 +214,7 @@ def write_iobject_npy(
     ----------
     counts
         Integer ADC counts, shape ``(T, n_rows, n_cols)`` of the layout's grid.
-    path
-        Destination; overwritten.
+    %(destination)s
     layout
         The layout the grid must fit.
 

@@ -37,7 +37,6 @@ from workbench.io.tactile.frames import (
 from workbench.io.tactile.iobject_npy import FLOAT_BYTES, NUMPY_FILE_ERRORS, grid_readings, load_npy
 
 __all__ = ["OPTIONS", "read_iobject_npz", "sniff_iobject_npz", "write_iobject_npz"]
-
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 
 #: Zip compression methods of NumPy's archives (``savez``, ``savez_compressed``).
@@ -177,6 +176,7 @@ def read_iobject_npz(
     )
 
 
+@fill_doc
 def write_iobject_npz(
     time_s: np.ndarray,
     counts: np.ndarray,
@@ -198,8 +198,7 @@ def write_iobject_npz(
         Readings, shape ``(T, n_rows, n_cols)``: integer counts (stored as
         uint16 when they fit) or kPa (``values="kPa"``, stored as
         ``pressure_kpa``).
-    path
-        Destination; overwritten.
+    %(destination)s
     frame, layout, sample_rate_hz, device
         Stored as the archive's optional members.
     values
