@@ -8,6 +8,8 @@ sensors, whether the values are raw readings (and the sensor's raw range) or
 already scaled to 0 (open) .. 1 (closed), the delimiter, whether a header row
 names the columns and how many lines precede the table. The 5DT reader
 (:mod:`workbench.io.glove.fivedt`) is this reader with the map its header implies.
+The table itself is read by :func:`workbench.io.column_map.read_mapped_columns`,
+which the haptic column-map reader shares.
 
 Column-map (spec) file
 ----------------------
