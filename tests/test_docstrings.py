@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import importlib
 import inspect
-import pkgutil
 import re
+from pathlib import Path
 
 import pytest
 
@@ -14,17 +14,23 @@ from workbench.docstrings import docdict, fill_doc
 
 
 def _documented_objects():
-    """Every function and class defined in a workbench module, with its module's source."""
-    for info in pkgutil.walk_packages(workbench.__path__, "workbench."):
-        if info.name == "workbench.cli" or info.name.startswith("workbench.__main__"):
+    """Every function and class of the workbench modules whose source uses placeholders or fill_doc.
+
+    Modules are picked by their text, not by importing all of them (importing
+    a module can change its package's namespace for the tests that follow).
+    """
+    root = Path(workbench.__file__).parent
+    for file in sorted(root.rglob("*.py")):
+        text = file.read_text(encoding="utf-8")
+        if "%(" not in text and "fill_doc" not in text:
             continue
-        module = importlib.import_module(info.name)
-        source = inspect.getsource(module)
+        parts = file.relative_to(root.parent).with_suffix("").parts
+        module = importlib.import_module(".".join(parts[:-1] if parts[-1] == "__init__" else parts))
         for name, value in vars(module).items():
             if (inspect.isfunction(value) or inspect.isclass(value)) and (
                 value.__module__ == module.__name__
             ):
-                yield f"{module.__name__}.{name}", value, source
+                yield f"{module.__name__}.{name}", value, text
 
 
 OBJECTS = list(_documented_objects())
