@@ -38,6 +38,25 @@ def as_points(values, name: str, dim: int = 3, *, allow_empty: bool = True) -> n
     return array
 
 
+def as_contacts(points, normals) -> tuple[np.ndarray, np.ndarray]:
+    """Return contact points and normals as finite (n, 3) arrays of one shape.
+
+    Parameters
+    ----------
+    points, normals : array_like, shape (n, 3)
+        Contact points and their normals (not normalised here).
+
+    Returns
+    -------
+    points, normals : numpy.ndarray, shape (n, 3)
+    """
+    p = as_points(points, "points")
+    n = as_points(normals, "normals")
+    if p.shape != n.shape:
+        raise ValueError(f"points {p.shape} and normals {n.shape} must have the same shape")
+    return p, n
+
+
 def as_vector(values, name: str, dim: int = 3) -> np.ndarray:
     """Return ``values`` as a finite float vector of shape (dim,)."""
     array = np.asarray(values, dtype=float)

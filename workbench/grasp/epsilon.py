@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-from .hull import AffineSpan, WrenchHull, affine_span, check_point_set
+from .hull import AffineSpan, WrenchHull, affine_span, check_point_set, hull_method
 from .quickhull import quickhull
 
 SUPPORT_RTOL = 1e-12
@@ -95,7 +95,9 @@ class EpsilonQuality:
     subset: np.ndarray
 
 
-def epsilon_quality(wrenches, *, rtol: float = 1e-9, tol: float | None = None) -> EpsilonQuality:
+def epsilon_quality(
+    wrenches, *, rtol: float = 1e-9, tol: float | None = None, method: str | None = None
+) -> EpsilonQuality:
     """Q1 and force closure of ``conv(wrenches)`` by a cutting-plane iteration.
 
     Gives the values of ``WrenchHull(wrenches).q1`` and ``.force_closure``
@@ -112,6 +114,8 @@ def epsilon_quality(wrenches, *, rtol: float = 1e-9, tol: float | None = None) -
     tol : float, optional
         Distance below which the origin counts as on the boundary; default
         ``rtol * max ||w||`` (as :class:`WrenchHull`).
+    method : {"quickhull", "qhull"}, optional
+        Builder of the subsets' hulls (:func:`~workbench.grasp.hull.hull_method`).
 
     Returns
     -------
@@ -122,6 +126,7 @@ def epsilon_quality(wrenches, *, rtol: float = 1e-9, tol: float | None = None) -
     .. [1] Paper 004, Eq. 2; paper 002, Eq. 9.
     """
     x, radius, limit = check_point_set(wrenches, rtol, tol, "wrenches")
+    method = hull_method(method)
     dim = x.shape[1]
     if len(x) == 0:
         return _without_interior(dim, np.empty(0, dtype=int))
@@ -129,10 +134,10 @@ def epsilon_quality(wrenches, *, rtol: float = 1e-9, tol: float | None = None) -
     if span.rank < dim:
         return _without_interior(dim, np.sort(span.first))
     if dim < 2:
-        return _from_full_hull(x, rtol, limit)
-    found = _cutting_planes(span, rtol, SUPPORT_RTOL * radius)
+        return _from_full_hull(x, rtol, limit, method)
+    found = _cutting_planes(span, rtol, SUPPORT_RTOL * radius, method)
     if found is None:
-        return _from_full_hull(x, rtol, limit)
+        return _from_full_hull(x, rtol, limit, method)
     subset, normal, offset = found
     closure = offset > limit
     return EpsilonQuality(
@@ -151,9 +156,9 @@ def _without_interior(dim: int, subset: np.ndarray) -> EpsilonQuality:
     )
 
 
-def _from_full_hull(x: np.ndarray, rtol: float, tol: float) -> EpsilonQuality:
+def _from_full_hull(x: np.ndarray, rtol: float, tol: float, method: str) -> EpsilonQuality:
     """The answer read from the whole :class:`WrenchHull` (fallback and d = 1)."""
-    hull = WrenchHull(x, rtol=rtol, tol=tol)
+    hull = WrenchHull(x, rtol=rtol, tol=tol, method=method)
     if not hull.is_full_dimensional:
         return _without_interior(x.shape[1], hull.vertices)
     nearest = int(np.argmin(hull.offsets))
@@ -193,16 +198,16 @@ def _spanning_subset(span: AffineSpan, rtol: float) -> np.ndarray | None:
     return None
 
 
-def _facet_planes(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+def _facet_planes(points: np.ndarray, method: str) -> tuple[np.ndarray, np.ndarray] | None:
     """Facet hyperplanes ``normals @ x <= offsets`` of a full-rank set; None if no hull is found.
 
     The compiled :func:`~workbench.grasp.quickhull.quickhull` (on the set
     centred on its mean) first, Qhull if it refuses the set: on the subsets of
     a few hundred wrenches of many contacts Qhull spends tens of milliseconds
-    merging coplanar facets, each round.
+    merging coplanar facets, each round. With ``method="qhull"`` Qhull alone.
     """
     center = points.mean(axis=0)
-    built = quickhull(points - center)
+    built = quickhull(points - center) if method == "quickhull" else None
     if built is not None:
         return built.normals, built.offsets + built.normals @ center
     try:
@@ -212,7 +217,7 @@ def _facet_planes(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     return hull.equations[:, :-1], -hull.equations[:, -1]
 
 
-def _cutting_planes(span: AffineSpan, rtol: float, support_tol: float):
+def _cutting_planes(span: AffineSpan, rtol: float, support_tol: float, method: str):
     """Steps 2-3: grow ``S`` until its nearest facet supports the whole set.
 
     Returns (indices into ``span.centred``, unit normal, offset about the
@@ -223,7 +228,7 @@ def _cutting_planes(span: AffineSpan, rtol: float, support_tol: float):
     if subset is None:
         return None
     while True:
-        planes = _facet_planes(c[subset])
+        planes = _facet_planes(c[subset], method)
         if planes is None:
             return None
         normals, centred_offsets = planes

@@ -48,7 +48,7 @@ from __future__ import annotations
 import numpy as np
 from numba.core.types import boolean, float64, int8, int64
 
-from .hull import facet_limits
+from .halfspaces import facet_limits
 from .kernels import array, kernel
 from .quickhull import gauss_jordan
 

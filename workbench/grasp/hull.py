@@ -3,7 +3,9 @@
 :class:`WrenchHull` builds the hull with the triangulating Quickhull of
 :mod:`workbench.grasp.quickhull`, falls back on Qhull (``scipy.spatial.ConvexHull``)
 when that refuses a set, and adds the rules a grasp analysis needs when the
-point set is not in general position.
+point set is not in general position. ``method="qhull"``, or the environment
+variable ``WORKBENCH_HULL=qhull``, builds every hull with Qhull instead, which
+rules the compiled code out when results are in doubt (:func:`hull_method`).
 
 Rules
 -----
@@ -20,11 +22,11 @@ Rules
    pairs of opposite inequalities. Membership and gauges are therefore defined
    for every rank.
 4. A set of full rank goes to :func:`~workbench.grasp.quickhull.quickhull`
-   first. If its checks refuse the result, Qhull is run with its default
-   options; if Qhull reports a precision error, it is retried with joggled
-   input (``QJ``): the rank test has shown the volume is real, so joggling can
-   only move it by a relative amount of the order of the joggle (about
-   1e-11). If that fails too, the set is treated as flat.
+   first (not with the Qhull builder). If its checks refuse the result, or
+   with the Qhull builder, Qhull is run with its default options; if Qhull
+   reports a precision error, it is retried with joggled input (``QJ``): the
+   rank test has shown the volume is real, so joggling can only move it by a
+   relative amount of the order of the joggle (about 1e-11). If that fails too, the set is treated as flat.
 5. The origin counts as strictly inside (force closure) only when every facet
    is farther than ``tol`` from it; ``tol`` defaults to ``rtol`` times the
    largest point norm. An origin on a facet, within ``tol``, is not inside.
@@ -44,22 +46,45 @@ References
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
+from .fan import CentralFan
+from .halfspaces import chunk_rows, facet_limits, scale_interval, violation
 from .quickhull import Triangulation, quickhull
 
-if TYPE_CHECKING:
-    from .fan import CentralFan
+HULL_METHODS = ("quickhull", "qhull")
+"""Builders of full-dimensional hulls: the compiled Quickhull (falling back on Qhull) or Qhull alone."""
+HULL_ENVIRONMENT = "WORKBENCH_HULL"
+"""Environment variable naming the builder used when none is passed (default ``"quickhull"``)."""
 
-_CHUNK_ELEMENTS = 1 << 20
-"""Largest (facets x points) block evaluated at once."""
-RELATIVE_SLACK = 1e-12
-"""Relative widening of the facet limits in membership tests (see :meth:`WrenchHull.limits`)."""
+
+def hull_method(method: str | None = None) -> str:
+    """The hull builder in use: ``method``, else ``$WORKBENCH_HULL``, else ``"quickhull"``.
+
+    Parameters
+    ----------
+    method : {"quickhull", "qhull"}, optional
+        ``"quickhull"``: the compiled :func:`~workbench.grasp.quickhull.quickhull`,
+        with Qhull when it refuses a set (rule 4). ``"qhull"``: Qhull
+        (``scipy.spatial.ConvexHull``) for every hull, which rules the compiled
+        code out when results are in doubt. None reads the environment
+        variable :data:`HULL_ENVIRONMENT`.
+
+    Returns
+    -------
+    str
+        One of :data:`HULL_METHODS`.
+    """
+    chosen = os.environ.get(HULL_ENVIRONMENT) or "quickhull" if method is None else method
+    if chosen not in HULL_METHODS:
+        source = f"${HULL_ENVIRONMENT}" if method is None else "method"
+        raise ValueError(f"{source} must be one of {HULL_METHODS}, got {chosen!r}")
+    return chosen
 
 
 def check_point_set(
@@ -176,7 +201,7 @@ def _segment_ends(first: np.ndarray, coordinate: np.ndarray) -> np.ndarray:
     return np.unique(first[[np.argmin(coordinate), np.argmax(coordinate)]])
 
 
-def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
+def hull_vertices(points, rtol: float = 1e-9, *, method: str | None = None) -> np.ndarray:
     """Indices of the vertices of the convex hull of a point set of any affine rank.
 
     The same as ``WrenchHull(points, rtol=rtol).vertices`` (rules 1-4) without
@@ -189,6 +214,8 @@ def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
     points : array_like, shape (n, d)
     rtol : float, default 1e-9
         Relative tolerance of the rank test.
+    method : {"quickhull", "qhull"}, optional
+        Hull builder (:func:`hull_method`).
 
     Returns
     -------
@@ -196,6 +223,7 @@ def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
         Sorted indices into ``points``.
     """
     x, _, _ = check_point_set(points, rtol, None, "points")
+    method = hull_method(method)
     if len(x) == 0:
         return np.empty(0, dtype=int)
     span = affine_span(x, rtol)
@@ -204,9 +232,9 @@ def hull_vertices(points, rtol: float = 1e-9) -> np.ndarray:
     inside = span.centred @ span.basis[: span.rank].T
     if span.rank == 1:
         return _segment_ends(span.first, inside[:, 0])
-    built = quickhull(inside)
+    built = quickhull(inside) if method == "quickhull" else None
     if built is None:
-        return WrenchHull(x, rtol=rtol).vertices
+        return WrenchHull(x, rtol=rtol, method=method).vertices
     return np.sort(span.first[built.vertices])
 
 
@@ -222,6 +250,9 @@ class WrenchHull:
     tol : float, optional
         Absolute distance below which the origin counts as on the boundary;
         default ``rtol * max ||x||``.
+    method : {"quickhull", "qhull"}, optional
+        Builder of full-dimensional hulls (:func:`hull_method`): the compiled
+        Quickhull (default, or ``$WORKBENCH_HULL``) or Qhull alone.
 
     Attributes
     ----------
@@ -239,6 +270,8 @@ class WrenchHull:
         Largest point norm.
     tol : float
         Boundary tolerance in use.
+    method : str
+        The builder in use.
     qhull_options : str or None
         Options of the Qhull run that built the hull (None when Qhull was not
         needed in ``d`` dimensions: a flat set, or one that
@@ -249,8 +282,11 @@ class WrenchHull:
     .. [1] Paper 004, Eq. 2-3; paper 002, Eq. 9.
     """
 
-    def __init__(self, points, *, rtol: float = 1e-9, tol: float | None = None):
+    def __init__(
+        self, points, *, rtol: float = 1e-9, tol: float | None = None, method: str | None = None
+    ):
         x, self.radius, self.tol = check_point_set(points, rtol, tol, "points")
+        self.method = hull_method(method)
         self.points = x
         self.dim = x.shape[1]
         self.rtol = float(rtol)
@@ -294,7 +330,7 @@ class WrenchHull:
             self.vertices = _segment_ends(first, centred[:, 0])
             self.volume = float(hi - lo)
             return np.array([[1.0], [-1.0]]), np.array([hi, -lo])
-        built = quickhull(centred)
+        built = quickhull(centred) if self.method == "quickhull" else None
         if built is None:
             built = self._qhull(centred)
         if built is None:
@@ -326,7 +362,7 @@ class WrenchHull:
         """Exact description of a set whose affine span has dimension ``rank``."""
         span, normal_space = vt[:rank].T, vt[rank:]
         if rank > 0:
-            sub = WrenchHull(centred @ span, rtol=self.rtol, tol=0.0)
+            sub = WrenchHull(centred @ span, rtol=self.rtol, tol=0.0, method=self.method)
             self.vertices = np.sort(first[sub.vertices])
             sub_normals, sub_offsets = sub._raw
             lifted = sub_normals @ span.T
@@ -383,8 +419,6 @@ class WrenchHull:
         None unless the hull was built in full dimension and contains the
         origin strictly (:attr:`force_closure`).
         """
-        from .fan import CentralFan  # fan needs facet_limits from this module
-
         if self._triangulation is None or not self.force_closure:
             return None
         first, simplices, neighbors = self._triangulation
@@ -460,7 +494,7 @@ class WrenchHull:
         """
         q = self._check_queries(x)
         lo, hi = np.empty(len(q)), np.empty(len(q))
-        step = _chunk_rows(len(self.normals))
+        step = chunk_rows(len(self.normals))
         for start in range(0, len(q), step):
             block = q[start : start + step]
             lo[start : start + len(block)], hi[start : start + len(block)] = scale_interval(
@@ -481,63 +515,3 @@ class WrenchHull:
         numpy.ndarray, shape (k,)
         """
         return self.scale_interval(x)[0]
-
-
-def facet_limits(offsets: np.ndarray, tol: float, scale: float) -> np.ndarray:
-    """Limits ``scale (b + tol)`` of facets with offsets ``b``, widened by ``RELATIVE_SLACK``."""
-    limits = scale * (offsets + tol)
-    return limits + RELATIVE_SLACK * np.abs(limits)
-
-
-def scale_interval(values: np.ndarray, limits: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Interval of ``k >= 0`` with ``values[i, j] <= k limits[i]`` for every row ``i``.
-
-    Parameters
-    ----------
-    values : numpy.ndarray, shape (F, k)
-        ``a_i . x_j`` (or a support value) per facet ``i`` and query ``j``.
-    limits : numpy.ndarray, shape (F,)
-        Facet offsets ``b_i``.
-
-    Returns
-    -------
-    lo, hi : numpy.ndarray, shape (k,)
-        Empty intervals, and every query when there are no facets, are
-        ``(inf, inf)``.
-    """
-    count = values.shape[1]
-    if len(limits) == 0:
-        return np.full(count, np.inf), np.full(count, np.inf)
-    positive, negative, zero = limits > 0.0, limits < 0.0, limits == 0.0
-    inverse = np.where(limits != 0.0, 1.0 / np.where(limits != 0.0, limits, 1.0), 0.0)
-    ratio = values * inverse[:, None]
-    lo = np.max(np.where(positive[:, None], ratio, 0.0), axis=0, initial=0.0)
-    hi = np.min(np.where(negative[:, None], ratio, np.inf), axis=0, initial=np.inf)
-    empty = lo > hi
-    if zero.any():
-        empty |= np.max(np.where(zero[:, None], values, -np.inf), axis=0) > 0.0
-    lo[empty] = np.inf
-    hi[empty] = np.inf
-    return lo, hi
-
-
-def violation(normals: np.ndarray, limits: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Largest ``normals @ x - limits`` over the facets for each row of ``x`` (chunked).
-
-    ``+inf`` for every row when there are no facets (empty set).
-    """
-    out = np.empty(len(x))
-    if len(normals) == 0:
-        out[:] = np.inf
-        return out
-    step = _chunk_rows(len(normals))
-    for start in range(0, len(x), step):
-        block = normals @ x[start : start + step].T
-        block -= limits[:, None]
-        np.max(block, axis=0, out=out[start : start + step])
-    return out
-
-
-def _chunk_rows(n_facets: int) -> int:
-    """Points per block so that a (facets x points) block stays near 1e6 elements."""
-    return max(64, _CHUNK_ELEMENTS // max(n_facets, 1))

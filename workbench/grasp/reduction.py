@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_points
+from ._validation import as_contacts, as_points
 from .hull import distinct_rows, hull_vertices
 
 
-def hull_contacts(points, normals, tangents=None) -> np.ndarray:
+def hull_contacts(points, normals, tangents=None, *, method: str | None = None) -> np.ndarray:
     """Indices of the contacts that can reach the L1 grasp wrench space.
 
     Contacts are grouped by identical normal rows (and identical tangent rows
@@ -31,16 +31,15 @@ def hull_contacts(points, normals, tangents=None) -> np.ndarray:
     ----------
     points, normals : array_like, shape (n, 3)
     tangents : array_like, shape (n, 3), optional
+    method : {"quickhull", "qhull"}, optional
+        Hull builder (:func:`~workbench.grasp.hull.hull_method`).
 
     Returns
     -------
     numpy.ndarray of int
         Sorted indices into ``points``.
     """
-    p = as_points(points, "points")
-    n = as_points(normals, "normals")
-    if p.shape != n.shape:
-        raise ValueError(f"points {p.shape} and normals {n.shape} must have the same shape")
+    p, n = as_contacts(points, normals)
     key = n if tangents is None else np.column_stack([n, as_points(tangents, "tangents")])
     if len(p) == 0:
         return np.empty(0, dtype=int)
@@ -52,5 +51,5 @@ def hull_contacts(points, normals, tangents=None) -> np.ndarray:
         if len(members) <= 2:
             kept.append(members)
         else:
-            kept.append(members[hull_vertices(p[members])])
+            kept.append(members[hull_vertices(p[members], method=method)])
     return np.sort(np.concatenate(kept))

@@ -29,7 +29,8 @@ from threadpoolctl import ThreadpoolController
 
 from ._validation import as_points, as_vector, check_positive
 from .fan import INSIDE, UNDECIDED
-from .hull import WrenchHull, scale_interval, violation
+from .halfspaces import scale_interval, violation
+from .hull import WrenchHull
 
 BARRETT_MAX_FORCE = 20.0
 """Maximum finger force of the Barrett hand, N (paper 000, Sec. 2.3)."""
