@@ -25,8 +25,9 @@ import pandas as pd
 from workbench.data import Dataset
 from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
-from workbench.grasp import TaskWrenchSet, k0
+from workbench.grasp import ContactModel, TaskWrenchSet, k0
 from workbench.grasp.disturbance import disturbance_sample
+from workbench.grasp.task_samples import recording_disturbances
 from workbench.grasp.task_selection import (
     CoverageScore,
     demonstration,
@@ -114,8 +115,7 @@ PARAMETERS = {
 def _disturbances(item: tuple[str, str, bool]) -> np.ndarray:
     dataset_path, recording_id, gravity = item
     recording = Dataset.open(dataset_path).read(recording_id)
-    demo = demonstration(recording.samples, recording.meta.extra, include_gravity=gravity)
-    return demo.disturbances if gravity else demo.disturbances[demo.contact]
+    return recording_disturbances(recording, include_gravity=gravity)
 
 
 def _effort(item: dict) -> dict:
@@ -206,14 +206,8 @@ def run(ctx) -> None:
         lam = 1.0 / tool.max_radius
         required = required_wrenches(observations, lam)
         k_0 = k0(required, params["eta_max"])
-        score = CoverageScore(
-            TaskWrenchSet(required),
-            k_0,
-            params["mu"],
-            params["n_edges"],
-            tuple(tool.center_mass),
-            lam,
-        )
+        contact = ContactModel(params["mu"], params["n_edges"], torque_scale=lam)
+        score = CoverageScore(TaskWrenchSet(required), k_0, contact, tuple(tool.center_mass))
         points, directions = region_placements(
             tool.features["thumb_region"],
             params["n_along"],
@@ -226,7 +220,7 @@ def run(ctx) -> None:
             points,
             directions,
             grid=SearchGrid(step_deg=params["step_deg"]),
-            settings=QualitySettings(mu=params["mu"], n_edges=params["n_edges"], torque_scale=lam),
+            settings=QualitySettings(contact=contact),
             extra_scores={"q_w": score},
             n_jobs=ctx.n_jobs,
             scheduler=ctx.scheduler,

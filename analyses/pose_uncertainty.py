@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 
 from workbench.geometry import PlanarPoseDistribution, make_object
+from workbench.grasp import ContactModel
 from workbench.report import Parameter
 from workbench.sim import (
     BARRETT_BH8,
@@ -100,7 +101,7 @@ def _object(name: str, params: dict) -> SimObject:
 
 
 def _quality(params: dict) -> QualitySettings:
-    return QualitySettings(mu=params["mu"], n_edges=params["n_edges"])
+    return QualitySettings(contact=ContactModel(params["mu"], params["n_edges"]))
 
 
 def _plan(name: str, params: dict):
@@ -373,8 +374,8 @@ def run(ctx) -> None:
                     c.contacts
                     for c in replay_grasps(_object(name, params), [r for _, r in chosen.iterrows()])
                 ],
-                mu=quality.mu,
-                n_edges=quality.n_edges,
+                mu=quality.contact.mu,
+                n_edges=quality.contact.n_edges,
             )
         for _, g in grasps.iterrows():
             dynamic = planned_grasp(g, UNCONSTRAINED).dynamic(BARRETT_BH8, margin)
@@ -390,6 +391,6 @@ def run(ctx) -> None:
                     quality=quality,
                     thresholds=thresholds,
                     recorder=SimulationRecorder(
-                        stream, root, mu=quality.mu, n_edges=quality.n_edges
+                        stream, root, mu=quality.contact.mu, n_edges=quality.contact.n_edges
                     ),
                 )

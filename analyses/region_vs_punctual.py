@@ -23,15 +23,19 @@ import pandas as pd
 from workbench.data import Dataset
 from workbench.data.layout import load_builtin_layout
 from workbench.geometry.iobject import CENTER_OF_MASS_M, iobject_mesh, shell_point
+from workbench.grasp import ContactModel
 from workbench.report import Parameter
-from workbench.stats import group_mean_correlation
 from workbench.tactile import (
     IOBJECT_GRASP_TYPES,
+    ContactExtraction,
     MovementQuality,
-    hold_quality,
+    TactileQuality,
     iobject_grasp_type,
-    movement_quality,
-    rise_time,
+    measures_by_type,
+    pressure_frames,
+    rating_correlations,
+    recording_means,
+    rise_times,
 )
 from workbench.viz import tactile_figures as figures
 from workbench.viz.rerun import log_markdown, log_mesh
@@ -60,41 +64,30 @@ PARAMETERS = {
     "evolution_stride": Parameter(1, ge=1),
 }
 
-MEASURES = ("q1_region", "q1_punctual", "q2_region", "q2_punctual", "q3", "q4", "q5", "q6")
 
-
-def _pressure(
-    dataset_path: str, recording_id: str, tactels: list[str]
-) -> tuple[np.ndarray, np.ndarray]:
-    recording = Dataset.open(dataset_path).read(recording_id)
-    return recording.samples[tactels].to_numpy(), recording.time_s
-
-
-def _frame_options(params: dict, seed: int) -> dict:
-    return dict(
-        mu=params["mu"],
-        n_edges=params["n_edges"],
-        center_of_mass=CENTER_OF_MASS_M,
-        torque_scale=params["torque_scale"],
-        pressure_weight=params["pressure_weight"],
-        spatial=params["spatial"],
-        seed=seed,
+def _quality(grasp_type: str, params: dict, seed: int) -> TactileQuality:
+    return TactileQuality(
+        load_builtin_layout("iobject"),
+        iobject_grasp_type(grasp_type).n_contacts,
+        shell_point,
+        ContactModel(params["mu"], params["n_edges"], torque_scale=params["torque_scale"]),
+        CENTER_OF_MASS_M,
+        ContactExtraction(
+            pressure_weight=params["pressure_weight"], spatial=params["spatial"], seed=seed
+        ),
     )
+
+
+def _pressure(dataset_path: str, recording_id: str) -> tuple[np.ndarray, np.ndarray]:
+    recording = Dataset.open(dataset_path).read(recording_id)
+    return pressure_frames(recording, load_builtin_layout("iobject"))
 
 
 def _evaluate_hold(item: tuple[str, str, str], params: dict, seed: int) -> MovementQuality:
     dataset_path, recording_id, grasp_type = item
-    layout = load_builtin_layout("iobject")
-    pressure, time_s = _pressure(dataset_path, recording_id, layout.tactels)
-    result = hold_quality(
-        pressure,
-        time_s,
-        layout,
-        iobject_grasp_type(grasp_type).n_contacts,
-        shell_point,
-        held_fraction=params["held_fraction"],
-        n_frames=params["frames_per_hold"],
-        **_frame_options(params, seed),
+    pressure, time_s = _pressure(dataset_path, recording_id)
+    result = _quality(grasp_type, params, seed).hold(
+        pressure, time_s, held_fraction=params["held_fraction"], n_frames=params["frames_per_hold"]
     )
     return MovementQuality(
         result.table.assign(recording_id=recording_id, grasp_type=grasp_type), result.contacts
@@ -105,66 +98,8 @@ def _evaluate_frames(
     item: tuple[str, str, str, np.ndarray], params: dict, seed: int
 ) -> MovementQuality:
     dataset_path, recording_id, grasp_type, frames = item
-    layout = load_builtin_layout("iobject")
-    pressure, time_s = _pressure(dataset_path, recording_id, layout.tactels)
-    n_contacts = iobject_grasp_type(grasp_type).n_contacts
-    options = _frame_options(params, seed)
-    return movement_quality(
-        pressure, time_s, frames, layout, n_contacts, shell_point, q1_only=True, **options
-    )
-
-
-def by_type(per_recording: pd.DataFrame, reference: pd.DataFrame) -> pd.DataFrame:
-    """Mean and standard deviation over recordings per grasp type, beside the paper (Tables II-III)."""
-    stats = per_recording.groupby("grasp_type")[list(MEASURES)].agg(["mean", "std"])
-    stats.columns = [f"{m}_{s}" for m, s in stats.columns]
-    order = [g.id for g in IOBJECT_GRASP_TYPES if g.id in stats.index]
-    table = stats.loc[order].reset_index()
-    for q in ("q1", "q2"):
-        table[f"{q}_underestimation_pct"] = 100 * (
-            1 - table[f"{q}_punctual_mean"] / table[f"{q}_region_mean"]
-        )
-    paper = reference.set_index("grasp_type").add_prefix("paper_")
-    return table.join(paper, on="grasp_type")
-
-
-def correlations(
-    per_recording: pd.DataFrame,
-    ratings: pd.DataFrame,
-    published: pd.DataFrame,
-    n_resamples: int,
-    seed: int,
-) -> pd.DataFrame:
-    """Pearson correlation of each measure's per-type mean with the ratings, valid types only (Table IV)."""
-    rows = []
-    rating = ratings.set_index("grasp_type")["likert_mean"]
-    for measure in MEASURES:
-        column = measure.split("_")[0] if measure.startswith(("q1", "q2")) else measure
-        types = [
-            g.id
-            for g in IOBJECT_GRASP_TYPES
-            if g.measure_valid(column) and g.id in set(per_recording.grasp_type)
-        ]
-        samples = [
-            per_recording.loc[per_recording.grasp_type == t, measure].dropna().to_numpy()
-            for t in types
-        ]
-        r, low, high = group_mean_correlation(
-            samples, rating.loc[types].to_numpy(), n_resamples=n_resamples, seed=seed
-        )
-        rows.append(
-            {
-                "measure": measure,
-                "pearson_r": r,
-                "ci_low": low,
-                "ci_high": high,
-                "n_types": len(types),
-            }
-        )
-    table = pd.DataFrame(rows)
-    return table.join(
-        published.set_index("measure")["pearson_r"].rename("paper_pearson_r"), on="measure"
-    )
+    pressure, time_s = _pressure(dataset_path, recording_id)
+    return _quality(grasp_type, params, seed).movement(pressure, time_s, frames, q1_only=True)
 
 
 def discussion(table: pd.DataFrame, corr: pd.DataFrame, rises: pd.DataFrame, movement: str) -> str:
@@ -201,15 +136,15 @@ def run(ctx) -> None:
     ]
 
     holds = ctx.map(partial(_evaluate_hold, params=params, seed=ctx.seed), items, desc="holds")
-    frames = pd.concat([h.table for h in holds], ignore_index=True)
+    frames = MovementQuality.concat(holds).table
     ctx.table(
         "frames", frames, "Region and punctual measures of every evaluated frame of every hold"
     )
-    per_recording = frames.groupby(["recording_id", "grasp_type"], as_index=False)[
-        list(MEASURES)
-    ].mean()
+    per_recording = recording_means(frames)
 
-    table = by_type(per_recording, ctx.reference("iobject_region_vs_punctual.csv"))
+    table = measures_by_type(
+        per_recording, ctx.reference("iobject_region_vs_punctual.csv"), IOBJECT_GRASP_TYPES
+    )
     ctx.table(
         "q1_q2_by_type",
         table,
@@ -226,10 +161,11 @@ def run(ctx) -> None:
         "Fig. 8: Q3-Q6 per grasp type",
     )
 
-    corr = correlations(
+    corr = rating_correlations(
         per_recording,
         ctx.reference("iobject_robustness_ratings.csv"),
         ctx.reference("iobject_rating_correlation.csv"),
+        IOBJECT_GRASP_TYPES,
         params["n_bootstrap"],
         ctx.seed,
     )
@@ -253,10 +189,7 @@ def run(ctx) -> None:
     pieces = ctx.map(
         partial(_evaluate_frames, params=params, seed=ctx.seed), evolution_items, desc="movement"
     )
-    movement = MovementQuality(
-        pd.concat([p.table for p in pieces], ignore_index=True),
-        [c for p in pieces for c in p.contacts],
-    )
+    movement = MovementQuality.concat(pieces)
     evolution = movement.table
     ctx.table(
         "time_evolution",
@@ -275,20 +208,7 @@ def run(ctx) -> None:
         ],
         f"Q1 of region and punctual contacts at every frame of {chosen.recording_id}",
     )
-    rises = pd.DataFrame(
-        {
-            "contacts": ["region", "punctual"],
-            "rise_time_s": [
-                rise_time(evolution.time_s, evolution.q1_region),
-                rise_time(evolution.time_s, evolution.q1_punctual),
-            ],
-        }
-    ).join(
-        ctx.reference("iobject_time_evolution.csv")
-        .set_index("contacts")["rise_time_s"]
-        .rename("paper_rise_time_s"),
-        on="contacts",
-    )
+    rises = rise_times(evolution, ctx.reference("iobject_time_evolution.csv"))
     ctx.table("rise_times", rises, "10-90 % rise time of Q1 after contact onset (Fig. 7)")
     ctx.figure(
         "fig7_q1_time",
@@ -308,5 +228,5 @@ def run(ctx) -> None:
             (item[1], hold) for item, hold in zip(items, holds) if item[1] != chosen.recording_id
         ]
         for recording_id, quality in logged:
-            pressure, time_s = _pressure(str(dataset.path), recording_id, layout.tactels)
+            pressure, time_s = pressure_frames(dataset.read(recording_id), layout)
             log_movement(stream, f"world/{recording_id}", pressure, time_s, quality, layout)

@@ -25,12 +25,13 @@ import pandas as pd
 from workbench.data import Dataset
 from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
-from workbench.grasp import TaskWrenchSet, coverage_curve, k0
-from workbench.grasp.disturbance import disturbance_sample
+from workbench.grasp import ContactModel, TaskWrenchSet, k0
+from workbench.grasp.coverage_curves import coverage_curves, crossing_rows, curve_labels
+from workbench.grasp.coverage_findings import chosen_grasps, cross_task, findings_table
+from workbench.grasp.task_samples import recording_disturbances, task_samples
 from workbench.grasp.task_selection import (
     CoverageScore,
     demonstration,
-    first_reversal,
     rank_agreement,
     required_wrenches,
 )
@@ -111,47 +112,7 @@ PARAMETERS = {
 def _disturbances(item: tuple[str, str, bool]) -> tuple[str, np.ndarray]:
     dataset_path, recording_id, include_inertia = item
     recording = Dataset.open(dataset_path).read(recording_id)
-    tool = make_object(recording.meta.extra["tool"]["name"])
-    demo = demonstration(
-        recording.samples,
-        recording.meta.extra,
-        inertia_kgm2=np.array(tool.inertia),
-        include_inertia=include_inertia,
-    )
-    return recording.meta.task, demo.disturbances[demo.contact]
-
-
-def task_samples(
-    per_recording: list[tuple[str, np.ndarray]],
-    reference: pd.DataFrame,
-    max_samples: int,
-    seed: int,
-) -> tuple[dict[str, np.ndarray], pd.DataFrame]:
-    """The disturbance sample of each task (all recordings pooled) and its summary beside the paper's k."""
-    tasks = sorted({task for task, _ in per_recording})
-    samples, rows = {}, []
-    for i, task in enumerate(tasks):
-        pooled = np.vstack([w for t, w in per_recording if t == task])
-        samples[task], _ = disturbance_sample(pooled, max_samples=max_samples, seed=seed + i)
-        force = np.linalg.norm(pooled[:, :3], axis=1)
-        rows.append(
-            {
-                "task": task,
-                "n_contact_samples": len(pooled),
-                "n_sampled": len(samples[task]),
-                **{
-                    f"mean_{c}": v
-                    for c, v in zip(
-                        ("fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"), pooled.mean(axis=0)
-                    )
-                },
-                "force_median_n": float(np.median(force)),
-                "force_p95_n": float(np.percentile(force, 95)),
-                "force_max_n": float(force.max()),
-            }
-        )
-    table = pd.DataFrame(rows).join(reference.set_index("task")[["paper_k0"]], on="task")
-    return samples, table
+    return recording.meta.task, recording_disturbances(recording, include_inertia=include_inertia)
 
 
 def run(ctx) -> None:
@@ -180,19 +141,15 @@ def run(ctx) -> None:
     for name, search in params["searches"].items():
         tool = make_object(search.get("tool", name))
         lam = 1.0 / tool.max_radius
-        settings = QualitySettings(mu=params["mu"], n_edges=params["n_edges"], torque_scale=lam)
+        contact = ContactModel(params["mu"], params["n_edges"], torque_scale=lam)
+        settings = QualitySettings(contact=contact)
         scores = {}
         for task in search["tasks"]:
             required = required_wrenches(samples[task], lam)
             task_sets[task] = TaskWrenchSet(required)
             k0_by_task[task] = k0(required, params["eta_max"])
             scores[f"q_{task}"] = CoverageScore(
-                task_sets[task],
-                k0_by_task[task],
-                params["mu"],
-                params["n_edges"],
-                tuple(tool.center_mass),
-                lam,
+                task_sets[task], k0_by_task[task], contact, tuple(tool.center_mass)
             )
         region = np.array(tool.features["thumb_region"])
         if search["band_m"] is not None:
@@ -297,23 +254,9 @@ def run(ctx) -> None:
             contacts = [grasp.contacts for grasp in replayed]
             scales = np.linspace(0.0, params["curve_span"] * k0_by_task[task], params["n_scales"])
             scorer = CoverageScore(
-                task_sets[task],
-                k0_by_task[task],
-                params["mu"],
-                params["n_edges"],
-                tuple(tool.center_mass),
-                settings.torque_scale,
+                task_sets[task], k0_by_task[task], settings.contact, tuple(tool.center_mass)
             )
-            q = np.array(
-                [
-                    coverage_curve(
-                        scorer.hull(c.points, c.normals), task_sets[task].wrenches, scales
-                    )[1]
-                    if len(c) >= 2
-                    else np.zeros(len(scales))
-                    for c in contacts
-                ]
-            )
+            q = coverage_curves(scorer, contacts, scales)
             top = top.reset_index(drop=True)
             curves[(name, task)] = (scales, q, top, contacts)
             crossings.extend(crossing_rows(name, task, scales, q, top, k0_by_task[task]))
@@ -387,178 +330,6 @@ def run(ctx) -> None:
                         contacts[0].normals,
                         label=f"{name} best Q = {top.q_k0.iloc[0]:.2f}",
                     )
-
-
-def chosen_grasps(candidates: pd.DataFrame) -> pd.DataFrame:
-    """Per search and task: the candidate with the largest Q(G, k0) and the one with the largest epsilon."""
-    rows = []
-    for (search, task), group in candidates.groupby(["search", "task"], sort=False):
-        for criterion in ("q_k0", "epsilon"):
-            best = group.sort_values(
-                [criterion, "q_k0" if criterion == "epsilon" else "epsilon"], ascending=False
-            ).iloc[0]
-            rows.append(
-                {
-                    "search": search,
-                    "task": task,
-                    "chosen_by": criterion,
-                    "candidate": int(best.candidate),
-                    "pz_m": best.pz_m,
-                    "distance_m": best.distance_m,
-                    "q_k0": best.q_k0,
-                    "epsilon": best.epsilon,
-                    "k0": best.k0,
-                }
-            )
-    return pd.DataFrame(rows)
-
-
-def cross_task(candidates: pd.DataFrame, search: str, tasks: tuple[str, str]) -> pd.DataFrame:
-    """The best grasp for each task of one tool, with its coverage of every task of the tool."""
-    rows = candidates[candidates.search == search]
-    wide = rows.pivot_table(index="candidate", columns="task", values="q_k0")
-    out = []
-    for task in tasks:
-        best = wide[task].idxmax()
-        out.append(
-            {
-                "best_for": task,
-                "candidate": int(best),
-                **{f"q_{t}": float(wide.loc[best, t]) for t in tasks},
-                "pz_m": float(rows.loc[rows.candidate == best, "pz_m"].iloc[0]),
-            }
-        )
-    return pd.DataFrame(out)
-
-
-def crossing_rows(
-    search: str, task: str, scales: np.ndarray, q: np.ndarray, top: pd.DataFrame, k_0: float
-) -> list[dict]:
-    """Every ordered pair of compared grasps (a better at k0) whose curves cross later."""
-    rows = []
-    for a in range(len(q)):
-        for b in range(len(q)):
-            k_cross = first_reversal(scales, q[a], q[b], k_0) if a != b else float("nan")
-            if np.isfinite(k_cross):
-                at = int(np.searchsorted(scales, k_0, side="right")) - 1
-                rows.append(
-                    {
-                        "search": search,
-                        "task": task,
-                        "candidate_a": int(top.candidate[a]),
-                        "candidate_b": int(top.candidate[b]),
-                        "q_a_k0": q[a, at],
-                        "q_b_k0": q[b, at],
-                        "k_cross": k_cross,
-                        "gain_b_max": float(np.max(q[b] - q[a])),
-                    }
-                )
-    return rows
-
-
-def curve_labels(
-    top: pd.DataFrame,
-    q: np.ndarray,
-    scales: np.ndarray,
-    crossings: pd.DataFrame,
-    search: str,
-    task: str,
-) -> dict:
-    """The curves drawn: the best grasp by Q(G, k0) and, when there is one, the grasp that overtakes it most."""
-    index = {int(c): i for i, c in enumerate(top.candidate)}
-    shown = {f"candidate {top.candidate[0]} (best at k0)": (scales, q[0])}
-    if not crossings.empty:
-        pairs = crossings[(crossings.search == search) & (crossings.task == task)]
-        if len(pairs):
-            pair = pairs.sort_values("gain_b_max", ascending=False).iloc[0]
-            a, b = index[int(pair.candidate_a)], index[int(pair.candidate_b)]
-            if a != 0:
-                shown[f"candidate {pair.candidate_a} (a)"] = (scales, q[a])
-            shown[f"candidate {pair.candidate_b} (b, overtakes a at k = {pair.k_cross:.3g})"] = (
-                scales,
-                q[b],
-            )
-    last = len(q) - 1
-    shown.setdefault(f"candidate {top.candidate[last]} (rank {last + 1})", (scales, q[last]))
-    return shown
-
-
-def _near_far(rows: pd.DataFrame) -> tuple[float, float]:
-    """Best Q(G, k0) over the placements nearer and farther than the median distance to the working end."""
-    middle = np.median(np.unique(rows.distance_m.round(4)))
-    return float(rows.loc[rows.distance_m < middle, "q_k0"].max()), float(
-        rows.loc[rows.distance_m > middle, "q_k0"].max()
-    )
-
-
-def findings_table(
-    candidates: pd.DataFrame, cross: pd.DataFrame, crossings: pd.DataFrame, reference: pd.DataFrame
-) -> pd.DataFrame:
-    """One row per finding of paper 000 with the measured numbers and whether it holds."""
-    paper = reference.set_index("task")["paper_finding"]
-    rows = []
-    for search, task in (
-        ("pencil", "writing"),
-        ("hammer", "striking"),
-        ("hammer_precision", "striking"),
-    ):
-        group = candidates[(candidates.search == search) & (candidates.task == task)]
-        if group.empty:
-            continue
-        near, far = _near_far(group)
-        fc = group[group.force_closure]
-        rho = (
-            rank_agreement(
-                fc.assign(closeness=-fc.distance_m), ["q_k0", "closeness"]
-            ).spearman_rho.iloc[0]
-            if len(fc) >= 3
-            else np.nan
-        )
-        rows.append(
-            {
-                "finding": f"{search}/{task}: near the working end covers more",
-                "paper": paper.get(task, ""),
-                "value_a": near,
-                "value_b": far,
-                "value_c": rho,
-                "meaning": "best Q near half / best Q far half / Spearman(Q, closeness) over force-closure grasps",
-                "holds": bool(near > far),
-            }
-        )
-    if len(cross) == 2:
-        cut, spread = (
-            cross.set_index("best_for").loc["cutting"],
-            cross.set_index("best_for").loc["spreading"],
-        )
-        rows.append(
-            {
-                "finding": "knife: cutting and spreading prefer different grasps",
-                "paper": paper.get("cutting", ""),
-                "value_a": cut.q_cutting - spread.q_cutting,
-                "value_b": spread.q_spreading - cut.q_spreading,
-                "value_c": float(cut.candidate != spread.candidate),
-                "meaning": "Q_cut(best cut) - Q_cut(best spread) / "
-                "Q_spread(best spread) - Q_spread(best cut) / different grasps",
-                "holds": bool(
-                    cut.candidate != spread.candidate
-                    and cut.q_cutting > spread.q_cutting
-                    and spread.q_spreading > cut.q_spreading
-                ),
-            }
-        )
-    n_pairs = 0 if crossings.empty else len(crossings)
-    rows.append(
-        {
-            "finding": "Q(k) curves of two grasps can cross (Fig. 5e)",
-            "paper": "Fig. 5(e)",
-            "value_a": float(n_pairs),
-            "value_b": float(crossings.k_cross.min()) if n_pairs else np.nan,
-            "value_c": float(crossings.gain_b_max.max()) if n_pairs else np.nan,
-            "meaning": "crossing pairs among the compared grasps / smallest k_cross / largest lead of b after crossing",
-            "holds": bool(n_pairs > 0),
-        }
-    )
-    return pd.DataFrame(rows)
 
 
 def discussion(findings: pd.DataFrame, summary: pd.DataFrame, agreement: pd.DataFrame) -> str:

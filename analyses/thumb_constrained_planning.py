@@ -32,6 +32,7 @@ import pandas as pd
 
 from workbench.data import Dataset
 from workbench.geometry import make_object
+from workbench.grasp import ContactModel
 from workbench.recognition.taxonomy import HUMAN_TO_ROBOT, ROBOT_GRASP_TYPES
 from workbench.report import Parameter
 from workbench.sim import (
@@ -111,7 +112,8 @@ def _object(name: str, params: dict) -> SimObject:
 
 def _settings(params: dict) -> QualitySettings:
     return QualitySettings(
-        mu=params["mu"], n_edges=params["n_edges"], stable_epsilon=params["stable_epsilon"]
+        contact=ContactModel(params["mu"], params["n_edges"]),
+        stable_epsilon=params["stable_epsilon"],
     )
 
 

@@ -22,7 +22,7 @@ import time
 import numpy as np
 from bench_grasp_quality import MU, sphere_grasp
 
-from workbench.grasp import VOLUME_BUDGET, VolumeBudgetError, quality_measures
+from workbench.grasp import VOLUME_BUDGET, ContactModel, VolumeBudgetError, quality_measures
 
 
 def main():
@@ -31,7 +31,9 @@ def main():
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
-    quality_measures(*sphere_grasp(rng, 12), mu=MU, center_of_mass=np.zeros(3))  # kernels
+    quality_measures(
+        *sphere_grasp(rng, 12), ContactModel(MU), center_of_mass=np.zeros(3)
+    )  # kernels
     print(
         f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
         f"VOLUME_BUDGET = {VOLUME_BUDGET} wrenches"
@@ -40,11 +42,11 @@ def main():
     for count in args.counts:
         p, n = sphere_grasp(rng, count)
         start = time.perf_counter()
-        fast = quality_measures(p, n, mu=MU, center_of_mass=np.zeros(3), volume=False)
+        fast = quality_measures(p, n, ContactModel(MU), center_of_mass=np.zeros(3), volume=False)
         fast_s = time.perf_counter() - start
         start = time.perf_counter()
         try:
-            full = quality_measures(p, n, mu=MU, center_of_mass=np.zeros(3))
+            full = quality_measures(p, n, ContactModel(MU), center_of_mass=np.zeros(3))
             outcome = f"Q2 = {full.q2:.4g}, |dQ1| vs whole hull {abs(full.q1 - fast.q1):.1e}"
         except VolumeBudgetError as error:
             outcome = f"{type(error).__name__}: {error}"

@@ -28,12 +28,12 @@ FIRST_CALL = """
 import json, time
 wall, cpu = time.perf_counter(), time.process_time()
 import numpy as np
-from workbench.grasp import quality_measures
+from workbench.grasp import ContactModel, quality_measures
 imported = time.perf_counter() - wall, time.process_time() - cpu
 u = np.random.default_rng(0).normal(size=(4, 3))
 u /= np.linalg.norm(u, axis=1, keepdims=True)
 wall, cpu = time.perf_counter(), time.process_time()
-q = quality_measures(0.04 * u, -u, mu=0.4, center_of_mass=np.zeros(3))
+q = quality_measures(0.04 * u, -u, ContactModel(0.4), center_of_mass=np.zeros(3))
 print(json.dumps({"import": imported, "call": (time.perf_counter() - wall,
                                                time.process_time() - cpu), "q1": q.q1}))
 """

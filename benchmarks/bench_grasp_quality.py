@@ -43,6 +43,7 @@ from scipy.optimize import linprog, minimize
 from scipy.spatial import ConvexHull
 
 from workbench.grasp import (
+    ContactModel,
     TaskWrenchSet,
     grasp_epsilon_quality,
     grasp_wrench_space,
@@ -90,7 +91,7 @@ def shell_region(rng, n_tactels):
 
 
 def baseline_q1_q2_fc(points, normals, per_facet_qp=True):
-    w = primitive_wrenches(points, normals, mu=MU, center_of_mass=np.zeros(3))
+    w = primitive_wrenches(points, normals, ContactModel(MU), center_of_mass=np.zeros(3))
     if np.linalg.matrix_rank(w) < 6:
         return 0.0, 0.0, False
     hull = ConvexHull(w)
@@ -148,7 +149,9 @@ def bench_measures(rng, quick):
         for _ in range(count):
             n = int(rng.integers(lo, hi))
             p, nrm = shell_region(rng, n) if label == "50-200" else sphere_grasp(rng, n)
-            t, hull = timed(grasp_wrench_space, p, nrm, mu=MU, center_of_mass=np.zeros(3), repeat=3)
+            t, hull = timed(
+                grasp_wrench_space, p, nrm, ContactModel(MU), center_of_mass=np.zeros(3), repeat=3
+            )
             ours = (hull.q1, hull.volume, hull.force_closure)
             b_t, base = timed(baseline_q1_q2_fc, p, nrm, per_facet)
             ours_t.append(t)
@@ -176,10 +179,12 @@ def bench_region_150(rng, quick):
     measures, wrench_space, hulls, qhulls = [], [], [], []
     for _ in range(count):
         p, n = shell_region(rng, 150)
-        t, q = timed(quality_measures, p, n, mu=MU, center_of_mass=np.zeros(3), repeat=3)
-        g_t, space = timed(grasp_wrench_space, p, n, mu=MU, center_of_mass=np.zeros(3), repeat=3)
+        t, q = timed(quality_measures, p, n, ContactModel(MU), center_of_mass=np.zeros(3), repeat=3)
+        g_t, space = timed(
+            grasp_wrench_space, p, n, ContactModel(MU), center_of_mass=np.zeros(3), repeat=3
+        )
         keep = hull_contacts(p, n)
-        reduced = primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3))
+        reduced = primitive_wrenches(p[keep], n[keep], ContactModel(MU), center_of_mass=np.zeros(3))
         centred = reduced - reduced.mean(axis=0)
         h_t, ours = timed(quickhull, centred, repeat=3)
         q_t, hull = timed(ConvexHull, centred, repeat=3)
@@ -210,8 +215,12 @@ def bench_region_q1(rng, quick):
     ours_t, base_t, dq1, agree, subset, sizes = [], [], [0.0], 0, [], []
     for _ in range(count):
         p, nrm = shell_region(rng, int(rng.integers(50, 201)))
-        b_t, hull = timed(grasp_wrench_space, p, nrm, mu=MU, center_of_mass=np.zeros(3), repeat=2)
-        t, fast = timed(grasp_epsilon_quality, p, nrm, mu=MU, center_of_mass=np.zeros(3), repeat=2)
+        b_t, hull = timed(
+            grasp_wrench_space, p, nrm, ContactModel(MU), center_of_mass=np.zeros(3), repeat=2
+        )
+        t, fast = timed(
+            grasp_epsilon_quality, p, nrm, ContactModel(MU), center_of_mass=np.zeros(3), repeat=2
+        )
         ours_t.append(t)
         base_t.append(b_t)
         dq1.append(abs(fast.q1 - hull.q1))
@@ -241,7 +250,7 @@ def force_closure_hulls(rng, count):
     hulls = []
     while len(hulls) < count:
         p, nrm = sphere_grasp(rng, int(rng.integers(3, 5)))
-        hull = grasp_wrench_space(p, nrm, mu=1.0, center_of_mass=np.zeros(3))
+        hull = grasp_wrench_space(p, nrm, ContactModel(1.0), center_of_mass=np.zeros(3))
         if hull.force_closure:
             hulls.append(hull)
     return hulls

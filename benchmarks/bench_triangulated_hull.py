@@ -29,7 +29,7 @@ from scipy.spatial import ConvexHull
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_grasp_quality import MU, shell_region, timed  # noqa: E402
 
-from workbench.grasp import primitive_wrenches  # noqa: E402
+from workbench.grasp import ContactModel, primitive_wrenches  # noqa: E402
 from workbench.grasp.quickhull import quickhull  # noqa: E402
 from workbench.grasp.reduction import hull_contacts  # noqa: E402
 
@@ -50,7 +50,8 @@ def region_sets(rng, count):
         for reduce in (True, False):
             keep = hull_contacts(p, n) if reduce else np.arange(len(p))
             w = np.unique(
-                primitive_wrenches(p[keep], n[keep], mu=MU, center_of_mass=np.zeros(3)), axis=0
+                primitive_wrenches(p[keep], n[keep], ContactModel(MU), center_of_mass=np.zeros(3)),
+                axis=0,
             )
             sets.append((f"{len(p)} tactels{' reduced' if reduce else ''}", w))
     return sets

@@ -28,7 +28,7 @@ import time
 import numpy as np
 from bench_grasp_quality import MU, shell_region, sphere_grasp, timed
 
-from workbench.grasp import quality_measures
+from workbench.grasp import ContactModel, quality_measures
 
 BUSY = "while True: pass"
 
@@ -46,7 +46,9 @@ def time_all(grasps, repeat: int) -> np.ndarray:
     """Best-of-``repeat`` time of Q1-Q6 of each grasp, in seconds."""
     return np.array(
         [
-            timed(quality_measures, p, n, mu=MU, center_of_mass=np.zeros(3), repeat=repeat)[0]
+            timed(
+                quality_measures, p, n, ContactModel(MU), center_of_mass=np.zeros(3), repeat=repeat
+            )[0]
             for p, n in grasps
         ]
     )

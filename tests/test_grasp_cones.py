@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.grasp import (
+    ContactModel,
     default_torque_scale,
     friction_cone_edges,
     grasp_matrix,
@@ -76,7 +77,7 @@ def test_bad_cone_arguments(kwargs):
 def test_primitive_wrenches_are_force_and_scaled_moment():
     rng = np.random.default_rng(2)
     p, n, c = rng.normal(size=(3, 3)), random_unit(rng, 3), rng.normal(size=3)
-    w = primitive_wrenches(p, n, mu=0.3, n_edges=6, center_of_mass=c, torque_scale=2.5)
+    w = primitive_wrenches(p, n, ContactModel(0.3, n_edges=6, torque_scale=2.5), center_of_mass=c)
     edges = friction_cone_edges(n, 0.3, 6).reshape(-1, 3)
     np.testing.assert_allclose(w[:, :3], edges)
     np.testing.assert_allclose(w[:, 3:], 2.5 * np.cross(np.repeat(p - c, 6, axis=0), edges))
@@ -90,37 +91,37 @@ def test_default_torque_scale_prefers_surface_and_handles_degenerate():
     with pytest.raises(ValueError):
         default_torque_scale(c)
     w = primitive_wrenches(
-        [[0.1, 0, 0], [0, -0.2, 0]], [[-1.0, 0, 0], [0, 1.0, 0]], mu=0.5, center_of_mass=c
+        [[0.1, 0, 0], [0, -0.2, 0]],
+        [[-1.0, 0, 0], [0, 1.0, 0]],
+        ContactModel(0.5),
+        center_of_mass=c,
     )
     expected = primitive_wrenches(
         [[0.1, 0, 0], [0, -0.2, 0]],
         [[-1.0, 0, 0], [0, 1.0, 0]],
-        mu=0.5,
+        ContactModel(0.5, torque_scale=5.0),
         center_of_mass=c,
-        torque_scale=5.0,
     )
     np.testing.assert_allclose(w, expected)
 
 
 def test_soft_finger_adds_torsion_about_the_normal():
     p, n = np.array([[0.0, 0.0, 0.0]]), np.array([[0.0, 0.0, 1.0]])
-    hard = primitive_wrenches(p, n, mu=0.5, n_edges=4, center_of_mass=np.zeros(3), torque_scale=1.0)
+    hard = primitive_wrenches(
+        p, n, ContactModel(0.5, n_edges=4, torque_scale=1.0), center_of_mass=np.zeros(3)
+    )
     soft = primitive_wrenches(
         p,
         n,
-        mu=0.5,
-        n_edges=4,
+        ContactModel(0.5, n_edges=4, torque_scale=1.0, soft_finger=True, torsional_friction=0.01),
         center_of_mass=np.zeros(3),
-        torque_scale=1.0,
-        soft_finger=True,
-        torsional_friction=0.01,
     )
     assert soft.shape == (8, 6)
     np.testing.assert_allclose(soft[:4, :3], hard[:, :3])
     np.testing.assert_allclose(soft[:4, 5], 0.01)
     np.testing.assert_allclose(soft[4:, 5], -0.01)
     with pytest.raises(ValueError):
-        primitive_wrenches(p, n, mu=0.5, center_of_mass=np.zeros(3), soft_finger=True)
+        primitive_wrenches(p, n, ContactModel(0.5, soft_finger=True), center_of_mass=np.zeros(3))
 
 
 def test_grasp_matrix_maps_contact_forces_to_the_sum_of_wrenches():
@@ -136,13 +137,14 @@ def test_wrenches_rotate_with_the_grasp_when_tangents_do():
     rng = np.random.default_rng(4)
     p, n, t = rng.normal(size=(3, 3)), random_unit(rng, 3), rng.normal(size=(3, 3))
     r = Rotation.random(random_state=5)
-    w = primitive_wrenches(p, n, mu=0.4, center_of_mass=np.zeros(3), torque_scale=1.0, tangents=t)
+    w = primitive_wrenches(
+        p, n, ContactModel(0.4, torque_scale=1.0), center_of_mass=np.zeros(3), tangents=t
+    )
     wr = primitive_wrenches(
         r.apply(p),
         r.apply(n),
-        mu=0.4,
+        ContactModel(0.4, torque_scale=1.0),
         center_of_mass=np.zeros(3),
-        torque_scale=1.0,
         tangents=r.apply(t),
     )
     np.testing.assert_allclose(wr[:, :3], r.apply(w[:, :3]), atol=1e-12)

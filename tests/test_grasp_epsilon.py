@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from scipy.stats import ortho_group
 
 from workbench.grasp import (
+    ContactModel,
     WrenchHull,
     epsilon_quality,
     grasp_epsilon_quality,
@@ -83,7 +84,7 @@ def test_cube_is_analytic(d):
 )
 def test_random_grasps_match_the_full_hull(seed, n, mu, tilt):
     p, normals = sphere_contacts(np.random.default_rng(seed), n, tilt)
-    w = primitive_wrenches(p, normals, mu=mu, center_of_mass=np.zeros(3))
+    w = primitive_wrenches(p, normals, ContactModel(mu), center_of_mass=np.zeros(3))
     full = WrenchHull(w)
     assume(not full.is_full_dimensional or abs(full.min_offset) > 1e-7)
     assert_same_as_hull(w)
@@ -94,12 +95,13 @@ def test_random_grasps_match_the_full_hull(seed, n, mu, tilt):
 def test_tactile_regions_match_the_full_hull(seed, n_faces, reduce):
     # many coplanar contacts per face, with and without the shared-normal reduction
     p, normals = shell_region(np.random.default_rng(seed), n_faces)
-    options = dict(mu=0.4, center_of_mass=np.zeros(3), torque_scale=1.0 / 0.035, reduce=reduce)
-    w = grasp_wrenches(p, normals, **options)
-    full = grasp_wrench_space(p, normals, **options)
+    contact = ContactModel(0.4, torque_scale=1.0 / 0.035)
+    options = dict(center_of_mass=np.zeros(3), reduce=reduce)
+    w = grasp_wrenches(p, normals, contact, **options)
+    full = grasp_wrench_space(p, normals, contact, **options)
     assume(not full.is_full_dimensional or abs(full.min_offset) > 1e-7)
     fast, _ = assert_same_as_hull(w)
-    region = grasp_epsilon_quality(p, normals, **options)
+    region = grasp_epsilon_quality(p, normals, contact, **options)
     assert region.q1 == fast.q1 and region.force_closure == fast.force_closure
     if fast.force_closure and len(w) > 100:
         assert len(fast.subset) < len(full.vertices)
@@ -107,8 +109,7 @@ def test_tactile_regions_match_the_full_hull(seed, n_faces, reduce):
 
 def test_a_large_region_needs_only_a_small_subset():
     p, normals = shell_region(np.random.default_rng(4), 8)
-    options = dict(mu=0.4, center_of_mass=np.zeros(3), torque_scale=1.0)
-    w = grasp_wrenches(p, normals, **options)
+    w = grasp_wrenches(p, normals, ContactModel(0.4, torque_scale=1.0), center_of_mass=np.zeros(3))
     fast, full = assert_same_as_hull(w)
     assert fast.force_closure and len(w) >= 200
     assert len(fast.subset) < len(w) / 3
@@ -122,7 +123,7 @@ def test_a_large_region_needs_only_a_small_subset():
 def test_invariant_under_rotation_permutation_and_scale(seed, scale):
     rng = np.random.default_rng(seed)
     p, normals = sphere_contacts(rng, 6, 0.3)
-    w = primitive_wrenches(p, normals, mu=0.6, center_of_mass=np.zeros(3))
+    w = primitive_wrenches(p, normals, ContactModel(0.6), center_of_mass=np.zeros(3))
     base = epsilon_quality(w)
     assume(base.force_closure and base.q1 > 1e-6)
     rotation = ortho_group.rvs(6, random_state=rng.integers(2**31))
@@ -144,10 +145,10 @@ def test_degenerate_sets_follow_the_full_hull():
     )
     # two hard contacts: rank 5
     p = np.array([[0.05, 0, 0], [-0.05, 0, 0]])
-    pair = primitive_wrenches(p, -p / 0.05, mu=0.8, center_of_mass=np.zeros(3))
+    pair = primitive_wrenches(p, -p / 0.05, ContactModel(0.8), center_of_mass=np.zeros(3))
     assert_same_as_hull(pair)
     # one contact, duplicates, a sliver below the rank tolerance
-    single = primitive_wrenches(p[:1], -p[:1] / 0.05, mu=0.5, center_of_mass=np.zeros(3))
+    single = primitive_wrenches(p[:1], -p[:1] / 0.05, ContactModel(0.5), center_of_mass=np.zeros(3))
     assert_same_as_hull(np.vstack([single, single]))
     assert_same_as_hull(cube(6) * np.array([1, 1, 1, 1, 1, 1e-13]))
     # all normals on one side: full rank, the origin outside
@@ -155,7 +156,7 @@ def test_degenerate_sets_follow_the_full_hull():
     up = rng.normal(size=(12, 3))
     up[:, 2] = -np.abs(up[:, 2]) - 0.5
     up /= np.linalg.norm(up, axis=1, keepdims=True)
-    one_side = primitive_wrenches(0.04 * -up, up, mu=0.3, center_of_mass=np.zeros(3))
+    one_side = primitive_wrenches(0.04 * -up, up, ContactModel(0.3), center_of_mass=np.zeros(3))
     fast, full = assert_same_as_hull(one_side)
     assert full.is_full_dimensional and not fast.force_closure and fast.offset <= 0.0
     # duplicates change nothing and the subset indexes the input
@@ -181,7 +182,7 @@ def test_qhull_failure_falls_back_to_the_full_hull(monkeypatch):
         raise QhullError("QH6271 precision error")
 
     p, normals = shell_region(np.random.default_rng(1), 5)
-    w = grasp_wrenches(p, normals, mu=0.4, center_of_mass=np.zeros(3))
+    w = grasp_wrenches(p, normals, ContactModel(0.4), center_of_mass=np.zeros(3))
     expected = epsilon_quality(w)
     monkeypatch.setattr(epsilon_module, "ConvexHull", failing)
     monkeypatch.setattr(epsilon_module, "quickhull", lambda points: None)
@@ -202,7 +203,11 @@ def test_bad_arguments():
         epsilon_quality(cube(2), tol=-1.0)
     with pytest.raises(ValueError):
         grasp_epsilon_quality(
-            np.zeros((2, 3)), np.ones((2, 3)), mu=0.4, center_of_mass=np.zeros(3), model="l2"
+            np.zeros((2, 3)),
+            np.ones((2, 3)),
+            ContactModel(0.4),
+            center_of_mass=np.zeros(3),
+            model="l2",
         )
 
 
@@ -210,7 +215,7 @@ def test_subset_hulls_refused_by_quickhull_are_built_by_qhull(monkeypatch):
     import workbench.grasp.epsilon as epsilon_module
 
     p, normals = sphere_contacts(np.random.default_rng(4), 30)
-    w = grasp_wrenches(p, normals, mu=0.4, center_of_mass=np.zeros(3))
+    w = grasp_wrenches(p, normals, ContactModel(0.4), center_of_mass=np.zeros(3))
     expected = WrenchHull(w)
     monkeypatch.setattr(epsilon_module, "quickhull", lambda points: None)
     fallback = epsilon_quality(w)

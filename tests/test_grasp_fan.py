@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from workbench.grasp import WrenchHull, grasp_wrench_space
+from workbench.grasp import ContactModel, WrenchHull, grasp_wrench_space
 from workbench.grasp.fan import INSIDE, OUTSIDE, UNDECIDED, CentralFan
 
 
@@ -14,7 +14,7 @@ def force_closure_grasp(rng, mu=1.0):
     while True:
         u = rng.normal(size=(int(rng.integers(3, 5)), 3))
         u /= np.linalg.norm(u, axis=1, keepdims=True)
-        h = grasp_wrench_space(0.04 * u, -u, mu=mu, center_of_mass=np.zeros(3))
+        h = grasp_wrench_space(0.04 * u, -u, ContactModel(mu), center_of_mass=np.zeros(3))
         if h.force_closure:
             return h
 
@@ -45,7 +45,7 @@ def test_no_fan_without_force_closure_or_full_dimension():
     pair = grasp_wrench_space(
         np.array([[0.04, 0, 0], [-0.04, 0, 0]]),
         np.array([[-1.0, 0, 0], [1.0, 0, 0]]),
-        mu=0.5,
+        ContactModel(0.5),
         center_of_mass=np.zeros(3),
     )
     assert pair.central_fan is None

@@ -8,7 +8,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
-from workbench.grasp import WrenchHull, primitive_wrenches
+from workbench.grasp import ContactModel, WrenchHull, primitive_wrenches
 
 
 def cube(d, half=1.0, centre=0.0):
@@ -45,7 +45,7 @@ def lp_ray_exit(w, u):
 def random_grasp(rng, n, mu=0.5):
     u = rng.normal(size=(n, 3))
     u /= np.linalg.norm(u, axis=1, keepdims=True)
-    return primitive_wrenches(u, -u, mu=mu, center_of_mass=np.zeros(3), torque_scale=1.0)
+    return primitive_wrenches(u, -u, ContactModel(mu, torque_scale=1.0), center_of_mass=np.zeros(3))
 
 
 @pytest.mark.parametrize("d", [1, 2, 3, 6])
@@ -109,7 +109,7 @@ def test_origin_on_a_facet_is_not_force_closure():
 
 def test_two_hard_contacts_have_rank_five_and_no_volume():
     p = np.array([[0.05, 0, 0], [-0.05, 0, 0]])
-    w = primitive_wrenches(p, -p / 0.05, mu=0.8, center_of_mass=np.zeros(3))
+    w = primitive_wrenches(p, -p / 0.05, ContactModel(0.8), center_of_mass=np.zeros(3))
     h = WrenchHull(w)
     assert h.affine_rank == 5
     assert h.volume == 0.0 and h.q1 == 0.0 and not h.force_closure

@@ -33,12 +33,12 @@ INTERRUPTED = textwrap.dedent("""
     interrupted, result = 0, None
     for attempt in range(40):
         try:
-            result = quality_measures(points, normals, mu=0.4, center_of_mass=np.zeros(3))
+            result = quality_measures(points, normals, ContactModel(0.4), center_of_mass=np.zeros(3))
             break
         except Timeout:
             interrupted += 1
     signal.setitimer(signal.ITIMER_REAL, 0.0)
-    again = quality_measures(points, normals, mu=0.4, center_of_mass=np.zeros(3))
+    again = quality_measures(points, normals, ContactModel(0.4), center_of_mass=np.zeros(3))
     print(json.dumps({"interrupted": interrupted, "done": result is not None,
                       "q1": again.q1, "q2": again.q2, "fc": again.force_closure}))
 """)

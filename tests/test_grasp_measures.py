@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from workbench.grasp import (
+    ContactModel,
     contact_volume,
     grasp_wrench_space,
     hull_contacts,
@@ -27,10 +28,19 @@ EQUATOR = np.column_stack(
 )
 
 
-def on_sphere(u, **kwargs):
+def on_sphere(u, tangents=None, volume=True, hull_method=None, **model):
     """Contacts on a sphere of radius R about the origin, pushing inwards."""
-    kwargs.setdefault("mu", 0.5)
-    return quality_measures(R * u, -u, center_of_mass=np.zeros(3), **kwargs)
+    model.setdefault("mu", 0.5)
+    contact = ContactModel(**model)
+    return quality_measures(
+        R * u,
+        -u,
+        contact,
+        center_of_mass=np.zeros(3),
+        tangents=tangents,
+        volume=volume,
+        hull_method=hull_method,
+    )
 
 
 def random_contacts(rng, n):
@@ -61,8 +71,7 @@ def test_octahedral_grasp(mu, n_edges, factor):
     w = primitive_wrenches(
         R * OCTAHEDRON,
         -OCTAHEDRON,
-        mu=mu,
-        n_edges=n_edges,
+        ContactModel(mu, n_edges=n_edges),
         center_of_mass=np.zeros(3),
         tangents=OCTAHEDRON_T,
     )
@@ -103,11 +112,11 @@ def test_rigid_motion_invariance(seed, n):
     p, normals = random_contacts(rng, n)
     c, t = rng.normal(size=3) * 0.01, rng.normal(size=(n, 3))
     rot, shift = Rotation.random(random_state=rng.integers(2**31)), rng.normal(size=3)
-    a = quality_measures(p + c, normals, mu=0.5, center_of_mass=c, tangents=t)
+    a = quality_measures(p + c, normals, ContactModel(0.5), center_of_mass=c, tangents=t)
     b = quality_measures(
         rot.apply(p + c) + shift,
         rot.apply(normals),
-        mu=0.5,
+        ContactModel(0.5),
         center_of_mass=rot.apply(c) + shift,
         tangents=rot.apply(t),
     )
@@ -120,8 +129,8 @@ def test_rigid_motion_invariance(seed, n):
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(3, 6), mu=st.floats(0.1, 1.5))
 def test_unit_edge_scaling_laws(seed, n, mu):
     p, normals = random_contacts(np.random.default_rng(seed), n)
-    a = quality_measures(p, normals, mu=mu, center_of_mass=np.zeros(3))
-    b = quality_measures(p, normals, mu=mu, center_of_mass=np.zeros(3), unit_edges=True)
+    a = quality_measures(p, normals, ContactModel(mu), center_of_mass=np.zeros(3))
+    b = quality_measures(p, normals, ContactModel(mu, unit_edges=True), center_of_mass=np.zeros(3))
     assert b.q1 == pytest.approx(a.q1 / np.sqrt(1 + mu**2), rel=1e-7, abs=1e-12)
     assert b.q2 == pytest.approx(a.q2 * (1 + mu**2) ** -3, rel=1e-7, abs=1e-15)
     assert a.force_closure == b.force_closure
@@ -132,8 +141,12 @@ def test_unit_edge_scaling_laws(seed, n, mu):
 def test_adding_a_contact_never_lowers_q1_or_q2(seed, n):
     rng = np.random.default_rng(seed)
     p, normals = random_contacts(rng, n + 1)
-    a = quality_measures(p[:n], normals[:n], mu=0.6, center_of_mass=np.zeros(3), torque_scale=1 / R)
-    b = quality_measures(p, normals, mu=0.6, center_of_mass=np.zeros(3), torque_scale=1 / R)
+    a = quality_measures(
+        p[:n], normals[:n], ContactModel(0.6, torque_scale=1 / R), center_of_mass=np.zeros(3)
+    )
+    b = quality_measures(
+        p, normals, ContactModel(0.6, torque_scale=1 / R), center_of_mass=np.zeros(3)
+    )
     assert b.q1 >= a.q1 * (1 - 1e-9)
     assert b.q2 >= a.q2 * (1 - 1e-9)
     assert b.force_closure or not a.force_closure
@@ -143,7 +156,9 @@ def test_degenerate_contact_sets_give_defined_values():
     single = on_sphere(AXES[:1])
     assert (single.q1, single.q2, single.q4, single.q5, single.q6) == (0, 0, 0, 0, 0)
     assert not single.force_closure and single.q3 == pytest.approx(R)
-    empty = quality_measures(np.empty((0, 3)), np.empty((0, 3)), mu=0.5, center_of_mass=np.zeros(3))
+    empty = quality_measures(
+        np.empty((0, 3)), np.empty((0, 3)), ContactModel(0.5), center_of_mass=np.zeros(3)
+    )
     assert not empty.force_closure and empty.q1 == 0 and empty.q2 == 0 and empty.q5 == 0
     assert np.isnan(empty.q3) and np.isnan(empty.q6) and empty.n_contacts == 0
     # duplicated contacts change nothing
@@ -189,11 +204,12 @@ def test_shared_normal_reduction_is_exact():
     p, n = shell_region(rng)
     keep = hull_contacts(p, n)
     assert len(keep) <= 16 < len(p)
-    for model_kwargs in [dict(), dict(soft_finger=True, torsional_friction=0.002)]:
-        full = grasp_wrench_space(
-            p, n, mu=0.4, center_of_mass=np.zeros(3), reduce=False, **model_kwargs
-        )
-        reduced = grasp_wrench_space(p, n, mu=0.4, center_of_mass=np.zeros(3), **model_kwargs)
+    for contact in [
+        ContactModel(0.4),
+        ContactModel(0.4, soft_finger=True, torsional_friction=0.002),
+    ]:
+        full = grasp_wrench_space(p, n, contact, center_of_mass=np.zeros(3), reduce=False)
+        reduced = grasp_wrench_space(p, n, contact, center_of_mass=np.zeros(3))
         assert reduced.volume == pytest.approx(full.volume, rel=1e-9)
         assert reduced.q1 == pytest.approx(full.q1, rel=1e-9, abs=1e-12)
         assert reduced.force_closure == full.force_closure
@@ -203,34 +219,41 @@ def test_shared_normal_reduction_is_exact():
 def test_max_force_model_contains_the_sum_model():
     rng = np.random.default_rng(3)
     p, n = random_contacts(rng, 3)
-    l1 = grasp_wrench_space(p, n, mu=0.5, n_edges=4, center_of_mass=np.zeros(3))
-    linf = grasp_wrench_space(p, n, mu=0.5, n_edges=4, center_of_mass=np.zeros(3), model="linf")
+    l1 = grasp_wrench_space(p, n, ContactModel(0.5, n_edges=4), center_of_mass=np.zeros(3))
+    linf = grasp_wrench_space(
+        p, n, ContactModel(0.5, n_edges=4), center_of_mass=np.zeros(3), model="linf"
+    )
     assert linf.contains(l1.points).all()
     assert linf.q1 >= l1.q1 and linf.volume >= l1.volume
-    single = grasp_wrench_space(p[:1], n[:1], mu=0.5, center_of_mass=np.zeros(3), model="linf")
+    single = grasp_wrench_space(
+        p[:1], n[:1], ContactModel(0.5), center_of_mass=np.zeros(3), model="linf"
+    )
     assert single.affine_rank == 3 and single.contains(np.zeros(6))[0]
     with pytest.raises(ValueError):
-        grasp_wrench_space(p, n, mu=0.5, center_of_mass=np.zeros(3), model="l2")
+        grasp_wrench_space(p, n, ContactModel(0.5), center_of_mass=np.zeros(3), model="l2")
 
 
 def test_batch_matches_single_calls():
     rng = np.random.default_rng(5)
     grasps = [random_contacts(rng, n) for n in (1, 2, 4, 5)]
     frame = quality_measures_batch(
-        [g[0] for g in grasps], [g[1] for g in grasps], mu=0.5, center_of_mass=np.zeros(3)
+        [g[0] for g in grasps],
+        [g[1] for g in grasps],
+        ContactModel(0.5),
+        center_of_mass=np.zeros(3),
     )
     assert isinstance(frame, pd.DataFrame) and len(frame) == 4
     assert list(frame.columns[:7]) == ["q1", "q2", "q3", "q4", "q5", "q6", "force_closure"]
     for i, (p, n) in enumerate(grasps):
-        single = quality_measures(p, n, mu=0.5, center_of_mass=np.zeros(3)).as_dict()
+        single = quality_measures(p, n, ContactModel(0.5), center_of_mass=np.zeros(3)).as_dict()
         for key, value in single.items():
             np.testing.assert_equal(frame.loc[i, key], value)
     with pytest.raises(ValueError):
-        quality_measures_batch([grasps[0][0]], [], mu=0.5, center_of_mass=np.zeros(3))
+        quality_measures_batch([grasps[0][0]], [], ContactModel(0.5), center_of_mass=np.zeros(3))
     # repeated frames are computed once and give identical rows
     p, n = grasps[2]
     repeated = quality_measures_batch(
-        [p, p, p + 0.001, p], [n, n, n, n], mu=0.5, center_of_mass=np.zeros(3)
+        [p, p, p + 0.001, p], [n, n, n, n], ContactModel(0.5), center_of_mass=np.zeros(3)
     )
     assert repeated.iloc[0].equals(repeated.iloc[3])
     assert repeated.loc[0, "q3"] != repeated.loc[2, "q3"]
@@ -239,8 +262,8 @@ def test_batch_matches_single_calls():
 @pytest.mark.parametrize("seed, n", [(0, 3), (1, 6), (2, 12), (3, 40), (4, 120)])
 def test_q1_without_the_volume_equals_the_whole_hull(seed, n):
     p, normals = random_contacts(np.random.default_rng(seed), n)
-    full = quality_measures(p, normals, mu=0.4, center_of_mass=np.zeros(3))
-    fast = quality_measures(p, normals, mu=0.4, center_of_mass=np.zeros(3), volume=False)
+    full = quality_measures(p, normals, ContactModel(0.4), center_of_mass=np.zeros(3))
+    fast = quality_measures(p, normals, ContactModel(0.4), center_of_mass=np.zeros(3), volume=False)
     assert fast.force_closure == full.force_closure
     assert fast.q1 == pytest.approx(full.q1, rel=1e-9, abs=1e-12)
     assert np.isnan(fast.q2) and full.q2 > 0.0
@@ -253,7 +276,9 @@ def test_q1_without_the_volume_of_analytic_and_degenerate_grasps():
         on_sphere(OCTAHEDRON, tangents=OCTAHEDRON_T).q1, rel=1e-12
     )
     for u in [AXES[:1], np.array([AXES[0], -AXES[0]]), np.empty((0, 3))]:
-        flat = quality_measures(R * u, -u, mu=0.5, center_of_mass=np.zeros(3), volume=False)
+        flat = quality_measures(
+            R * u, -u, ContactModel(0.5), center_of_mass=np.zeros(3), volume=False
+        )
         assert flat.q1 == 0.0 and not flat.force_closure
 
 
@@ -266,14 +291,14 @@ def test_the_volume_of_too_many_wrenches_is_refused_at_once():
     p, normals = random_contacts(np.random.default_rng(5), VOLUME_BUDGET // 8 + 1)
     start = time.perf_counter()
     with pytest.raises(VolumeBudgetError, match="budget of 2048.*volume=False") as error:
-        quality_measures(p, normals, mu=0.4, center_of_mass=np.zeros(3))
+        quality_measures(p, normals, ContactModel(0.4), center_of_mass=np.zeros(3))
     assert time.perf_counter() - start < 1.0
     assert isinstance(error.value, WorkbenchError) and error.value.field == "volume_budget"
     small = quality_measures(
-        p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3), volume_budget=160
+        p[:20], normals[:20], ContactModel(0.4), center_of_mass=np.zeros(3), volume_budget=160
     )
     assert small.q2 > 0.0
     with pytest.raises(VolumeBudgetError):
         quality_measures(
-            p[:20], normals[:20], mu=0.4, center_of_mass=np.zeros(3), volume_budget=159
+            p[:20], normals[:20], ContactModel(0.4), center_of_mass=np.zeros(3), volume_budget=159
         )

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial import ConvexHull
 
-from workbench.grasp import WrenchHull, primitive_wrenches
+from workbench.grasp import ContactModel, WrenchHull, primitive_wrenches
 from workbench.grasp.quickhull import quickhull
 
 
@@ -103,7 +103,7 @@ def test_friction_cone_wrench_sets_agree_with_qhull(contacts, edges, seed):
     rng = np.random.default_rng(seed)
     p = rng.normal(size=(contacts, 3))
     p /= np.linalg.norm(p, axis=1, keepdims=True)
-    w = primitive_wrenches(p, -p, mu=0.5, n_edges=edges, center_of_mass=np.zeros(3))
+    w = primitive_wrenches(p, -p, ContactModel(0.5, n_edges=edges), center_of_mass=np.zeros(3))
     w = np.unique(w, axis=0)
     w -= w.mean(axis=0)
     if np.linalg.matrix_rank(w, tol=1e-9) < 6:

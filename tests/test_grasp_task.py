@@ -6,6 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from workbench.grasp import (
+    ContactModel,
     TaskWrenchSet,
     WrenchHull,
     coverage_curve,
@@ -22,7 +23,7 @@ from workbench.grasp import (
 def grasp(rng, n=4, mu=1.0):
     u = rng.normal(size=(n, 3))
     u /= np.linalg.norm(u, axis=1, keepdims=True)
-    return grasp_wrench_space(0.04 * u, -u, mu=mu, center_of_mass=np.zeros(3))
+    return grasp_wrench_space(0.04 * u, -u, ContactModel(mu), center_of_mass=np.zeros(3))
 
 
 def force_closure_grasp(rng):
@@ -91,7 +92,7 @@ def test_curve_is_monotone_reaches_one_at_k_max_and_matches_coverage(seed):
 def test_grasp_without_force_closure():
     # a single contact: a flat octagon away from the origin; 0 W is the origin alone
     u = np.array([[1.0, 0.0, 0.0]])
-    h = grasp_wrench_space(0.04 * u, -u, mu=0.5, center_of_mass=np.zeros(3))
+    h = grasp_wrench_space(0.04 * u, -u, ContactModel(0.5), center_of_mass=np.zeros(3))
     tasks = np.vstack([np.zeros(6), h.points[:3] * 2.0, np.ones(6)])
     np.testing.assert_allclose(task_coverage(h, tasks, [0.0, 2.0]), [0.2, 0.6])
     assert np.isinf(k_max(h, tasks))

@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 
 from workbench.geometry import make_object
+from workbench.grasp import ContactModel
 from workbench.sim import (
     BARRETT_BH8,
     GRASP_TYPES,
@@ -241,7 +242,9 @@ def test_two_finger_pinch_needs_soft_contacts_for_force_closure():
         [0.05, 0, 0],
         DIRECTION,
         grid=grid,
-        settings=QualitySettings(torsional_friction=0.005),
+        settings=QualitySettings(
+            contact=ContactModel(0.9, 8, soft_finger=True, torsional_friction=0.005)
+        ),
     ).candidates
     two = hard["status"].eq("ok") & hard["n_contacts"].eq(2)
     assert two.any() and (hard.loc[two, "epsilon"] == 0).all()

@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
 from workbench.geometry.rigid_motion import GRAVITY
-from workbench.grasp import TaskWrenchSet, grasp_wrench_space, task_coverage
+from workbench.grasp import ContactModel, TaskWrenchSet, grasp_wrench_space, task_coverage
 from workbench.grasp.task_selection import (
     CoverageScore,
     demonstration,
@@ -39,6 +39,8 @@ CUBE_POINTS = np.array(
     [[0.5, 0, 0], [-0.5, 0, 0], [0, 0.5, 0], [0, -0.5, 0], [0, 0, 0.5], [0, 0, -0.5]]
 )
 CUBE_NORMALS = -2.0 * CUBE_POINTS
+# mu = 1, 8-edge cones, lambda = 2 / m
+CONTACT = ContactModel(1.0, 8, torque_scale=2.0)
 
 
 # -- disturbances and required wrenches ---------------------------------------------------------------------------
@@ -101,10 +103,8 @@ def test_coverage_score_matches_task_coverage_and_counts_inside_wrenches():
     rng = np.random.default_rng(0)
     required = rng.normal(scale=0.5, size=(200, 6))
     task = TaskWrenchSet(required)
-    score = CoverageScore(task, 1.5, 1.0, 8, (0.0, 0.0, 0.0), 2.0)
-    hull = grasp_wrench_space(
-        CUBE_POINTS, CUBE_NORMALS, mu=1.0, n_edges=8, center_of_mass=np.zeros(3), torque_scale=2.0
-    )
+    score = CoverageScore(task, 1.5, CONTACT, (0.0, 0.0, 0.0))
+    hull = grasp_wrench_space(CUBE_POINTS, CUBE_NORMALS, CONTACT, center_of_mass=np.zeros(3))
     value = score(CUBE_POINTS, CUBE_NORMALS)
     assert value == pytest.approx(task_coverage(hull, required, 1.5))
     assert value == pytest.approx(np.mean(hull.contains(required / 1.5)))
@@ -116,8 +116,8 @@ def test_coverage_score_matches_task_coverage_and_counts_inside_wrenches():
 @given(st.floats(0.2, 5.0), st.floats(1.1, 3.0))
 def test_coverage_grows_with_the_scale(k, factor):
     required = np.random.default_rng(1).normal(size=(100, 6))
-    small = CoverageScore(TaskWrenchSet(required), k, 1.0, 8, (0.0, 0.0, 0.0), 2.0)
-    large = CoverageScore(TaskWrenchSet(required), k * factor, 1.0, 8, (0.0, 0.0, 0.0), 2.0)
+    small = CoverageScore(TaskWrenchSet(required), k, CONTACT, (0.0, 0.0, 0.0))
+    large = CoverageScore(TaskWrenchSet(required), k * factor, CONTACT, (0.0, 0.0, 0.0))
     assert small(CUBE_POINTS, CUBE_NORMALS) <= large(CUBE_POINTS, CUBE_NORMALS)
 
 
@@ -129,10 +129,10 @@ def test_coverage_is_invariant_to_rotating_grasp_and_task_together(seed):
     rot = Rotation.random(random_state=seed)
     required = rng.normal(scale=0.4, size=(120, 6))
     turned = np.hstack([rot.apply(required[:, :3]), rot.apply(required[:, 3:])])
-    a = CoverageScore(TaskWrenchSet(required), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(
+    a = CoverageScore(TaskWrenchSet(required), 1.0, CONTACT, (0.0, 0.0, 0.0))(
         CUBE_POINTS, CUBE_NORMALS
     )
-    b = CoverageScore(TaskWrenchSet(turned), 1.0, 1.0, 8, (0.0, 0.0, 0.0), 2.0)(
+    b = CoverageScore(TaskWrenchSet(turned), 1.0, CONTACT, (0.0, 0.0, 0.0))(
         rot.apply(CUBE_POINTS), rot.apply(CUBE_NORMALS)
     )
     # the 8-edge cones turn with the contacts only up to their own roll, so allow the boundary samples to move:
@@ -228,7 +228,7 @@ def test_region_placements_grid():
 def test_reclosed_candidates_reproduce_the_searched_quality():
     tool = make_object("pencil")
     obj = SimObject.from_rigid(tool)
-    settings_ = QualitySettings(mu=1.0, torque_scale=1.0 / tool.max_radius)
+    settings_ = QualitySettings(contact=ContactModel(1.0, torque_scale=1.0 / tool.max_radius))
     points, directions = region_placements(tool.features["thumb_region"], 1, 2)
     result = thumb_constrained_search(
         obj, "precision", points, directions, grid=SearchGrid(step_deg=30.0), settings=settings_
@@ -243,12 +243,7 @@ def test_reclosed_candidates_reproduce_the_searched_quality():
         assert len(c) == row.n_contacts
         if len(c) >= 2:
             hull = grasp_wrench_space(
-                c.points,
-                c.normals,
-                mu=1.0,
-                n_edges=8,
-                center_of_mass=obj.center_mass,
-                torque_scale=settings_.torque_scale,
+                c.points, c.normals, settings_.contact, center_of_mass=obj.center_mass
             )
             assert hull.q1 == pytest.approx(row.epsilon, abs=1e-9)
     assert replay_grasps(obj, []) == []

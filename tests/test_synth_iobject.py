@@ -18,7 +18,7 @@ from workbench.geometry.iobject import (
     TACTEL_PITCH_M,
     iobject_layout,
 )
-from workbench.grasp import primitive_wrenches
+from workbench.grasp import ContactModel, primitive_wrenches
 from workbench.io import read_recording
 from workbench.io.tactile_calibration import DEFAULT_CALIBRATION
 from workbench.synth.iobject_contacts import HandPlacement, grasp_patches
@@ -213,12 +213,14 @@ def _holds(points, normals, radii, forces, load, mu):
         primitive_wrenches(
             points[i : i + 1],
             normals[i : i + 1],
-            mu=mu,
-            n_edges=16,
+            ContactModel(
+                mu,
+                n_edges=16,
+                torque_scale=1.0,
+                soft_finger=True,
+                torsional_friction=float(torsional_friction(mu, radii[i])),
+            ),
             center_of_mass=np.zeros(3),
-            torque_scale=1.0,
-            soft_finger=True,
-            torsional_friction=float(torsional_friction(mu, radii[i])),
         )
         for i in range(len(points))
     ]

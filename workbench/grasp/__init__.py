@@ -1,9 +1,12 @@
 """Wrench spaces and grasp quality measures.
 
-Pure functions over arrays: contacts and friction cones (:mod:`.cones`),
-primitive wrenches and the grasp matrix (:mod:`.wrenches`), robust convex hulls
-of wrench sets (:mod:`.hull`), Q1 and force closure without the whole hull
-(:mod:`.epsilon`), the exact shared-normal reduction (:mod:`.reduction`), L1 and
+Pure functions over arrays: the contact model (:mod:`.contact_model`: friction,
+cone edges, torque scale, soft fingers, taken by every function that builds
+wrenches), contacts and friction cones (:mod:`.cones`), primitive wrenches and
+the grasp matrix (:mod:`.wrenches`), robust convex hulls of wrench sets
+(:mod:`.hull`; compiled Quickhull or Qhull, ``$WORKBENCH_HULL``) and membership
+in their facet inequalities (:mod:`.halfspaces`), Q1 and force closure without
+the whole hull (:mod:`.epsilon`), the exact shared-normal reduction (:mod:`.reduction`), L1 and
 L-infinity wrench spaces (:mod:`.wrench_space`), Q1-Q6 (:mod:`.measures`), task
 wrench coverage (:mod:`.task`), skewness (:mod:`.skewness`) and the
 pose-deviation score (:mod:`.pose_deviation`).
@@ -14,15 +17,19 @@ the torque scale ``lambda`` explicit; quaternions are (x, y, z, w).
 """
 
 from .cones import friction_cone_edges, tangent_basis
+from .contact_model import ContactModel, default_torque_scale
 from .epsilon import EpsilonQuality, epsilon_quality
-from .hull import WrenchHull
+from .hull import HULL_ENVIRONMENT, HULL_METHODS, WrenchHull, hull_method
 from .measures import (
+    QUALITY_MEASURES,
     VOLUME_BUDGET,
+    QualityMeasure,
     QualityMeasures,
     VolumeBudgetError,
     centroid_distance,
     contact_volume,
     grasp_matrix_singular_values,
+    quality_measure,
     quality_measures,
     quality_measures_batch,
 )
@@ -46,12 +53,17 @@ from .wrench_space import (
     grasp_wrenches,
     minkowski_sum_vertices,
 )
-from .wrenches import default_torque_scale, grasp_matrix, primitive_wrenches, scale_torques
+from .wrenches import grasp_matrix, primitive_wrenches, scale_torques
 
 __all__ = [
     "BARRETT_MAX_FORCE",
+    "HULL_ENVIRONMENT",
+    "HULL_METHODS",
+    "QUALITY_MEASURES",
     "VOLUME_BUDGET",
+    "ContactModel",
     "EpsilonQuality",
+    "QualityMeasure",
     "QualityMeasures",
     "TaskWrenchSet",
     "VolumeBudgetError",
@@ -69,6 +81,7 @@ __all__ = [
     "grasp_wrench_space",
     "grasp_wrenches",
     "hull_contacts",
+    "hull_method",
     "k0",
     "k_max",
     "minkowski_sum_vertices",
@@ -76,6 +89,7 @@ __all__ = [
     "pose_deviation_score",
     "primitive_wrenches",
     "principal_axis",
+    "quality_measure",
     "quality_measures",
     "quality_measures_batch",
     "scale_torques",

@@ -26,7 +26,8 @@ Rules
    with the Qhull builder, Qhull is run with its default options; if Qhull
    reports a precision error, it is retried with joggled input (``QJ``): the
    rank test has shown the volume is real, so joggling can only move it by a
-   relative amount of the order of the joggle (about 1e-11). If that fails too, the set is treated as flat.
+   relative amount of the order of the joggle (about 1e-11). If that fails
+   too, the set is treated as flat.
 5. The origin counts as strictly inside (force closure) only when every facet
    is farther than ``tol`` from it; ``tol`` defaults to ``rtol`` times the
    largest point norm. An origin on a facet, within ``tol``, is not inside.

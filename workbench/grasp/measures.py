@@ -32,17 +32,19 @@ References
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, make_dataclass, replace
 
 import numpy as np
 import pandas as pd
 
 from ..errors import WorkbenchError
-from ._validation import as_points, as_vector, check_positive
+from ._validation import as_points, as_vector
+from .contact_model import ContactModel
 from .epsilon import epsilon_quality
 from .hull import WrenchHull
-from .wrench_space import grasp_wrenches
-from .wrenches import default_torque_scale, grasp_matrix
+from .wrench_space import grasp_epsilon_quality, grasp_wrench_space, grasp_wrenches
+from .wrenches import grasp_matrix
 
 VOLUME_BUDGET = 2048
 """Most wrenches whose whole hull :func:`quality_measures` builds for Q2 (after the shared-normal reduction)."""
@@ -50,47 +52,6 @@ VOLUME_BUDGET = 2048
 
 class VolumeBudgetError(WorkbenchError, ValueError):
     """Q2 was asked of a wrench set larger than the volume budget."""
-
-
-@dataclass(frozen=True)
-class QualityMeasures:
-    """Quality measures of one grasp.
-
-    Attributes
-    ----------
-    q1 : float
-        Largest minimum resisted wrench (Eq. 2).
-    q2 : float
-        Volume of the grasp wrench space (Eq. 3).
-    q3 : float
-        Distance from the contacts' centroid to the centre of mass, m (Eq. 4).
-    q4 : float
-        Volume of the contacts' convex hull, m^3 (Eq. 5).
-    q5 : float
-        Smallest singular value of the grasp matrix (Eq. 6).
-    q6 : float
-        Isotropy index ``sigma_min / sigma_max`` (Eq. 7).
-    force_closure : bool
-        Origin strictly inside the grasp wrench space.
-    n_contacts : int
-        Number of contacts.
-    torque_scale : float
-        ``lambda`` used, 1 / m.
-    """
-
-    q1: float
-    q2: float
-    q3: float
-    q4: float
-    q5: float
-    q6: float
-    force_closure: bool
-    n_contacts: int
-    torque_scale: float
-
-    def as_dict(self) -> dict:
-        """The fields as a plain dictionary."""
-        return asdict(self)
 
 
 def centroid_distance(points, center_of_mass) -> float:
@@ -103,13 +64,14 @@ def centroid_distance(points, center_of_mass) -> float:
     return float(np.linalg.norm(p.mean(axis=0) - c)) if len(p) else float("nan")
 
 
-def contact_volume(points) -> float:
+def contact_volume(points, *, hull_method: str | None = None) -> float:
     """Q4: volume of the convex hull of the contact points (paper 004 Eq. 5).
 
-    0 for fewer than four or coplanar contacts (affine rank < 3).
+    0 for fewer than four or coplanar contacts (affine rank < 3). ``hull_method``
+    as in :class:`~workbench.grasp.hull.WrenchHull`.
     """
     p = as_points(points, "points")
-    return WrenchHull(p).volume if len(p) >= 4 else 0.0
+    return WrenchHull(p, method=hull_method).volume if len(p) >= 4 else 0.0
 
 
 def grasp_matrix_singular_values(
@@ -140,24 +102,181 @@ def grasp_matrix_singular_values(
     return values
 
 
+def smallest_singular_value(singular_values: np.ndarray) -> float:
+    """Q5 from the six singular values of :func:`grasp_matrix_singular_values` (paper 004 Eq. 6)."""
+    return float(singular_values[-1])
+
+
+def isotropy_index(singular_values: np.ndarray) -> float:
+    """Q6, ``sigma_min / sigma_max``, from the six singular values; NaN when all are 0 (paper 004 Eq. 7)."""
+    s = singular_values
+    return float(s[-1] / s[0]) if s[0] > 0.0 else float("nan")
+
+
+#: A measure computed alone: ``f(points, normals, contact, center_of_mass) -> float``.
+MeasureFunction = Callable[[np.ndarray, np.ndarray, ContactModel, np.ndarray], float]
+
+
+@dataclass(frozen=True)
+class QualityMeasure:
+    """One grasp quality measure of the registry :data:`QUALITY_MEASURES`.
+
+    Attributes
+    ----------
+    name : str
+        ``"q1"`` ... ``"q6"``, the field of :class:`QualityMeasures`.
+    description : str
+        What it measures, with its unit.
+    function : callable
+        Computes the measure alone, ``f(points, normals, contact, center_of_mass)``
+        (:func:`quality_measures` computes them all at once, sharing the hull
+        and the singular values).
+    higher_is_better : bool
+        Orientation: whether a larger value is the better grasp.
+    min_contacts : int
+        Fewest contacts of a grasp type for which the measure is defined
+        (paper 004, Sec. V-B and Table IV: the volume of the contact
+        polyhedron needs four, the grasp-matrix measures are not used for two
+        fingers).
+    wrench_space : bool
+        Read from the grasp wrench space, so defined for contact regions as
+        well as for punctual contacts.
+    """
+
+    name: str
+    description: str
+    function: MeasureFunction
+    higher_is_better: bool
+    min_contacts: int = 0
+    wrench_space: bool = False
+
+    def valid_for(self, n_contacts: int) -> bool:
+        """Whether the measure is defined for a grasp type of ``n_contacts`` contacts."""
+        return n_contacts >= self.min_contacts
+
+
+def _q1(points, normals, contact, center_of_mass) -> float:
+    return grasp_epsilon_quality(points, normals, contact, center_of_mass=center_of_mass).q1
+
+
+def _q2(points, normals, contact, center_of_mass) -> float:
+    return grasp_wrench_space(points, normals, contact, center_of_mass=center_of_mass).volume
+
+
+def _q3(points, normals, contact, center_of_mass) -> float:
+    return centroid_distance(points, center_of_mass)
+
+
+def _q4(points, normals, contact, center_of_mass) -> float:
+    return contact_volume(points)
+
+
+def _singular_values(points, contact, center_of_mass) -> np.ndarray:
+    p = as_points(points, "points")
+    lam = contact.torque_scale_for(center_of_mass, p)
+    return grasp_matrix_singular_values(p, center_of_mass=center_of_mass, torque_scale=lam)
+
+
+def _q5(points, normals, contact, center_of_mass) -> float:
+    return smallest_singular_value(_singular_values(points, contact, center_of_mass))
+
+
+def _q6(points, normals, contact, center_of_mass) -> float:
+    return isotropy_index(_singular_values(points, contact, center_of_mass))
+
+
+QUALITY_MEASURES: tuple[QualityMeasure, ...] = (
+    QualityMeasure(
+        "q1",
+        "Largest minimum resisted wrench (Eq. 2)",
+        _q1,
+        higher_is_better=True,
+        wrench_space=True,
+    ),
+    QualityMeasure(
+        "q2",
+        "Volume of the grasp wrench space (Eq. 3)",
+        _q2,
+        higher_is_better=True,
+        wrench_space=True,
+    ),
+    QualityMeasure(
+        "q3",
+        "Distance from the contacts' centroid to the centre of mass, m (Eq. 4)",
+        _q3,
+        higher_is_better=False,
+    ),
+    QualityMeasure(
+        "q4",
+        "Volume of the contacts' convex hull, m^3 (Eq. 5)",
+        _q4,
+        higher_is_better=True,
+        min_contacts=4,
+    ),
+    QualityMeasure(
+        "q5",
+        "Smallest singular value of the grasp matrix (Eq. 6)",
+        _q5,
+        higher_is_better=True,
+        min_contacts=3,
+    ),
+    QualityMeasure(
+        "q6",
+        "Isotropy index sigma_min / sigma_max (Eq. 7)",
+        _q6,
+        higher_is_better=True,
+        min_contacts=3,
+    ),
+)
+"""The quality measures Q1-Q6 of paper 004 (Eq. 2-7), in order: the fields of :class:`QualityMeasures`."""
+
+
+def quality_measure(name: str) -> QualityMeasure:
+    """The registered measure ``name``; ValueError naming the known ones otherwise."""
+    for measure in QUALITY_MEASURES:
+        if measure.name == name:
+            return measure
+    known = ", ".join(m.name for m in QUALITY_MEASURES)
+    raise ValueError(f"unknown quality measure {name!r}; known: {known}")
+
+
+def _as_dict(self) -> dict:
+    """The fields as a plain dictionary."""
+    return asdict(self)
+
+
+QualityMeasures = make_dataclass(
+    "QualityMeasures",
+    [(m.name, float) for m in QUALITY_MEASURES]
+    + [("force_closure", bool), ("n_contacts", int), ("torque_scale", float)],
+    frozen=True,
+    namespace={"__module__": __name__, "as_dict": _as_dict},
+)
+QualityMeasures.__doc__ = (
+    "Quality measures of one grasp.\n\nAttributes\n----------\n"
+    + "".join(f"{m.name} : float\n    {m.description}.\n" for m in QUALITY_MEASURES)
+    + (
+        "force_closure : bool\n    Origin strictly inside the grasp wrench space.\n"
+        "n_contacts : int\n    Number of contacts.\n"
+        "torque_scale : float\n    ``lambda`` used, 1 / m.\n"
+    )
+)
+
+
 def quality_measures(
     points,
     normals,
+    contact: ContactModel,
     *,
-    mu: float,
-    n_edges: int = 8,
     center_of_mass,
-    torque_scale: float | None = None,
     surface_points=None,
     model: str = "l1",
-    unit_edges: bool = False,
-    soft_finger: bool = False,
-    torsional_friction: float | None = None,
     tangents=None,
     reduce: bool = True,
     rtol: float = 1e-9,
     volume: bool = True,
     volume_budget: int = VOLUME_BUDGET,
+    hull_method: str | None = None,
 ) -> QualityMeasures:
     """Q1-Q6 and force closure of one grasp.
 
@@ -165,20 +284,18 @@ def quality_measures(
     ----------
     points, normals : array_like, shape (n, 3)
         Contact points (m) and inward normals.
-    mu : float
-        Friction coefficient (paper 004 uses 0.4).
-    n_edges : int, default 8
-        Edges per linearised friction cone.
+    contact : ContactModel
+        Friction (paper 004 uses mu = 0.4), cone edges, edge convention, soft
+        fingers and torque scale; without a fixed ``torque_scale``, 1 / largest
+        distance from the centre of mass to ``surface_points`` if given, else
+        to the contacts.
     center_of_mass : array_like, shape (3,)
-    torque_scale : float, optional
-        ``lambda``; default 1 / largest distance from the centre of mass to
-        ``surface_points`` if given, else to the contacts.
     surface_points : array_like, shape (k, 3), optional
         Object surface samples for the default torque scale.
     model : {"l1", "linf"}
         Wrench space model for Q1 and Q2.
-    unit_edges, soft_finger, torsional_friction, tangents
-        See :func:`primitive_wrenches`.
+    tangents
+        See :func:`~workbench.grasp.wrenches.primitive_wrenches`.
     reduce : bool, default True
         Exact shared-normal reduction before the hull (L1 only).
     rtol : float
@@ -190,6 +307,9 @@ def quality_measures(
         contacts.
     volume_budget : int, default ``VOLUME_BUDGET``
         Most wrenches (after the reduction) whose whole hull is built.
+    hull_method : {"quickhull", "qhull"}, optional
+        Hull builder (:func:`~workbench.grasp.hull.hull_method`; default
+        ``$WORKBENCH_HULL`` or the compiled Quickhull).
 
     Returns
     -------
@@ -207,28 +327,17 @@ def quality_measures(
     """
     p = as_points(points, "points")
     c = as_vector(center_of_mass, "center_of_mass")
-    if torque_scale is None:
-        lam = (
-            default_torque_scale(c, points=p, surface_points=surface_points)
-            if len(p) or surface_points is not None
-            else 1.0
-        )
-    else:
-        lam = check_positive(torque_scale, "torque_scale")
+    lam = contact.torque_scale_for(c, p, surface_points)
     wrenches = grasp_wrenches(
         p,
         normals,
-        mu=mu,
-        n_edges=n_edges,
+        replace(contact, torque_scale=lam),
         center_of_mass=c,
-        torque_scale=lam,
         model=model,
         reduce=reduce,
         rtol=rtol,
-        unit_edges=unit_edges,
-        soft_finger=soft_finger,
-        torsional_friction=torsional_friction,
         tangents=tangents,
+        hull_method=hull_method,
     )
     if volume:
         if len(wrenches) > volume_budget:
@@ -238,20 +347,19 @@ def quality_measures(
                 f"exact) or a larger volume_budget",
                 field="volume_budget",
             )
-        hull = WrenchHull(wrenches, rtol=rtol)
+        hull = WrenchHull(wrenches, rtol=rtol, method=hull_method)
         q1, q2, closure = hull.q1, hull.volume, hull.force_closure
     else:
-        found = epsilon_quality(wrenches, rtol=rtol)
+        found = epsilon_quality(wrenches, rtol=rtol, method=hull_method)
         q1, q2, closure = found.q1, float("nan"), found.force_closure
     s = grasp_matrix_singular_values(p, center_of_mass=c, torque_scale=lam)
-    q6 = float(s[-1] / s[0]) if s[0] > 0.0 else float("nan")
     return QualityMeasures(
         q1=q1,
         q2=q2,
         q3=centroid_distance(p, c),
-        q4=contact_volume(p),
-        q5=float(s[-1]),
-        q6=q6,
+        q4=contact_volume(p, hull_method=hull_method),
+        q5=smallest_singular_value(s),
+        q6=isotropy_index(s),
         force_closure=closure,
         n_contacts=len(p),
         torque_scale=lam,
@@ -259,7 +367,14 @@ def quality_measures(
 
 
 def quality_measures_batch(
-    points, normals, *, center_of_mass, torque_scale=None, surface_points=None, **options
+    points,
+    normals,
+    contact: ContactModel,
+    *,
+    center_of_mass,
+    torque_scale=None,
+    surface_points=None,
+    **options,
 ) -> pd.DataFrame:
     """Quality measures of many grasps (or tactile frames), one row per grasp.
 
@@ -271,14 +386,17 @@ def quality_measures_batch(
     ----------
     points, normals : sequence of array_like, each shape (n_i, 3)
         Contacts of each grasp; ``n_i`` may differ between grasps.
+    contact : ContactModel
+        The contact model of every grasp.
     center_of_mass : array_like, shape (3,) or (g, 3)
         One centre of mass for all grasps or one per grasp.
     torque_scale : float or sequence of float, optional
-        ``lambda`` for all grasps, one per grasp, or None for the default.
+        ``lambda`` for all grasps, one per grasp, or None for the contact
+        model's.
     surface_points : array_like, shape (k, 3), optional
         Shared object surface for the default torque scale.
     **options
-        Passed to :func:`quality_measures` (``mu`` is required).
+        Passed to :func:`quality_measures`.
 
     Returns
     -------
@@ -304,8 +422,9 @@ def quality_measures_batch(
         p, n = as_points(p, "points"), as_points(n, "normals")
         key = (p.tobytes(), n.tobytes(), c.tobytes(), lam)
         if key not in computed:
+            model = contact if lam is None else replace(contact, torque_scale=lam)
             computed[key] = quality_measures(
-                p, n, center_of_mass=c, torque_scale=lam, surface_points=surface_points, **options
+                p, n, model, center_of_mass=c, surface_points=surface_points, **options
             ).as_dict()
         rows.append(computed[key])
     columns = list(QualityMeasures.__dataclass_fields__)

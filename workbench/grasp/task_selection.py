@@ -38,6 +38,7 @@ from scipy.stats import kendalltau, spearmanr
 
 from workbench.geometry.rigid_motion import GRAVITY
 
+from .contact_model import ContactModel
 from .disturbance import contact_wrenches
 from .task import TaskWrenchSet
 from .wrench_space import grasp_wrench_space
@@ -219,30 +220,29 @@ class CoverageScore:
         Required wrenches (:func:`required_wrenches`) and their weights.
     k : float
         Scale, e.g. ``k0`` of Eq. 9.
-    mu, n_edges
-        Friction coefficient and cone edges (paper 000, Sec. 3: 1 and 8).
+    contact : ContactModel
+        Friction coefficient and cone edges (paper 000, Sec. 3: 1 and 8), and
+        the torque scale ``lambda`` (1/m) fixed to the task's.
     center_of_mass : array_like, shape (3,)
         Torque origin, m.
-    torque_scale : float
-        ``lambda``, 1/m; the same as the task's.
     """
 
     task: TaskWrenchSet
     k: float
-    mu: float
-    n_edges: int
+    contact: ContactModel
     center_of_mass: tuple[float, float, float]
-    torque_scale: float
+
+    def __post_init__(self) -> None:
+        if self.contact.torque_scale is None:
+            raise ValueError("CoverageScore needs a contact model with the task's torque_scale")
 
     def hull(self, points: np.ndarray, normals: np.ndarray):
         """The grasp wrench space of the contacts (:class:`~workbench.grasp.hull.WrenchHull`)."""
         return grasp_wrench_space(
             np.asarray(points, dtype=float).reshape(-1, 3),
             np.asarray(normals, dtype=float).reshape(-1, 3),
-            mu=self.mu,
-            n_edges=self.n_edges,
+            self.contact,
             center_of_mass=np.asarray(self.center_of_mass, dtype=float),
-            torque_scale=self.torque_scale,
         )
 
     def __call__(self, points: np.ndarray, normals: np.ndarray) -> float:

@@ -13,18 +13,23 @@ References
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
-from ._validation import as_points, as_vector
+from ._validation import as_contacts, as_points, as_vector
+from .contact_model import ContactModel
 from .epsilon import EpsilonQuality, epsilon_quality
 from .hull import WrenchHull
 from .reduction import hull_contacts
-from .wrenches import _torque_scale, primitive_wrenches
+from .wrenches import primitive_wrenches
 
 MODELS = ("l1", "linf")
 
 
-def minkowski_sum_vertices(point_sets, *, rtol: float = 1e-9) -> np.ndarray:
+def minkowski_sum_vertices(
+    point_sets, *, rtol: float = 1e-9, method: str | None = None
+) -> np.ndarray:
     """Points whose convex hull is the Minkowski sum of the hulls of ``point_sets``.
 
     The sum is built one set at a time, keeping only the vertices of each
@@ -35,6 +40,8 @@ def minkowski_sum_vertices(point_sets, *, rtol: float = 1e-9) -> np.ndarray:
     point_sets : sequence of array_like, each shape (k_i, d)
     rtol : float
         Rank tolerance passed to :class:`WrenchHull`.
+    method : {"quickhull", "qhull"}, optional
+        Hull builder (:func:`~workbench.grasp.hull.hull_method`).
 
     Returns
     -------
@@ -46,22 +53,21 @@ def minkowski_sum_vertices(point_sets, *, rtol: float = 1e-9) -> np.ndarray:
     total = sets[0]
     for s in sets[1:]:
         total = (total[:, None, :] + s[None, :, :]).reshape(-1, total.shape[1])
-        total = total[WrenchHull(total, rtol=rtol).vertices]
+        total = total[WrenchHull(total, rtol=rtol, method=method).vertices]
     return total
 
 
 def grasp_wrenches(
     points,
     normals,
+    contact: ContactModel,
     *,
-    mu: float,
-    n_edges: int = 8,
     center_of_mass,
-    torque_scale: float | None = None,
     model: str = "l1",
     reduce: bool = True,
     rtol: float = 1e-9,
-    **wrench_options,
+    tangents=None,
+    hull_method: str | None = None,
 ) -> np.ndarray:
     """Points whose convex hull is the grasp wrench space of a set of contacts.
 
@@ -76,46 +82,34 @@ def grasp_wrenches(
     """
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    p = as_points(points, "points")
-    n = as_points(normals, "normals")
-    if p.shape != n.shape:
-        raise ValueError(f"points {p.shape} and normals {n.shape} must have the same shape")
+    p, n = as_contacts(points, normals)
     c = as_vector(center_of_mass, "center_of_mass")
-    lam = _torque_scale(c, p, torque_scale)
-    tangents = wrench_options.pop("tangents", None)
+    fixed = replace(contact, torque_scale=contact.torque_scale_for(c, p))
     if model == "l1" and reduce and len(p) > 2:
-        keep = hull_contacts(p, n, tangents)
+        keep = hull_contacts(p, n, tangents, method=hull_method)
         p, n = p[keep], n[keep]
         tangents = None if tangents is None else as_points(tangents, "tangents")[keep]
-    wrenches = primitive_wrenches(
-        p,
-        n,
-        mu=mu,
-        n_edges=n_edges,
-        center_of_mass=c,
-        torque_scale=lam,
-        tangents=tangents,
-        **wrench_options,
-    )
+    wrenches = primitive_wrenches(p, n, fixed, center_of_mass=c, tangents=tangents)
     if model == "linf" and len(p):
         per_contact = wrenches.reshape(len(p), -1, 6)
         zero = np.zeros((1, 6))
-        wrenches = minkowski_sum_vertices([np.vstack([zero, w]) for w in per_contact], rtol=rtol)
+        wrenches = minkowski_sum_vertices(
+            [np.vstack([zero, w]) for w in per_contact], rtol=rtol, method=hull_method
+        )
     return wrenches
 
 
 def grasp_wrench_space(
     points,
     normals,
+    contact: ContactModel,
     *,
-    mu: float,
-    n_edges: int = 8,
     center_of_mass,
-    torque_scale: float | None = None,
     model: str = "l1",
     reduce: bool = True,
     rtol: float = 1e-9,
-    **wrench_options,
+    tangents=None,
+    hull_method: str | None = None,
 ) -> WrenchHull:
     """Grasp wrench space of a set of contacts.
 
@@ -123,14 +117,13 @@ def grasp_wrench_space(
     ----------
     points, normals : array_like, shape (n, 3)
         Contact points (m) and inward normals.
-    mu : float
-        Friction coefficient.
-    n_edges : int, default 8
-        Cone edges per contact.
+    contact : ContactModel
+        Friction, cone edges, edge convention, soft fingers and torque scale;
+        without a fixed ``torque_scale``, 1 / largest distance from the centre
+        of mass to the contacts (fix it to
+        :func:`~workbench.grasp.contact_model.default_torque_scale` of the
+        surface when known).
     center_of_mass : array_like, shape (3,)
-    torque_scale : float, optional
-        ``lambda``; default 1 / largest distance from the centre of mass to the
-        contacts (pass :func:`default_torque_scale` of the surface when known).
     model : {"l1", "linf"}
         Sum-of-forces (convex hull of the union) or max-force (Minkowski sum;
         its vertex count, and so its cost, grows quickly with the contacts).
@@ -138,9 +131,12 @@ def grasp_wrench_space(
         Apply the exact shared-normal reduction (:func:`hull_contacts`, L1 only).
     rtol : float
         Tolerance of :class:`WrenchHull`.
-    **wrench_options
-        ``unit_edges``, ``soft_finger``, ``torsional_friction``, ``tangents``
-        of :func:`primitive_wrenches`.
+    tangents : array_like, shape (n, 3), optional
+        First tangent direction per contact (see
+        :func:`~workbench.grasp.cones.tangent_basis`).
+    hull_method : {"quickhull", "qhull"}, optional
+        Hull builder (:func:`~workbench.grasp.hull.hull_method`; default
+        ``$WORKBENCH_HULL`` or the compiled Quickhull).
 
     Returns
     -------
@@ -151,31 +147,30 @@ def grasp_wrench_space(
         grasp_wrenches(
             points,
             normals,
-            mu=mu,
-            n_edges=n_edges,
+            contact,
             center_of_mass=center_of_mass,
-            torque_scale=torque_scale,
             model=model,
             reduce=reduce,
             rtol=rtol,
-            **wrench_options,
+            tangents=tangents,
+            hull_method=hull_method,
         ),
         rtol=rtol,
+        method=hull_method,
     )
 
 
 def grasp_epsilon_quality(
     points,
     normals,
+    contact: ContactModel,
     *,
-    mu: float,
-    n_edges: int = 8,
     center_of_mass,
-    torque_scale: float | None = None,
     model: str = "l1",
     reduce: bool = True,
     rtol: float = 1e-9,
-    **wrench_options,
+    tangents=None,
+    hull_method: str | None = None,
 ) -> EpsilonQuality:
     """Q1 and force closure of a set of contacts without building the whole wrench space.
 
@@ -196,14 +191,14 @@ def grasp_epsilon_quality(
         grasp_wrenches(
             points,
             normals,
-            mu=mu,
-            n_edges=n_edges,
+            contact,
             center_of_mass=center_of_mass,
-            torque_scale=torque_scale,
             model=model,
             reduce=reduce,
             rtol=rtol,
-            **wrench_options,
+            tangents=tangents,
+            hull_method=hull_method,
         ),
         rtol=rtol,
+        method=hull_method,
     )

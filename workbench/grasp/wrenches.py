@@ -17,62 +17,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_points, as_vector, check_positive, unit_rows
+from ._validation import as_contacts, as_points, as_vector, check_positive, unit_rows
 from .cones import friction_cone_edges
-
-
-def default_torque_scale(center_of_mass, points=None, surface_points=None) -> float:
-    """Default torque scale: 1 / largest distance from the centre of mass.
-
-    Parameters
-    ----------
-    center_of_mass : array_like, shape (3,)
-        Centre of mass ``c`` (m).
-    points : array_like, shape (n, 3), optional
-        Contact points, used when no surface is given.
-    surface_points : array_like, shape (k, 3), optional
-        Points (e.g. mesh vertices) of the object's surface; preferred.
-
-    Returns
-    -------
-    float
-        ``1 / max ||x - c||`` over the surface points, or over the contacts
-        without a surface (1 / m). When every point is at ``c`` any scale gives
-        the same (zero) torques and 1.0 is returned.
-
-    References
-    ----------
-    .. [1] Paper 000, Eq. 2: lambda is the inverse of the maximum radius from
-       the torque origin.
-    """
-    c = as_vector(center_of_mass, "center_of_mass")
-    source = surface_points if surface_points is not None else points
-    if source is None:
-        raise ValueError("default_torque_scale needs points or surface_points")
-    name = "surface_points" if surface_points is not None else "points"
-    x = as_points(source, name, allow_empty=False)
-    radius = float(np.max(np.linalg.norm(x - c, axis=1)))
-    return 1.0 / radius if radius > 0.0 else 1.0
-
-
-def _torque_scale(center_of_mass, points, torque_scale) -> float:
-    if torque_scale is None:
-        return default_torque_scale(center_of_mass, points=points) if len(points) else 1.0
-    return check_positive(torque_scale, "torque_scale")
+from .contact_model import ContactModel, resolve_torque_scale
 
 
 def primitive_wrenches(
-    points,
-    normals,
-    *,
-    mu: float,
-    n_edges: int = 8,
-    center_of_mass,
-    torque_scale: float | None = None,
-    soft_finger: bool = False,
-    torsional_friction: float | None = None,
-    unit_edges: bool = False,
-    tangents=None,
+    points, normals, contact: ContactModel, *, center_of_mass, tangents=None
 ) -> np.ndarray:
     """Primitive wrenches of a set of frictional contacts.
 
@@ -82,24 +33,15 @@ def primitive_wrenches(
         Contact points (m).
     normals : array_like, shape (n, 3)
         Inward contact normals (normalised here).
-    mu : float
-        Coulomb friction coefficient.
-    n_edges : int, default 8
-        Edges ``m`` of each linearised cone.
+    contact : ContactModel
+        Friction coefficient ``mu``, cone edges ``m``, edge convention, torque
+        scale ``lambda`` (default: of the contacts) and soft fingers. With
+        ``soft_finger``, each cone edge ``e_j`` (normal component 1, or
+        ``1 / sqrt(1 + mu**2)`` with unit edges) is paired with a torque
+        ``+- gamma f_n n`` about the normal, the vertices of the linearised
+        soft-finger model ``{f in cone, |tau_n| <= gamma f_n}``.
     center_of_mass : array_like, shape (3,)
         Torque origin ``c`` (m).
-    torque_scale : float, optional
-        ``lambda`` (1 / m); default :func:`default_torque_scale` of the contacts.
-    soft_finger : bool, default False
-        Add torsional friction about the normal: each cone edge ``e_j`` (normal
-        component 1, or ``1 / sqrt(1 + mu**2)`` with unit edges) is paired with
-        a torque ``+- gamma f_n n`` about the normal, the vertices of the
-        linearised soft-finger model ``{f in cone, |tau_n| <= gamma f_n}``.
-    torsional_friction : float, optional
-        ``gamma`` (m), torsional moment per unit normal force; required when
-        ``soft_finger`` is True.
-    unit_edges : bool, default False
-        Scale cone edges to unit length (see :func:`friction_cone_edges`).
     tangents : array_like, shape (n, 3), optional
         First tangent direction per contact (see :func:`tangent_basis`).
 
@@ -115,18 +57,14 @@ def primitive_wrenches(
     ----------
     .. [1] Paper 004, Sec. II-A and Eq. 1; paper 002, Eq. 7-8.
     """
-    p = as_points(points, "points")
-    n = as_points(normals, "normals")
-    if p.shape != n.shape:
-        raise ValueError(f"points {p.shape} and normals {n.shape} must have the same shape")
+    p, n = as_contacts(points, normals)
     c = as_vector(center_of_mass, "center_of_mass")
-    lam = _torque_scale(c, p, torque_scale)
-    edges = friction_cone_edges(n, mu, n_edges, unit_edges, tangents=tangents)
-    if soft_finger:
-        if torsional_friction is None:
-            raise ValueError("soft_finger=True needs torsional_friction (m)")
-        gamma = check_positive(torsional_friction, "torsional_friction", allow_zero=True)
-        scale = 1.0 / np.sqrt(1.0 + float(mu) ** 2) if unit_edges else 1.0
+    lam = contact.torque_scale_for(c, p)
+    mu = contact.mu
+    edges = friction_cone_edges(n, mu, contact.n_edges, contact.unit_edges, tangents=tangents)
+    if contact.soft_finger:
+        gamma = check_positive(contact.torsional_friction, "torsional_friction", allow_zero=True)
+        scale = 1.0 / np.sqrt(1.0 + float(mu) ** 2) if contact.unit_edges else 1.0
         twist = gamma * scale * unit_rows(n, "normals") if len(n) else np.empty((0, 3))
         forces = np.concatenate([edges, edges], axis=1)
         spin = np.concatenate(
@@ -152,8 +90,8 @@ def grasp_matrix(points, *, center_of_mass, torque_scale: float | None = None) -
     center_of_mass : array_like, shape (3,)
         Torque origin (m).
     torque_scale : float, optional
-        ``lambda`` applied to the torque rows; default as in
-        :func:`default_torque_scale` of the contacts.
+        ``lambda`` applied to the torque rows; default
+        :func:`~workbench.grasp.contact_model.default_torque_scale` of the contacts.
 
     Returns
     -------
@@ -167,7 +105,7 @@ def grasp_matrix(points, *, center_of_mass, torque_scale: float | None = None) -
     """
     p = as_points(points, "points")
     c = as_vector(center_of_mass, "center_of_mass")
-    lam = _torque_scale(c, p, torque_scale)
+    lam = resolve_torque_scale(torque_scale, c, p)
     r = lam * (p - c)
     skew = np.zeros((len(p), 3, 3))
     skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -r[:, 2], r[:, 1], -r[:, 0]

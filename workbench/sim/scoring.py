@@ -14,12 +14,12 @@ References
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from workbench.grasp import grasp_wrench_space
+from workbench.grasp import ContactModel, grasp_wrench_space
 from workbench.sim.closing import PALM_TOL, PENETRATION_TOL, ClosedGrasp
 from workbench.sim.grasp_types import GraspType
 from workbench.sim.world import SimObject
@@ -36,42 +36,34 @@ class QualitySettings:
 
     Parameters
     ----------
-    mu
-        Friction coefficient (paper 003: 0.9).
-    n_edges
-        Edges of the linearised friction cones (8).
+    contact
+        The contact model (paper 003: mu = 0.9, 8-edge cones, hard contacts).
+        Without a fixed ``torque_scale``, ``lambda`` is 1 / the object's
+        largest centre-of-mass-to-surface distance. With hard contacts two
+        point contacts (a two-finger pinch) can never be force closure; a
+        soft-finger model with a torsional friction ``gamma`` (m, moment per
+        unit normal force) can be.
     stable_epsilon
         Epsilon at or above which a grasp counts as stable (0.1).
-    torque_scale
-        ``lambda`` of the wrench space, 1/m; None for 1 / the object's largest
-        centre-of-mass-to-surface distance.
     penetration_tol
         Penetration beyond which a grasp is rejected, m.
     palm_tol
         Clearance within which the palm counts as touching, m
         (:mod:`workbench.sim.closing`).
-    torsional_friction
-        None for hard contacts (paper 003); a torsional friction ``gamma``
-        (m, moment per unit normal force) for the soft-finger model of
-        :func:`workbench.grasp.primitive_wrenches`. With hard contacts two
-        point contacts (a two-finger pinch) can never be force closure.
     """
 
-    mu: float = 0.9
-    n_edges: int = 8
+    contact: ContactModel = ContactModel(0.9, 8)
     stable_epsilon: float = 0.1
-    torque_scale: float | None = None
     penetration_tol: float = PENETRATION_TOL
     palm_tol: float = PALM_TOL
-    torsional_friction: float | None = None
 
     def __post_init__(self) -> None:
-        if not self.mu > 0 or self.n_edges < 3 or self.stable_epsilon < 0:
+        if not self.contact.mu > 0 or self.contact.n_edges < 3 or self.stable_epsilon < 0:
             raise ValueError("mu must be > 0, n_edges >= 3 and stable_epsilon >= 0")
 
     def scale(self, obj: SimObject) -> float:
-        """The torque scale for ``obj``."""
-        return self.torque_scale if self.torque_scale is not None else 1.0 / obj.max_radius
+        """The torque scale for ``obj`` (:meth:`~workbench.grasp.ContactModel.torque_scale_of`)."""
+        return self.contact.torque_scale_of(obj.max_radius)
 
 
 def grasp_quality(
@@ -99,16 +91,8 @@ def grasp_quality(
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     if len(points) < 2:
         return 0.0, 0.0, False
-    hull = grasp_wrench_space(
-        points,
-        normals,
-        mu=settings.mu,
-        n_edges=settings.n_edges,
-        center_of_mass=obj.center_mass,
-        torque_scale=settings.scale(obj),
-        soft_finger=settings.torsional_friction is not None,
-        torsional_friction=settings.torsional_friction,
-    )
+    contact = replace(settings.contact, torque_scale=settings.scale(obj))
+    hull = grasp_wrench_space(points, normals, contact, center_of_mass=obj.center_mass)
     return float(hull.q1), float(hull.volume), bool(hull.force_closure)
 
 

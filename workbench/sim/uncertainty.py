@@ -152,7 +152,7 @@ def simulate_grasp(
         Hand, object and grasp (planned for the nominal pose).
     settings, quality, thresholds
         Simulation, quality and success parameters; hand, object and table
-        share the friction coefficient ``quality.mu``.
+        share the friction coefficient ``quality.contact.mu``.
     recorder
         Optional ``recorder(time_s, world)`` called every few steps
         (:class:`~workbench.sim.dynamics.DynamicWorld`).
@@ -164,7 +164,7 @@ def simulate_grasp(
         delta_p_m, delta_o_rad, score_p, score_o, lifted, success``.
     """
     x, y, phi = map(float, error)
-    with DynamicWorld(hand, obj, settings, friction=quality.mu, recorder=recorder) as world:
+    with DynamicWorld(hand, obj, settings, friction=quality.contact.mu, recorder=recorder) as world:
         nominal = world.resting_pose()
         world.object.set_pose(planar_pose(x, y, phi) @ nominal)
         grasp_pose = nominal @ grasp.wrist

@@ -38,7 +38,7 @@ import numpy as np
 from scipy.optimize import linprog, lsq_linear
 from scipy.spatial import ConvexHull, Delaunay
 
-from workbench.grasp import default_torque_scale, primitive_wrenches
+from workbench.grasp import ContactModel, default_torque_scale, primitive_wrenches
 
 __all__ = [
     "balanced_shares",
@@ -313,12 +313,14 @@ def grip_forces(
             primitive_wrenches(
                 p[i : i + 1],
                 normals[i : i + 1],
-                mu=mu_used,
-                n_edges=CONE_EDGES,
+                ContactModel(
+                    mu_used,
+                    n_edges=CONE_EDGES,
+                    torque_scale=1.0,
+                    soft_finger=True,
+                    torsional_friction=float(gamma),
+                ),
                 center_of_mass=np.zeros(3),
-                torque_scale=1.0,
-                soft_finger=True,
-                torsional_friction=float(gamma),
             )
             for i, gamma in enumerate(torsional_friction(mu_used, radii_m))
         ]

@@ -199,6 +199,39 @@ def extract_contacts(
     return FrameContacts(active, labels, centroids, points, normals, forces)
 
 
+@dataclass(frozen=True)
+class ContactExtraction:
+    """How the punctual contacts of every frame are extracted (:func:`extract_contacts`).
+
+    Parameters
+    ----------
+    noise_floor_kpa
+        Tactels at or below this pressure are inactive (for the region too).
+    pressure_weight, spatial, seed
+        See :func:`extract_contacts`.
+    """
+
+    noise_floor_kpa: float = 0.0
+    pressure_weight: float = 0.1
+    spatial: str = "joint"
+    seed: int = 0
+
+    def extract(
+        self, pressure_kpa: np.ndarray, layout: TactileLayout, n_contacts: int, surface: SurfaceMap
+    ) -> FrameContacts:
+        """:func:`extract_contacts` of one frame with these settings."""
+        return extract_contacts(
+            pressure_kpa,
+            layout,
+            n_contacts,
+            surface,
+            noise_floor_kpa=self.noise_floor_kpa,
+            pressure_weight=self.pressure_weight,
+            spatial=self.spatial,
+            seed=self.seed,
+        )
+
+
 def region_contacts(
     pressure_kpa: np.ndarray, layout: TactileLayout, *, noise_floor_kpa: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:

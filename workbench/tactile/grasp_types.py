@@ -30,14 +30,6 @@ class IObjectGraspType:
         """k of the k-means contact extraction: fingers, or 11 for the power grasp."""
         return 11 if self.power else self.n_fingers
 
-    def measure_valid(self, measure: str) -> bool:
-        """Whether a measure (``q1_region`` ... ``q6``) is defined for this type (paper 004, Table IV)."""
-        if measure == "q4":
-            return self.power or self.n_fingers >= 4
-        if measure in ("q5", "q6"):
-            return self.power or self.n_fingers > 2
-        return True
-
 
 IOBJECT_GRASP_TYPES: Final[tuple[IObjectGraspType, ...]] = (
     IObjectGraspType("side_5", "Side, 5 fingers", "side", 5),

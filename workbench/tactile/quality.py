@@ -1,14 +1,19 @@
 """Grasp quality of tactile frames: the contact region against its punctual approximation.
 
-Paper 004, Sec. V: for every frame, Q1 and Q2 of the contact region (every
-active tactel a contact at its position, with the inward normal of its face)
-and of the punctual approximation (one contact per k-means region, see
-:func:`~workbench.tactile.contacts.extract_contacts`), and Q3-Q6 of the
-punctual contacts, all with point contacts with friction (μ = 0.4, 8-edge cones).
+Paper 004, Sec. V: for every frame, the measures read from the grasp wrench
+space (Q1 and Q2) of the contact region (every active tactel a contact at its
+position, with the inward normal of its face) and of the punctual
+approximation (one contact per k-means region, see
+:func:`~workbench.tactile.contacts.extract_contacts`), and the other measures
+(Q3-Q6) of the punctual contacts, all with the friction of one
+:class:`~workbench.grasp.ContactModel` (the paper: point contacts with
+friction, μ = 0.4, 8-edge cones). The measures and their order come from the
+registry :data:`~workbench.grasp.measures.QUALITY_MEASURES`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -16,117 +21,68 @@ import numpy as np
 import pandas as pd
 
 from workbench.data.layout import TactileLayout
-from workbench.grasp import QualityMeasures, grasp_epsilon_quality, quality_measures
-from workbench.tactile.contacts import FrameContacts, SurfaceMap, extract_contacts, region_contacts
+from workbench.grasp import (
+    QUALITY_MEASURES,
+    ContactModel,
+    QualityMeasure,
+    QualityMeasures,
+    grasp_epsilon_quality,
+    quality_measure,
+    quality_measures,
+)
+from workbench.tactile.contacts import (
+    ContactExtraction,
+    FrameContacts,
+    SurfaceMap,
+    region_contacts,
+)
 from workbench.tactile.phases import held_frames
 
-#: Columns of :func:`frame_quality` rows, in order.
+_REGION = tuple(m.name for m in QUALITY_MEASURES if m.wrench_space)
+_PUNCTUAL_ONLY = tuple(m.name for m in QUALITY_MEASURES if not m.wrench_space)
+
+#: Columns of :meth:`TactileQuality.frame` rows, in order: counts, the wrench-space
+#: measures of the region then of the punctual contacts, the other measures of
+#: the punctual contacts, and force closure of both.
 FRAME_QUALITY_COLUMNS = (
     "n_active",
     "n_contacts",
     "total_force_n",
-    "q1_region",
-    "q2_region",
-    "q1_punctual",
-    "q2_punctual",
-    "q3",
-    "q4",
-    "q5",
-    "q6",
+    *(f"{name}_region" for name in _REGION),
+    *(f"{name}_punctual" for name in _REGION),
+    *_PUNCTUAL_ONLY,
     "force_closure_region",
     "force_closure_punctual",
 )
 
-
-def frame_quality(
-    pressure_kpa: np.ndarray,
-    layout: TactileLayout,
-    n_contacts: int,
-    surface: SurfaceMap,
-    *,
-    center_of_mass: np.ndarray,
-    torque_scale: float,
-    mu: float = 0.4,
-    n_edges: int = 8,
-    noise_floor_kpa: float = 0.0,
-    pressure_weight: float = 0.1,
-    spatial: str = "joint",
-    q1_only: bool = False,
-    seed: int = 0,
-) -> tuple[dict[str, Any], FrameContacts]:
-    """Region and punctual quality measures of one tactile frame.
-
-    Parameters
-    ----------
-    pressure_kpa
-        Pressures in the layout's tactel order.
-    layout, n_contacts, surface, noise_floor_kpa, pressure_weight, spatial, seed
-        See :func:`~workbench.tactile.contacts.extract_contacts`.
-    center_of_mass
-        The object's centre of mass in the layout's frame.
-    torque_scale
-        λ of the primitive wrenches (paper 004's magnitudes correspond to 1 m⁻¹).
-    mu, n_edges
-        Friction coefficient and cone edges (paper 004: 0.4).
-    q1_only
-        Compute only Q1 and force closure (by cutting planes, without the
-        whole wrench hull, :func:`workbench.grasp.grasp_epsilon_quality`);
-        the other measures are NaN. For time series of Q1 over every frame.
-
-    Returns
-    -------
-    row : dict
-        The fields of :data:`FRAME_QUALITY_COLUMNS`.
-    contacts : FrameContacts
-        The regions and punctual contacts the measures were computed from.
-    """
-    options = dict(mu=mu, n_edges=n_edges, center_of_mass=center_of_mass, torque_scale=torque_scale)
-    measure = _q1_measures if q1_only else quality_measures
-    points, normals = region_contacts(pressure_kpa, layout, noise_floor_kpa=noise_floor_kpa)
-    region = measure(points, normals, **options)
-    contacts = extract_contacts(
-        pressure_kpa,
-        layout,
-        n_contacts,
-        surface,
-        noise_floor_kpa=noise_floor_kpa,
-        pressure_weight=pressure_weight,
-        spatial=spatial,
-        seed=seed,
-    )
-    punctual = measure(contacts.points, contacts.normals, **options)
-    row = {
-        "n_active": len(points),
-        "n_contacts": contacts.n_contacts,
-        "total_force_n": float(contacts.forces_n.sum()),
-        "q1_region": region.q1,
-        "q2_region": region.q2,
-        "q1_punctual": punctual.q1,
-        "q2_punctual": punctual.q2,
-        "q3": punctual.q3,
-        "q4": punctual.q4,
-        "q5": punctual.q5,
-        "q6": punctual.q6,
-        "force_closure_region": region.force_closure,
-        "force_closure_punctual": punctual.force_closure,
-    }
-    return row, contacts
+#: The columns of :data:`FRAME_QUALITY_COLUMNS` that hold a quality measure, by
+#: measure: ``q1_region, q1_punctual, q2_region, q2_punctual, q3, ..., q6``.
+MEASURE_COLUMNS = tuple(
+    column
+    for m in QUALITY_MEASURES
+    for column in ((f"{m.name}_region", f"{m.name}_punctual") if m.wrench_space else (m.name,))
+)
 
 
-def _q1_measures(points: np.ndarray, normals: np.ndarray, **options: Any) -> QualityMeasures:
+def column_measure(column: str) -> QualityMeasure:
+    """The registered measure a column of :data:`MEASURE_COLUMNS` holds (``q1_region`` -> Q1)."""
+    if column not in MEASURE_COLUMNS:
+        raise ValueError(f"{column!r} is not one of {MEASURE_COLUMNS}")
+    return quality_measure(column.split("_")[0])
+
+
+def _q1_measures(
+    points: np.ndarray, normals: np.ndarray, contact: ContactModel, *, center_of_mass: np.ndarray
+) -> QualityMeasures:
     """Q1 and force closure alone, the other measures NaN."""
-    epsilon = grasp_epsilon_quality(points, normals, **options)
-    nan = float("nan")
+    epsilon = grasp_epsilon_quality(points, normals, contact, center_of_mass=center_of_mass)
+    values = {m.name: float("nan") for m in QUALITY_MEASURES}
+    values["q1"] = epsilon.q1
     return QualityMeasures(
-        q1=epsilon.q1,
-        q2=nan,
-        q3=nan,
-        q4=nan,
-        q5=nan,
-        q6=nan,
+        **values,
         force_closure=epsilon.force_closure,
         n_contacts=len(points),
-        torque_scale=options["torque_scale"],
+        torque_scale=contact.torque_scale_for(center_of_mass, np.asarray(points)),
     )
 
 
@@ -137,61 +93,131 @@ class MovementQuality:
     table: pd.DataFrame
     contacts: list[FrameContacts]
 
+    @classmethod
+    def concat(cls, pieces: Sequence[MovementQuality]) -> MovementQuality:
+        """The pieces (e.g. chunks of one movement's frames) as one, tables and contacts in order."""
+        return cls(
+            pd.concat([p.table for p in pieces], ignore_index=True),
+            [c for p in pieces for c in p.contacts],
+        )
 
-def movement_quality(
-    pressure_kpa: np.ndarray,
-    time_s: np.ndarray,
-    frames: np.ndarray,
-    layout: TactileLayout,
-    n_contacts: int,
-    surface: SurfaceMap,
-    **options: Any,
-) -> MovementQuality:
-    """:func:`frame_quality` of the chosen frames of one movement.
+
+@dataclass(frozen=True)
+class TactileQuality:
+    """Region and punctual quality measures of the tactile frames of one grasp.
 
     Parameters
     ----------
-    pressure_kpa
-        All frames, shape ``(T, n_tactels)``.
-    time_s
-        Frame times, shape ``(T,)``.
-    frames
-        Indices of the frames to evaluate.
-    **options
-        Passed to :func:`frame_quality`.
-
-    Returns
-    -------
-    MovementQuality
-        ``table`` has one row per evaluated frame: ``frame``, ``time_s`` and
-        :data:`FRAME_QUALITY_COLUMNS`; ``contacts`` the frames' contacts in that order.
+    layout, n_contacts, surface
+        The tactile layout, ``k`` of the k-means extraction (the number of
+        fingers of the grasp type) and the map from sheet coordinates to the
+        surface; see :func:`~workbench.tactile.contacts.extract_contacts`.
+    contact
+        Friction coefficient, cone edges and torque scale ``lambda`` of the
+        primitive wrenches (paper 004: μ = 0.4; its magnitudes correspond to
+        λ = 1 m⁻¹). Without a fixed torque scale, region and punctual contacts
+        would each get the default of their own points.
+    center_of_mass
+        The object's centre of mass in the layout's frame.
+    extraction
+        Noise floor and k-means settings of the punctual contacts.
     """
-    results = [
-        frame_quality(pressure_kpa[i], layout, n_contacts, surface, **options) for i in frames
-    ]
-    table = pd.DataFrame([row for row, _ in results], columns=list(FRAME_QUALITY_COLUMNS))
-    table.insert(0, "time_s", np.asarray(time_s)[frames])
-    table.insert(0, "frame", np.asarray(frames, dtype=int))
-    return MovementQuality(table, [contacts for _, contacts in results])
 
+    layout: TactileLayout
+    n_contacts: int
+    surface: SurfaceMap
+    contact: ContactModel
+    center_of_mass: np.ndarray
+    extraction: ContactExtraction = ContactExtraction()
 
-def hold_quality(
-    pressure_kpa: np.ndarray,
-    time_s: np.ndarray,
-    layout: TactileLayout,
-    n_contacts: int,
-    surface: SurfaceMap,
-    *,
-    held_fraction: float = 0.8,
-    n_frames: int = 15,
-    **options: Any,
-) -> MovementQuality:
-    """:func:`movement_quality` of ``n_frames`` frames evenly spread over the hold.
+    def frame(
+        self, pressure_kpa: np.ndarray, *, q1_only: bool = False
+    ) -> tuple[dict[str, Any], FrameContacts]:
+        """The measures of one frame.
 
-    The hold is :func:`~workbench.tactile.phases.held_frames` of the frames'
-    total pressure with ``held_fraction``; an empty hold gives an empty table.
-    """
-    held = held_frames(pressure_kpa.sum(axis=1), held_fraction)
-    if held.size > n_frames:
-        held = held[np.linspace(0, held.size - 1, n_frames).round().astype(int)]
-    return movement_quality(pressure_kpa, time_s, held, layout, n_contacts, surface, **options)
+        Parameters
+        ----------
+        pressure_kpa
+            Pressures in the layout's tactel order.
+        q1_only
+            Compute only Q1 and force closure (by cutting planes, without the
+            whole wrench hull, :func:`workbench.grasp.grasp_epsilon_quality`);
+            the other measures are NaN. For time series of Q1 over every frame.
+
+        Returns
+        -------
+        row : dict
+            The fields of :data:`FRAME_QUALITY_COLUMNS`.
+        contacts : FrameContacts
+            The regions and punctual contacts the measures were computed from.
+        """
+        measure = _q1_measures if q1_only else quality_measures
+        com = self.center_of_mass
+        points, normals = region_contacts(
+            pressure_kpa, self.layout, noise_floor_kpa=self.extraction.noise_floor_kpa
+        )
+        region = measure(points, normals, self.contact, center_of_mass=com)
+        contacts = self.extraction.extract(pressure_kpa, self.layout, self.n_contacts, self.surface)
+        punctual = measure(contacts.points, contacts.normals, self.contact, center_of_mass=com)
+        row = {
+            "n_active": len(points),
+            "n_contacts": contacts.n_contacts,
+            "total_force_n": float(contacts.forces_n.sum()),
+            **{f"{name}_region": getattr(region, name) for name in _REGION},
+            **{f"{name}_punctual": getattr(punctual, name) for name in _REGION},
+            **{name: getattr(punctual, name) for name in _PUNCTUAL_ONLY},
+            "force_closure_region": region.force_closure,
+            "force_closure_punctual": punctual.force_closure,
+        }
+        return row, contacts
+
+    def movement(
+        self,
+        pressure_kpa: np.ndarray,
+        time_s: np.ndarray,
+        frames: np.ndarray,
+        *,
+        q1_only: bool = False,
+    ) -> MovementQuality:
+        """:meth:`frame` of the chosen frames of one movement.
+
+        Parameters
+        ----------
+        pressure_kpa
+            All frames, shape ``(T, n_tactels)``.
+        time_s
+            Frame times, shape ``(T,)``.
+        frames
+            Indices of the frames to evaluate.
+        q1_only
+            See :meth:`frame`.
+
+        Returns
+        -------
+        MovementQuality
+            ``table`` has one row per evaluated frame: ``frame``, ``time_s`` and
+            :data:`FRAME_QUALITY_COLUMNS`; ``contacts`` the frames' contacts in that order.
+        """
+        results = [self.frame(pressure_kpa[i], q1_only=q1_only) for i in frames]
+        table = pd.DataFrame([row for row, _ in results], columns=list(FRAME_QUALITY_COLUMNS))
+        table.insert(0, "time_s", np.asarray(time_s)[frames])
+        table.insert(0, "frame", np.asarray(frames, dtype=int))
+        return MovementQuality(table, [contacts for _, contacts in results])
+
+    def hold(
+        self,
+        pressure_kpa: np.ndarray,
+        time_s: np.ndarray,
+        *,
+        held_fraction: float = 0.8,
+        n_frames: int = 15,
+    ) -> MovementQuality:
+        """:meth:`movement` of ``n_frames`` frames evenly spread over the hold.
+
+        The hold is :func:`~workbench.tactile.phases.held_frames` of the frames'
+        total pressure with ``held_fraction``; an empty hold gives an empty table.
+        """
+        held = held_frames(pressure_kpa.sum(axis=1), held_fraction)
+        if held.size > n_frames:
+            held = held[np.linspace(0, held.size - 1, n_frames).round().astype(int)]
+        return self.movement(pressure_kpa, time_s, held)

@@ -42,7 +42,7 @@ def log_movement(
     pressure_kpa, time_s
         The recording's frames, ``(T, n_tactels)``, and their times.
     quality
-        :func:`~workbench.tactile.movement_quality` of some of its frames.
+        :meth:`~workbench.tactile.TactileQuality.movement` of some of its frames.
     layout
         The tactile layout (tactel positions).
     vmax_kpa

@@ -1,0 +1,172 @@
+"""Region and punctual measures compared across grasp types, and against robustness ratings.
+
+From the :meth:`~workbench.tactile.quality.TactileQuality.frame` rows of many
+recordings: the mean of every measure per recording (:func:`recording_means`),
+their mean and spread per grasp type beside published values, with how much
+the punctual approximation underestimates Q1 and Q2 (:func:`measures_by_type`),
+the correlation of each measure's per-type mean with the types' robustness
+ratings over the types for which the measure is defined
+(:func:`rating_correlations`), and the rise time of Q1 after contact onset
+(:func:`rise_times`). Grasp types are passed in (any objects with ``id`` and
+``n_contacts``, e.g. the iObject's nine types), in the order the tables take.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Protocol
+
+import pandas as pd
+
+from workbench.grasp import QUALITY_MEASURES
+from workbench.stats import group_mean_correlation
+from workbench.tactile.phases import rise_time
+from workbench.tactile.quality import MEASURE_COLUMNS, column_measure
+
+__all__ = ["measures_by_type", "rating_correlations", "recording_means", "rise_times"]
+
+
+class GraspTypeLike(Protocol):
+    """A grasp type as these tables use it: an id and the number of contacts k-means looks for."""
+
+    id: str
+    n_contacts: int
+
+
+def recording_means(frames: pd.DataFrame) -> pd.DataFrame:
+    """The mean of every measure of :data:`MEASURE_COLUMNS` over the frames of each recording.
+
+    ``frames`` has the columns of :data:`~workbench.tactile.quality.FRAME_QUALITY_COLUMNS`
+    and ``recording_id`` and ``grasp_type``; the result one row per recording.
+    """
+    return frames.groupby(["recording_id", "grasp_type"], as_index=False)[
+        list(MEASURE_COLUMNS)
+    ].mean()
+
+
+def measures_by_type(
+    per_recording: pd.DataFrame, reference: pd.DataFrame, grasp_types: Sequence[GraspTypeLike]
+) -> pd.DataFrame:
+    """Mean and standard deviation over recordings per grasp type, beside the published values.
+
+    Parameters
+    ----------
+    per_recording : pandas.DataFrame
+        :func:`recording_means`.
+    reference : pandas.DataFrame
+        Published values per ``grasp_type``, joined with the prefix ``paper_``.
+    grasp_types : sequence
+        Order of the rows (types without recordings are left out).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``grasp_type``, ``<measure>_mean`` and ``<measure>_std`` per column of
+        :data:`MEASURE_COLUMNS`, ``<measure>_underestimation_pct`` (100 (1 -
+        punctual / region)) per wrench-space measure (Q1, Q2), then the
+        published columns.
+    """
+    stats = per_recording.groupby("grasp_type")[list(MEASURE_COLUMNS)].agg(["mean", "std"])
+    stats.columns = [f"{m}_{s}" for m, s in stats.columns]
+    order = [g.id for g in grasp_types if g.id in stats.index]
+    table = stats.loc[order].reset_index()
+    for q in (m.name for m in QUALITY_MEASURES if m.wrench_space):
+        table[f"{q}_underestimation_pct"] = 100 * (
+            1 - table[f"{q}_punctual_mean"] / table[f"{q}_region_mean"]
+        )
+    paper = reference.set_index("grasp_type").add_prefix("paper_")
+    return table.join(paper, on="grasp_type")
+
+
+def rating_correlations(
+    per_recording: pd.DataFrame,
+    ratings: pd.DataFrame,
+    published: pd.DataFrame,
+    grasp_types: Sequence[GraspTypeLike],
+    n_resamples: int,
+    seed: int,
+) -> pd.DataFrame:
+    """Pearson correlation of each measure's per-type mean with the ratings, over the types it is valid for.
+
+    A measure is used only for the grasp types whose number of contacts it is
+    defined for (:meth:`~workbench.grasp.QualityMeasure.valid_for`); the
+    interval is a stratified bootstrap over recordings
+    (:func:`~workbench.stats.group_mean_correlation`).
+
+    Parameters
+    ----------
+    per_recording : pandas.DataFrame
+        :func:`recording_means`.
+    ratings : pandas.DataFrame
+        ``grasp_type`` and ``likert_mean`` per type.
+    published : pandas.DataFrame
+        The published ``pearson_r`` per ``measure``.
+    grasp_types : sequence
+        The types, in order.
+    n_resamples, seed
+        Bootstrap settings.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per column of :data:`MEASURE_COLUMNS`: ``measure, pearson_r,
+        ci_low, ci_high, n_types, paper_pearson_r``.
+    """
+    rows = []
+    rating = ratings.set_index("grasp_type")["likert_mean"]
+    for measure in MEASURE_COLUMNS:
+        valid = column_measure(measure)
+        types = [
+            g.id
+            for g in grasp_types
+            if valid.valid_for(g.n_contacts) and g.id in set(per_recording.grasp_type)
+        ]
+        samples = [
+            per_recording.loc[per_recording.grasp_type == t, measure].dropna().to_numpy()
+            for t in types
+        ]
+        r, low, high = group_mean_correlation(
+            samples, rating.loc[types].to_numpy(), n_resamples=n_resamples, seed=seed
+        )
+        rows.append(
+            {
+                "measure": measure,
+                "pearson_r": r,
+                "ci_low": low,
+                "ci_high": high,
+                "n_types": len(types),
+            }
+        )
+    table = pd.DataFrame(rows)
+    return table.join(
+        published.set_index("measure")["pearson_r"].rename("paper_pearson_r"), on="measure"
+    )
+
+
+def rise_times(evolution: pd.DataFrame, reference: pd.DataFrame) -> pd.DataFrame:
+    """10-90 % rise time of region and punctual Q1 over one movement, beside the published ones.
+
+    Parameters
+    ----------
+    evolution : pandas.DataFrame
+        Frames of one movement with ``time_s``, ``q1_region`` and ``q1_punctual``.
+    reference : pandas.DataFrame
+        Published ``rise_time_s`` per ``contacts`` (``region``, ``punctual``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``contacts, rise_time_s, paper_rise_time_s``.
+    """
+    return pd.DataFrame(
+        {
+            "contacts": ["region", "punctual"],
+            "rise_time_s": [
+                rise_time(evolution.time_s, evolution.q1_region),
+                rise_time(evolution.time_s, evolution.q1_punctual),
+            ],
+        }
+    ).join(
+        reference.set_index("contacts")["rise_time_s"].rename("paper_rise_time_s"),
+        on="contacts",
+    )
