@@ -27,6 +27,7 @@ from workbench.grasp import ContactModel
 from workbench.report import Parameter
 from workbench.tactile import (
     IOBJECT_GRASP_TYPES,
+    PUNCTUAL_MEASURES,
     ContactExtraction,
     MovementQuality,
     TactileQuality,
@@ -157,7 +158,7 @@ def run(ctx) -> None:
     )
     ctx.figure(
         "fig8_q3_q6",
-        figures.measures_by_type(per_recording, ("q3", "q4", "q5", "q6")),
+        figures.measures_by_type(per_recording, PUNCTUAL_MEASURES),
         "Fig. 8: Q3-Q6 per grasp type",
     )
 

@@ -16,7 +16,7 @@ INTERRUPTED = textwrap.dedent("""
     import json, signal, sys
     import numpy as np
     from scipy.spatial import ConvexHull
-    from workbench.grasp import quality_measures
+    from workbench.grasp import ContactModel, quality_measures
 
     class Timeout(Exception):
         pass

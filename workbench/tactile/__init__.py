@@ -14,6 +14,8 @@ from workbench.tactile.phases import held_frames, rise_time
 from workbench.tactile.quality import (
     FRAME_QUALITY_COLUMNS,
     MEASURE_COLUMNS,
+    PUNCTUAL_MEASURES,
+    REGION_MEASURES,
     MovementQuality,
     TactileQuality,
     column_measure,
@@ -29,6 +31,8 @@ from workbench.tactile.type_comparison import (
 __all__ = [
     "FRAME_QUALITY_COLUMNS",
     "MEASURE_COLUMNS",
+    "PUNCTUAL_MEASURES",
+    "REGION_MEASURES",
     "ContactExtraction",
     "FrameContacts",
     "IOBJECT_GRASP_TYPES",

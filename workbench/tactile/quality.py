@@ -38,8 +38,10 @@ from workbench.tactile.contacts import (
 )
 from workbench.tactile.phases import held_frames
 
-_REGION = tuple(m.name for m in QUALITY_MEASURES if m.wrench_space)
-_PUNCTUAL_ONLY = tuple(m.name for m in QUALITY_MEASURES if not m.wrench_space)
+#: Measures computed for the contact region and for its punctual approximation (Q1, Q2).
+REGION_MEASURES = tuple(m.name for m in QUALITY_MEASURES if m.wrench_space)
+#: Measures computed for the punctual contacts only (Q3-Q6).
+PUNCTUAL_MEASURES = tuple(m.name for m in QUALITY_MEASURES if not m.wrench_space)
 
 #: Columns of :meth:`TactileQuality.frame` rows, in order: counts, the wrench-space
 #: measures of the region then of the punctual contacts, the other measures of
@@ -48,9 +50,9 @@ FRAME_QUALITY_COLUMNS = (
     "n_active",
     "n_contacts",
     "total_force_n",
-    *(f"{name}_region" for name in _REGION),
-    *(f"{name}_punctual" for name in _REGION),
-    *_PUNCTUAL_ONLY,
+    *(f"{name}_region" for name in REGION_MEASURES),
+    *(f"{name}_punctual" for name in REGION_MEASURES),
+    *PUNCTUAL_MEASURES,
     "force_closure_region",
     "force_closure_punctual",
 )
@@ -163,9 +165,9 @@ class TactileQuality:
             "n_active": len(points),
             "n_contacts": contacts.n_contacts,
             "total_force_n": float(contacts.forces_n.sum()),
-            **{f"{name}_region": getattr(region, name) for name in _REGION},
-            **{f"{name}_punctual": getattr(punctual, name) for name in _REGION},
-            **{name: getattr(punctual, name) for name in _PUNCTUAL_ONLY},
+            **{f"{name}_region": getattr(region, name) for name in REGION_MEASURES},
+            **{f"{name}_punctual": getattr(punctual, name) for name in REGION_MEASURES},
+            **{name: getattr(punctual, name) for name in PUNCTUAL_MEASURES},
             "force_closure_region": region.force_closure,
             "force_closure_punctual": punctual.force_closure,
         }

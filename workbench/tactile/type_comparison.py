@@ -18,10 +18,9 @@ from typing import Protocol
 
 import pandas as pd
 
-from workbench.grasp import QUALITY_MEASURES
 from workbench.stats import group_mean_correlation
 from workbench.tactile.phases import rise_time
-from workbench.tactile.quality import MEASURE_COLUMNS, column_measure
+from workbench.tactile.quality import MEASURE_COLUMNS, REGION_MEASURES, column_measure
 
 __all__ = ["measures_by_type", "rating_correlations", "recording_means", "rise_times"]
 
@@ -70,7 +69,7 @@ def measures_by_type(
     stats.columns = [f"{m}_{s}" for m, s in stats.columns]
     order = [g.id for g in grasp_types if g.id in stats.index]
     table = stats.loc[order].reset_index()
-    for q in (m.name for m in QUALITY_MEASURES if m.wrench_space):
+    for q in REGION_MEASURES:
         table[f"{q}_underestimation_pct"] = 100 * (
             1 - table[f"{q}_punctual_mean"] / table[f"{q}_region_mean"]
         )
