@@ -6,10 +6,14 @@ wrenches), contacts and friction cones (:mod:`.cones`), primitive wrenches and
 the grasp matrix (:mod:`.wrenches`), robust convex hulls of wrench sets
 (:mod:`.hull`; compiled Quickhull or Qhull, ``$WORKBENCH_HULL``) and membership
 in their facet inequalities (:mod:`.halfspaces`), Q1 and force closure without
-the whole hull (:mod:`.epsilon`), the exact shared-normal reduction (:mod:`.reduction`), L1 and
-L-infinity wrench spaces (:mod:`.wrench_space`), Q1-Q6 (:mod:`.measures`), task
-wrench coverage (:mod:`.task`), skewness (:mod:`.skewness`) and the
-pose-deviation score (:mod:`.pose_deviation`).
+the whole hull (:mod:`.epsilon`), the exact shared-normal reduction
+(:mod:`.reduction`), L1 and L-infinity wrench spaces (:mod:`.wrench_space`),
+Q1-Q6 and their registry (:mod:`.measures`), task wrench coverage
+(:mod:`.task`), grasp choice for a task (:mod:`.task_selection`), the task
+samples of demonstrations (:mod:`.task_samples`), coverage curves and the
+tables of a search (:mod:`.coverage_curves`, :mod:`.coverage_findings`),
+skewness (:mod:`.skewness`) and the pose-deviation score
+(:mod:`.pose_deviation`).
 
 Conventions: SI units; contact normals point into the object; wrenches are
 ``[fx, fy, fz, lambda tx, lambda ty, lambda tz]`` about the centre of mass with

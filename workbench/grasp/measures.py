@@ -1,5 +1,10 @@
 """Grasp quality measures Q1-Q6 of paper 004 (Eq. 2-7).
 
+The registry :data:`QUALITY_MEASURES` is the one list of the measures: their
+order (the fields of :class:`QualityMeasures`, which is built from it), the
+function computing each alone, whether higher is better and the fewest
+contacts of a grasp type each is defined for.
+
 Rules for degenerate input (each gives a value, never an exception):
 
 * Q1 (largest minimum resisted wrench) is 0 and ``force_closure`` False when the
