@@ -61,10 +61,6 @@ class QualitySettings:
         if not self.contact.mu > 0 or self.contact.n_edges < 3 or self.stable_epsilon < 0:
             raise ValueError("mu must be > 0, n_edges >= 3 and stable_epsilon >= 0")
 
-    def scale(self, obj: SimObject) -> float:
-        """The torque scale for ``obj`` (:meth:`~workbench.grasp.ContactModel.torque_scale_of`)."""
-        return self.contact.torque_scale_of(obj.max_radius)
-
 
 def grasp_quality(
     points, normals, obj: SimObject, settings: QualitySettings
@@ -91,7 +87,8 @@ def grasp_quality(
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     if len(points) < 2:
         return 0.0, 0.0, False
-    contact = replace(settings.contact, torque_scale=settings.scale(obj))
+    lam = settings.contact.torque_scale_of(obj.max_radius)
+    contact = replace(settings.contact, torque_scale=lam)
     hull = grasp_wrench_space(points, normals, contact, center_of_mass=obj.center_mass)
     return float(hull.q1), float(hull.volume), bool(hull.force_closure)
 
