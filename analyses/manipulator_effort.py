@@ -26,9 +26,10 @@ import pandas as pd
 
 from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
-from workbench.grasp import TaskWrenchSet, k0
+from workbench.grasp import ContactModel, TaskWrenchSet, k0
 from workbench.grasp.chosen_grasps import chosen_per_rule
 from workbench.grasp.disturbance import disturbance_sample
+from workbench.grasp.task_samples import recording_disturbances
 from workbench.grasp.task_selection import (
     CoverageScore,
     demonstration,
@@ -106,11 +107,6 @@ PARAMETERS = {
 }
 
 
-def _disturbances(recording, gravity: bool) -> np.ndarray:
-    demo = demonstration(recording.samples, recording.meta.extra, include_gravity=gravity)
-    return demo.disturbances if gravity else demo.disturbances[demo.contact]
-
-
 def _motion(recording, spec: dict, params: dict):
     demo = demonstration(recording.samples, recording.meta.extra, include_gravity=False)
     return task_motion(
@@ -133,7 +129,10 @@ def run(ctx) -> None:
         rows = catalog[catalog.task == task]
         pooled = np.vstack(
             ctx.map_recordings(
-                _disturbances, dataset, rows, spec["gravity"], desc=f"{task} recordings"
+                partial(recording_disturbances, include_gravity=spec["gravity"]),
+                dataset,
+                rows,
+                desc=f"{task} recordings",
             )
         )
         observations, _ = disturbance_sample(
@@ -143,14 +142,8 @@ def run(ctx) -> None:
         lam = 1.0 / tool.max_radius
         required = required_wrenches(observations, lam)
         k_0 = k0(required, params["eta_max"])
-        score = CoverageScore(
-            TaskWrenchSet(required),
-            k_0,
-            params["mu"],
-            params["n_edges"],
-            tuple(tool.center_mass),
-            lam,
-        )
+        contact = ContactModel(params["mu"], params["n_edges"], torque_scale=lam)
+        score = CoverageScore(TaskWrenchSet(required), k_0, contact, tuple(tool.center_mass))
         points, directions = region_placements(
             tool.features["thumb_region"],
             params["n_along"],
@@ -163,7 +156,7 @@ def run(ctx) -> None:
             points,
             directions,
             grid=SearchGrid(step_deg=params["step_deg"]),
-            settings=QualitySettings(mu=params["mu"], n_edges=params["n_edges"], torque_scale=lam),
+            settings=QualitySettings(contact=contact),
             extra_scores={"q_w": score},
             n_jobs=ctx.n_jobs,
             scheduler=ctx.scheduler,

@@ -23,10 +23,9 @@ iObject types
     The nine grasp types of "Evaluation of grasp quality measures on human grasps with a sensorized
     object" (Sec. IV-C, Fig. 1): side and top precision grasps with 5, 4, 3 and 2 fingertips, and the
     side power grasp. Each type says how many contact regions k-means looks for (the number of fingers;
-    11 for the power grasp, the paper's empirical choice) and which measures are defined for it (Sec. V-B
-    and Table IV): Q4, the volume of the contact polyhedron, needs at least four contacts; Q5 and Q6 are
-    not used for two-finger grasps, whose punctual approximation is too coarse at the iObject's
-    resolution.
+    11 for the power grasp, the paper's empirical choice); which measures are defined for that number
+    of contacts (Sec. V-B and Table IV) is in the registry of quality measures,
+    :data:`workbench.grasp.measures.QUALITY_MEASURES`.
 """
 
 from __future__ import annotations
@@ -141,14 +140,6 @@ class IObjectGraspType:
     def n_contacts(self) -> int:
         """k of the k-means contact extraction: fingers, or 11 for the power grasp."""
         return 11 if self.power else self.n_fingers
-
-    def measure_valid(self, measure: str) -> bool:
-        """Whether a measure (``q1_region`` ... ``q6``) is defined for this type (Table IV)."""
-        if measure == "q4":
-            return self.power or self.n_fingers >= 4
-        if measure in ("q5", "q6"):
-            return self.power or self.n_fingers > 2
-        return True
 
 
 IOBJECT_GRASP_TYPES: Final[tuple[IObjectGraspType, ...]] = (
