@@ -83,14 +83,10 @@ def _pressure(dataset_path: str, recording_id: str) -> tuple[np.ndarray, np.ndar
     return pressure_frames(recording, load_builtin_layout("iobject"))
 
 
-def _evaluate_hold(item: tuple[str, str, str], params: dict, seed: int) -> MovementQuality:
-    dataset_path, recording_id, grasp_type = item
-    pressure, time_s = _pressure(dataset_path, recording_id)
-    result = _quality(grasp_type, params, seed).hold(
+def _evaluate_hold(recording, params: dict, seed: int) -> MovementQuality:
+    pressure, time_s = pressure_frames(recording, load_builtin_layout("iobject"))
+    return _quality(recording.meta.grasp_type, params, seed).hold(
         pressure, time_s, held_fraction=params["held_fraction"], n_frames=params["frames_per_hold"]
-    )
-    return MovementQuality(
-        result.table.assign(recording_id=recording_id, grasp_type=grasp_type), result.contacts
     )
 
 
@@ -131,11 +127,13 @@ def run(ctx) -> None:
     params = ctx.parameters(PARAMETERS)
     dataset = ctx.dataset("iobject-default")
     catalog = dataset.catalog
-    items = [
-        (str(dataset.path), rid, g) for rid, g in zip(catalog.recording_id, catalog.grasp_type)
+    holds = ctx.map_recordings(
+        partial(_evaluate_hold, params=params, seed=ctx.seed), dataset, catalog, desc="holds"
+    )
+    holds = [
+        MovementQuality(hold.table.assign(recording_id=rid, grasp_type=g), hold.contacts)
+        for hold, rid, g in zip(holds, catalog.recording_id, catalog.grasp_type)
     ]
-
-    holds = ctx.map(partial(_evaluate_hold, params=params, seed=ctx.seed), items, desc="holds")
     frames = MovementQuality.concat(holds).table
     ctx.table(
         "frames", frames, "Region and punctual measures of every evaluated frame of every hold"
@@ -225,7 +223,9 @@ def run(ctx) -> None:
         )
         log_mesh(stream, "world/object/shell", mesh.vertices, mesh.faces, color=[180, 180, 180, 90])
         logged = [(chosen.recording_id, movement)] + [
-            (item[1], hold) for item, hold in zip(items, holds) if item[1] != chosen.recording_id
+            (rid, hold)
+            for rid, hold in zip(catalog.recording_id, holds)
+            if rid != chosen.recording_id
         ]
         for recording_id, quality in logged:
             pressure, time_s = pressure_frames(dataset.read(recording_id), layout)

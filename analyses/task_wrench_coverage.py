@@ -22,7 +22,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from workbench.data import Dataset
 from workbench.geometry import make_object
 from workbench.geometry.placements import region_placements
 from workbench.grasp import ContactModel, TaskWrenchSet, k0
@@ -109,9 +108,7 @@ PARAMETERS = {
 }
 
 
-def _disturbances(item: tuple[str, str, bool]) -> tuple[str, np.ndarray]:
-    dataset_path, recording_id, include_inertia = item
-    recording = Dataset.open(dataset_path).read(recording_id)
+def _disturbances(recording, include_inertia: bool) -> tuple[str, np.ndarray]:
     return recording.meta.task, recording_disturbances(recording, include_inertia=include_inertia)
 
 
@@ -123,10 +120,8 @@ def run(ctx) -> None:
     reference = ctx.reference("task_coverage_000.csv")
     wanted = {t for s in params["searches"].values() for t in s["tasks"]}
     rows = catalog[catalog.task.isin(wanted)]
-    per_recording = ctx.map(
-        _disturbances,
-        [(str(dataset.path), rid, params["include_inertia"]) for rid in rows.recording_id],
-        desc="recordings",
+    per_recording = ctx.map_recordings(
+        _disturbances, dataset, rows, params["include_inertia"], desc="recordings"
     )
     samples, summary = task_samples(per_recording, reference, params["max_samples"], ctx.seed)
     ctx.figure(

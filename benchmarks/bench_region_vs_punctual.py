@@ -81,6 +81,11 @@ def extraction_errors(dataset: Dataset) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _read_and_evaluate(evaluate, dataset_path: str, params: dict, recording_id: str):
+    """The study's hold evaluation of one recording, read in the worker."""
+    return evaluate(Dataset.open(dataset_path).read(recording_id), params=params, seed=0)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=2)
@@ -89,13 +94,13 @@ def main() -> None:
     params = parameter_defaults(study.PARAMETERS)
     dataset = Dataset.open(ROOT / "datasets" / "iobject-default")
     catalog = dataset.catalog
-    items = [
-        (str(dataset.path), rid, g) for rid, g in zip(catalog.recording_id, catalog.grasp_type)
-    ]
+    items = list(catalog.recording_id)
 
     start = time.perf_counter()
     holds = parallel_map(
-        partial(study._evaluate_hold, params=params, seed=0), items, n_jobs=args.jobs
+        partial(_read_and_evaluate, study._evaluate_hold, str(dataset.path), params),
+        items,
+        n_jobs=args.jobs,
     )
     hold_s = time.perf_counter() - start
     n_frames = sum(len(h.table) for h in holds)
