@@ -8,9 +8,19 @@ import textwrap
 
 import numpy as np
 import pytest
+from numba.core.types import float64
 
-from workbench.grasp.kernels import _raised_by_handler
-from workbench.grasp.quickhull import _initial_simplex
+from workbench.grasp.kernels import _raised_by_handler, array, kernel
+
+
+@kernel(array(float64, 2, readonly=True), float64)
+def _scaled_total(x, factor):  # pragma: no cover - compiled
+    total = 0.0
+    for q in range(x.shape[0]):
+        for c in range(x.shape[1]):
+            total += factor * x[q, c]
+    return total
+
 
 INTERRUPTED = textwrap.dedent("""
     import json, signal, sys
@@ -79,14 +89,14 @@ def test_alarms_during_the_first_compilation_leave_the_kernels_working(tmp_path)
 
 def test_a_kernel_has_one_signature_and_refuses_other_types():
     x = np.random.default_rng(0).normal(size=(12, 4))
-    _initial_simplex(x, 1e-9)
-    _initial_simplex(x.astype(np.float32).astype(float), 1e-9)
+    _scaled_total(x, 1e-9)
+    _scaled_total(x.astype(np.float32).astype(float), 1e-9)
     readonly = x.copy()
     readonly.setflags(write=False)
-    _initial_simplex(readonly, 1e-9)
-    assert len(_initial_simplex.dispatcher.signatures) == 1
+    _scaled_total(readonly, 1e-9)
+    assert len(_scaled_total.dispatcher.signatures) == 1
     with pytest.raises(TypeError):
-        _initial_simplex(x.astype(np.float32), 1e-9)
+        _scaled_total(x.astype(np.float32), 1e-9)
 
 
 def test_an_exception_of_a_signal_handler_comes_out_of_a_kernel_as_itself():

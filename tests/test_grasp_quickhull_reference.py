@@ -27,3 +27,16 @@ def test_hull_is_bitwise_the_stored_one(case):
         ours, stored = np.asarray(getattr(built, field)), REFERENCE[f"{case}/{field}"]
         assert ours.dtype == stored.dtype and ours.shape == stored.shape, field
         assert ours.tobytes() == stored.tobytes(), field
+
+
+def test_a_build_that_outgrows_its_hash_table_starts_again_and_ends_alike(monkeypatch):
+    """A table of one row: the build stops at the first step that needs more and starts again."""
+    import workbench.grasp.quickhull as quickhull_module
+
+    points = REFERENCE["wrenches4/points"]
+    monkeypatch.setattr(quickhull_module, "_table_rows", lambda capacity: 1)
+    built = quickhull(points)
+    for field in FIELDS:
+        assert (
+            np.asarray(getattr(built, field)).tobytes() == REFERENCE[f"wrenches4/{field}"].tobytes()
+        )

@@ -109,6 +109,9 @@ def signals_deferred() -> Iterator[None]:
 class Kernel:
     """A numba function (``nogil``, cached on disk) compiled for one signature on its first call.
 
+    It is called from Python only, so it is compiled without the C entry
+    point (``cfunc`` wrapper) through which other compiled code could call it.
+
     Parameters
     ----------
     function : callable
@@ -118,7 +121,7 @@ class Kernel:
     """
 
     def __init__(self, function: Callable, signature: tuple):
-        self.dispatcher = njit(cache=True, nogil=True)(function)
+        self.dispatcher = njit(cache=True, nogil=True, no_cfunc_wrapper=True)(function)
         self.signature = tuple(signature)
         self.__doc__ = function.__doc__
         self.__name__ = function.__name__

@@ -46,8 +46,10 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
 5. The volume is the signed sum of the cones from an interior point over the
    simplices (:func:`_finish`).
 
-The three steps are :class:`~workbench.grasp.kernels.Kernel` s: one compiled
-signature each, whatever the dimension.
+Steps 2-4 (:func:`_place`) and the checks and volume of step 5 (:func:`_check`)
+are :class:`~workbench.grasp.kernels.Kernel` s: one compiled signature each,
+whatever the dimension. Step 1 (:func:`_initial_simplex`) is numpy: it takes
+microseconds either way, and compiling it was a quarter of the first call.
 
 Checks that make :func:`quickhull` refuse the set (return None). While it
 builds: a sub-ridge key met more than twice in one step or only once, and new
@@ -93,8 +95,8 @@ PLANE_RTOL = 1e-11
 CHECK_FACTOR = 100.0
 """The consistency checks allow ``CHECK_FACTOR`` times the visibility tolerance."""
 
-_OK, _FULL, _BROKEN = 0, 1, 2
-"""Status of :func:`_build`: done, out of facet slots, inconsistent (refused)."""
+_OK, _FULL, _BROKEN, _TABLE = 0, 1, 2, 3
+"""Status of :func:`_place`: done, out of facet slots, inconsistent (refused), out of table rows."""
 
 MAX_FACETS = 1 << 23
 """Facet slots (live and recycled) beyond which :func:`quickhull` gives up (about 1 GB in 6-D)."""
@@ -203,7 +205,6 @@ _POINTS = array(float64, 2, readonly=True)
 """Type of the point array the kernels read (C-contiguous float64, read-only or not)."""
 
 
-@kernel(_POINTS, float64)
 def _initial_simplex(x, tol):
     """Step 1: ``d + 1`` points, each the farthest from the affine span of the previous ones.
 
@@ -213,71 +214,96 @@ def _initial_simplex(x, tol):
     (its centroid within ``tol`` of a facet, or a zero pivot). Column ``i`` of
     the inverse of ``[corners, 1]`` is the affine function that is 1 at corner
     ``i`` and 0 at the others (a barycentric coordinate); its gradient is the
-    inward normal of facet ``i``. Written with loops only (the inverse by
-    Gauss-Jordan elimination): numpy's array expressions and LAPACK bindings
-    took most of the first call's compilation time.
+    inward normal of facet ``i``. The inverse is by Gauss-Jordan elimination
+    (:func:`_gauss_jordan_rows`).
+
+    numpy, not compiled: compiling it cost about a quarter of the first
+    call's compilation. Each sum adds its terms one at a time from 0.0, in
+    the order of a loop over the points and then the coordinates
+    (:func:`_running_sums`; ``np.add.reduce`` along the rows, which the
+    numpy documentation says is plain addition, for the mean and the
+    centroid), so every value is rounded exactly as by such loops.
     """
     n, d = x.shape
     start = np.zeros(d + 1, np.int64)
-    normals = np.zeros((d + 1, d))
-    rows = np.zeros((4, d + 1))  # one allocation routine for the vectors (each is compiled)
-    offsets, interior, mean, direction = rows[0], rows[1, :d], rows[2, :d], rows[3, :d]
-    for q in range(n):
-        for c in range(d):
-            mean[c] += x[q, c] / n
-    best = -1.0
-    for q in range(n):
-        length = 0.0
-        for c in range(d):
-            length += (x[q, c] - mean[c]) ** 2
-        if length > best:
-            best, start[0] = length, q
-    residual = np.zeros((n, d))
-    for q in range(n):
-        for c in range(d):
-            residual[q, c] = x[q, c] - x[start[0], c]
+    flat = (start, np.zeros((d + 1, d)), np.zeros(d + 1), np.zeros(d), False)
+    mean = np.add.reduce(x / n, axis=0, initial=0.0)
+    centred = x - mean
+    start[0] = max(_first_largest(_running_sums(centred * centred), -1.0)[0], 0)
+    residual = x - x[start[0]]
     for k in range(1, d + 1):
-        best = -1.0
-        for q in range(n):
-            length = 0.0
-            for c in range(d):
-                length += residual[q, c] ** 2
-            if length > best:
-                best, start[k] = length, q
-        if best == 0.0:
-            return start, normals, offsets, interior, False
-        for c in range(d):
-            direction[c] = residual[start[k], c] / math.sqrt(best)
-        for q in range(n):
-            along = 0.0
-            for c in range(d):
-                along += residual[q, c] * direction[c]
-            for c in range(d):
-                residual[q, c] -= along * direction[c]
+        q, best = _first_largest(_running_sums(residual * residual), -1.0)
+        start[k] = max(q, 0)
+        if best <= 0.0:  # every point in the span so far (or overflow: not a number)
+            return flat
+        direction = residual[q] / math.sqrt(best)
+        along = _running_sums(residual * direction)
+        residual -= along[:, None] * direction
     size = d + 1
     work = np.zeros((size, 2 * size))
-    for r in range(size):
-        for c in range(d):
-            work[r, c] = x[start[r], c]
-            interior[c] += x[start[r], c] / size
-        work[r, d] = 1.0
-        work[r, size + r] = 1.0
-    if gauss_jordan(work, size) == 0.0:
-        return start, normals, offsets, interior, False
-    ok = True
-    for i in range(size):
-        scale = 0.0
-        for c in range(d):
-            scale += work[c, size + i] ** 2
-        scale = math.sqrt(scale)
-        height = 0.0
-        for c in range(d):
-            normals[i, c] = -work[c, size + i] / scale
-            height += normals[i, c] * interior[c]
-        offsets[i] = work[d, size + i] / scale
-        height -= offsets[i]
-        ok &= math.isfinite(height) and height < -tol
+    work[:, :d] = x[start]
+    work[:, d] = 1.0
+    work[:, size:] = np.eye(size)
+    interior = np.add.reduce(x[start] / size, axis=0, initial=0.0)
+    rows = work.tolist()
+    if _gauss_jordan_rows(rows, size) == 0.0:
+        return flat
+    work = np.array(rows)
+    gradients = np.ascontiguousarray(work[:d, size:].T)  # row i: column i of the inverse
+    scale = np.sqrt(_running_sums(gradients * gradients))
+    normals = -gradients / scale[:, None]
+    offsets = work[d, size:] / scale
+    height = _running_sums(normals * interior) - offsets
+    ok = bool(np.all(np.isfinite(height) & (height < -tol)))
     return start, normals, offsets, interior, ok
+
+
+def _running_sums(terms):
+    """``0.0 + terms[q, 0] + terms[q, 1] + ...`` for each row ``q``, added left to right.
+
+    A reduction along the rows of a C-ordered array, which numpy does by
+    plain addition, one row after another (pairwise summation is only ever
+    used along the contiguous axis).
+    """
+    return np.add.reduce(np.ascontiguousarray(terms.T), axis=0, initial=0.0)
+
+
+def _first_largest(values, floor):
+    """``(index, value)`` of the first largest of ``values`` above ``floor``, ``(-1, floor)`` if none.
+
+    What a loop that keeps the running maximum with ``>`` finds (NaN never wins).
+    """
+    best = np.fmax.reduce(values, initial=floor)
+    if not best > floor:
+        return -1, floor
+    return int(np.argmax(values == best)), float(best)
+
+
+def _gauss_jordan_rows(work, rows):
+    """:func:`gauss_jordan` on Python floats: the same pivots, operations and roundings.
+
+    The compiled :func:`gauss_jordan` serves compiled callers, this one
+    :func:`_initial_simplex`, which would otherwise need it compiled (on
+    a matrix of 7 rows, lists of floats are faster than numpy's row
+    operations). ``work`` is a list of rows, reduced in place.
+    """
+    determinant = 1.0
+    for c in range(rows):
+        pivot, largest = c, abs(work[c][c])
+        for r in range(c + 1, rows):
+            if abs(work[r][c]) > largest:
+                pivot, largest = r, abs(work[r][c])
+        work[c], work[pivot] = work[pivot], work[c]  # their columns before c are 0
+        value = work[c][c]
+        if value == 0.0:
+            return 0.0
+        determinant *= abs(value)
+        work[c] = [entry / value for entry in work[c]]
+        for r in range(rows):
+            factor = work[r][c]
+            if r != c and factor != 0.0:
+                work[r] = [entry - factor * top for entry, top in zip(work[r], work[c])]
+    return determinant
 
 
 @helper
@@ -328,16 +354,21 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
     search reads the ``geo`` rows of neighbours in no particular order, one
     line each, and the ``topo`` rows only of the facets found visible. The
     arrays are allocated here, uninitialised, and filled by the compiled
-    :func:`_place`, which allocates nothing but its hash table (every numpy
-    allocation a kernel makes, one per combination of shape and dtype, is a
-    compilation of its own, with its own machine code); a slot is written in full when it is
-    created, so only the memory of the slots in use is ever touched (each
-    fresh page costs a page fault; zeroing the whole capacity cost about a
-    sixth of the time on the 224-wrench region set). When the slots (or the
-    heap of pending facets, as long) run out the build stops with ``_FULL``
-    and :func:`quickhull` starts again with more: the arrays never grow, which
-    keeps this function one compilation (growing them compiled a copy routine
-    per array type).
+    :func:`_place`, which allocates nothing (every numpy allocation a kernel
+    makes, and a reshape, is a compilation of its own, with its own machine
+    code); a slot is written in full when it is created, so only the memory of
+    the slots in use is ever touched (each fresh page costs a page fault;
+    zeroing the whole capacity cost about a sixth of the time on the
+    224-wrench region set). When the slots (or the heap of pending facets, as
+    long) run out the build stops with ``_FULL`` and :func:`quickhull` starts
+    again with more: the arrays never grow, which keeps this function one
+    compilation (growing them compiled a copy routine per array type). The
+    sub-ridge hash table has as many rows as there are slots, rounded up to
+    a power of 2 (zeros, so its pages too are touched only when used; each
+    step uses as many as it needs); a step that needs more (none of the test
+    sets' did) stops the build with ``_TABLE``, and it starts again here
+    with as many as that step needed. The table's size does not change which
+    ridges are matched, only where they are stored.
 
     ``keys`` are the points' :func:`vertex_keys` (``uint64``). A failed
     combinatorial check (module docstring) returns ``_BROKEN``; the geometric
@@ -347,33 +378,44 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
     ``alive`` set are the hull's simplices.
     """
     n, d = x.shape
-    topo = np.empty((capacity, 2 * d + 4), np.int32)
-    geo = np.empty((capacity, d + 2))
-    alive = np.empty(capacity, np.bool_)
-    lists = np.empty((5, capacity), np.int64)  # free, queue, visible, created, heap items
-    values = np.empty((2, capacity))  # far, heap keys
-    following = np.full(n, -1, np.int64)  # next point in the same outside set
+    rows = _table_rows(capacity)
     corner = np.zeros(n, np.bool_)
     corner[start] = True
-    status, count = _place(
-        x,
-        start,
-        normals0,
-        offsets0,
-        interior,
-        tol,
-        keys,
-        topo,
-        geo,
-        alive,
-        lists,
-        values,
-        following,
-        corner,
-        np.empty(d, np.int64),
-        np.empty((d, d)),
-    )
-    return status, topo, geo, alive, count
+    while True:
+        topo = np.empty((capacity, 2 * d + 4), np.int32)
+        geo = np.empty((capacity, d + 2))
+        alive = np.empty(capacity, np.bool_)
+        lists = np.empty((5, capacity), np.int64)  # free, queue, visible, created, heap items
+        values = np.empty((2, capacity))  # far, heap keys
+        following = np.full(n, -1, np.int64)  # next point in the same outside set
+        table = np.zeros((rows, 4), np.int64)  # step, key, facet, position
+        status, count = _place(
+            x,
+            start,
+            normals0,
+            offsets0,
+            interior,
+            tol,
+            keys,
+            topo,
+            geo,
+            alive,
+            lists,
+            values,
+            following,
+            corner,
+            table,
+            np.empty(d, np.int64),
+            np.empty((d, d)),
+        )
+        if status != _TABLE:
+            return status, topo, geo, alive, count
+        rows = count  # the rows the step needed
+
+
+def _table_rows(capacity: int) -> int:
+    """Rows of the first sub-ridge hash table of a build with ``capacity`` facet slots."""
+    return 1 << (capacity - 1).bit_length()
 
 
 @kernel(
@@ -391,6 +433,7 @@ def _build(x, start, normals0, offsets0, interior, tol, keys, capacity):
     array(float64, 2),
     array(int64, 1),
     array(boolean, 1, True),
+    array(int64, 2),
     array(int64, 1),
     array(float64, 2),
 )
@@ -409,20 +452,24 @@ def _place(
     values,
     following,
     corner,
+    table,
     own,
     work,
 ):  # pragma: no cover - compiled
     """The loop of :func:`_build` in the arrays it allocated; returns ``(status, count)``.
 
     ``own`` holds the new simplex over each ridge of a facet, ``work`` is
-    ``d x d`` scratch, ``corner`` marks the initial simplex's points.
+    ``d x d`` scratch, ``corner`` marks the initial simplex's points,
+    ``table`` (zeros) is the hash table of sub-ridges: a step with ``r``
+    horizon ridges uses its first ``2 r d`` rows, rounded up to a power of 2,
+    and when they are more than it has the build stops with ``_TABLE`` and
+    that number in place of ``count``.
     """
     n, d = x.shape
     capacity = len(topo)
     head, farthest, reach = 2 * d, 2 * d + 1, 2 * d + 2
     free, queue, visible, created, heap_items = lists[0], lists[1], lists[2], lists[3], lists[4]
     far, heap_keys = values[0], values[1]
-    table = np.zeros(1 << 14, np.int64).reshape(1 << 12, 4)  # step, key, facet, position
     n_free, count = 0, d + 1
     n_heap = np.int64(0)  # not a literal: one compilation of _push, _pop
     for i in range(d + 1):
@@ -487,7 +534,7 @@ def _place(
         while size < 2 * n_horizon * d:
             size *= 2
         if size > len(table):
-            table = np.zeros(4 * size, np.int64).reshape(size, 4)
+            return _TABLE, size
         # the cone from the apex over the horizon
         n_created = 0
         for a in range(n_visible):
