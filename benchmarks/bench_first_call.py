@@ -7,11 +7,13 @@ Run from the repository root::
 Each run starts a new Python process with ``NUMBA_CACHE_DIR`` set to a new
 empty folder, imports :mod:`workbench.grasp` and calls
 :func:`~workbench.grasp.quality_measures` on a 4-contact grasp, which compiles
-the hull kernels (:mod:`workbench.grasp.kernels`). Then the same again on the
-filled cache. Prints wall-clock and CPU seconds of the import and of the first
-call (target: first call within 10 s on an empty cache) and the load average:
-compilation is single-threaded, so on a shared machine its CPU time is the
-steadier figure.
+the hull kernels (:mod:`workbench.grasp.kernels`: the build and the check of
+:mod:`workbench.grasp.quickhull`). Then the same again on the filled cache.
+Prints wall-clock and CPU seconds of the import and of the first call (target:
+first call within 10 s on an empty cache), the CPU seconds of each kernel's
+compilation (with the helpers it compiles; numba's own start-up goes to the
+first), and the load average: compilation is single-threaded, so on a shared
+machine its CPU time is the steadier figure.
 """
 
 from __future__ import annotations
@@ -28,14 +30,30 @@ FIRST_CALL = """
 import json, time
 wall, cpu = time.perf_counter(), time.process_time()
 import numpy as np
+from numba.core import event
 from workbench.grasp import quality_measures
 imported = time.perf_counter() - wall, time.process_time() - cpu
+
+class Compilations(event.Listener):  # CPU seconds of each outermost compilation
+    def __init__(self):
+        self.open, self.seconds = [], {}
+    def on_start(self, e):
+        self.open.append(time.process_time())
+    def on_end(self, e):
+        spent = time.process_time() - self.open.pop()
+        if not self.open:
+            name = e.data["dispatcher"].py_func.__name__
+            self.seconds[name] = self.seconds.get(name, 0.0) + spent
+
 u = np.random.default_rng(0).normal(size=(4, 3))
 u /= np.linalg.norm(u, axis=1, keepdims=True)
-wall, cpu = time.perf_counter(), time.process_time()
-q = quality_measures(0.04 * u, -u, mu=0.4, center_of_mass=np.zeros(3))
-print(json.dumps({"import": imported, "call": (time.perf_counter() - wall,
-                                               time.process_time() - cpu), "q1": q.q1}))
+compilations = Compilations()
+with event.install_listener("numba:compile", compilations):
+    wall, cpu = time.perf_counter(), time.process_time()
+    q = quality_measures(0.04 * u, -u, mu=0.4, center_of_mass=np.zeros(3))
+    call = time.perf_counter() - wall, time.process_time() - cpu
+print(json.dumps({"import": imported, "call": call, "q1": q.q1,
+                  "compiled": compilations.seconds}))
 """
 
 
@@ -67,6 +85,9 @@ def main():
                     f"(CPU {t['import'][1]:5.2f}), first quality_measures {t['call'][0]:6.2f} s "
                     f"(CPU {t['call'][1]:5.2f}); Q1 {t['q1']:.6f}"
                 )
+                if t["compiled"]:
+                    spent = ", ".join(f"{k} {v:.2f}" for k, v in t["compiled"].items())
+                    print(f"      CPU s compiling {spent}")
     print(f"  load average {os.getloadavg()[0]:.1f} at the end (target: first call within 10 s)")
 
 
