@@ -48,8 +48,9 @@ The algorithm (Quickhull [1]_ with the beneath-beyond cone of [2]_):
 
 Steps 2-4 (:func:`_place`) and the checks and volume of step 5 (:func:`_check`)
 are :class:`~workbench.grasp.kernels.Kernel` s: one compiled signature each,
-whatever the dimension. Step 1 (:func:`_initial_simplex`) is numpy: it takes
-microseconds either way, and compiling it was a quarter of the first call.
+whatever the dimension. Step 1 (:func:`_initial_simplex`) is numpy: compiled,
+it took microseconds instead of 0.1-0.2 ms, but its compilation was a third
+of the first call's.
 
 Checks that make :func:`quickhull` refuse the set (return None). While it
 builds: a sub-ridge key met more than twice in one step or only once, and new
@@ -217,7 +218,7 @@ def _initial_simplex(x, tol):
     inward normal of facet ``i``. The inverse is by Gauss-Jordan elimination
     (:func:`_gauss_jordan_rows`).
 
-    numpy, not compiled: compiling it cost about a quarter of the first
+    numpy, not compiled: compiling it cost about a third of the first
     call's compilation. Each sum adds its terms one at a time from 0.0, in
     the order of a loop over the points and then the coordinates
     (:func:`_running_sums`; ``np.add.reduce`` along the rows, which the
