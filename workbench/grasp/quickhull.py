@@ -100,7 +100,11 @@ _OK, _FULL, _BROKEN, _TABLE = 0, 1, 2, 3
 """Status of :func:`_place`: done, out of facet slots, inconsistent (refused), out of table rows."""
 
 MAX_FACETS = 1 << 23
-"""Facet slots (live and recycled) beyond which :func:`quickhull` gives up (about 1 GB in 6-D)."""
+"""Facet slots (live and recycled) beyond which :func:`quickhull` gives up (about 1 GB in 6-D).
+
+The sub-ridge hash table of a build adds a quarter of that, of which only the
+rows its largest horizon needs are ever touched.
+"""
 
 SLOTS_PER_POINT = 128
 """Facet slots per point of the first attempt (the 224-wrench region set uses about 125)."""
