@@ -8,6 +8,7 @@ import textwrap
 
 import numpy as np
 import pytest
+from numba.core.dispatcher import Dispatcher
 from numba.core.types import float64
 
 from workbench.grasp.kernels import _raised_by_handler, array, kernel
@@ -113,3 +114,26 @@ def test_an_exception_of_a_signal_handler_comes_out_of_a_kernel_as_itself():
     assert _raised_by_handler(outer) is timeout
     plain = SystemError("a real defect")
     assert _raised_by_handler(plain) is plain
+
+
+def test_writeable_arrays_are_passed_with_the_signature_s_exact_types(monkeypatch):
+    """A writeable array where the signature is read-only needs no type conversion of numba's.
+
+    numba looks for a conversion in Python code of its own, which a signal
+    handler's exception leaves half-updated; the kernel passes a read-only view
+    instead, so that code is never reached.
+    """
+
+    @kernel(array(float64, 1, readonly=True))
+    def total(x):  # pragma: no cover - compiled
+        s = 0.0
+        for v in x:
+            s += v
+        return s
+
+    def refused(self, *args, **kwargs):
+        raise AssertionError("numba searched for a type conversion")
+
+    monkeypatch.setattr(Dispatcher, "_search_new_conversions", refused)
+    x = np.arange(5.0)
+    assert total(x) == 10.0 and x.flags.writeable

@@ -39,6 +39,7 @@ import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
+import numpy as np
 from numba import njit
 from numba.core import types
 
@@ -123,6 +124,9 @@ class Kernel:
     def __init__(self, function: Callable, signature: tuple):
         self.dispatcher = njit(cache=True, nogil=True, no_cfunc_wrapper=True)(function)
         self.signature = tuple(signature)
+        self._read_only = tuple(
+            isinstance(t, types.Array) and not t.mutable for t in self.signature
+        )
         self.__doc__ = function.__doc__
         self.__name__ = function.__name__
         self._compiled = False
@@ -139,10 +143,28 @@ class Kernel:
     def __call__(self, *args):
         if not self._compiled:
             self.compile()
+        args = tuple(
+            _read_only_view(arg) if read_only else arg
+            for arg, read_only in zip(args, self._read_only)
+        )
         try:
             return self.dispatcher(*args)
         except SystemError as error:  # a signal handler raised while the result was boxed
             raise _raised_by_handler(error) from None
+
+
+def _read_only_view(arg):
+    """``arg`` as a read-only array, so that its numba type is exactly the signature's.
+
+    A writeable array where the signature has a read-only one would make numba
+    look for a type conversion on the first call, in Python code of its own
+    that a signal handler's exception leaves half-updated (later calls then
+    fail with a ``KeyError``); with the exact types no conversion is needed.
+    """
+    if isinstance(arg, np.ndarray) and arg.flags.writeable:
+        arg = arg.view()
+        arg.flags.writeable = False
+    return arg
 
 
 def _raised_by_handler(error: SystemError) -> BaseException:
