@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import os
 import subprocess
 import sys
@@ -419,6 +420,35 @@ def report() -> None:
     from workbench.report import build_report
 
     click.echo(str(build_report(project_root() / "reports")))
+
+
+@app.command()
+@click.argument("first", type=click.Path(path_type=Path))
+@click.argument("second", type=click.Path(path_type=Path))
+@click.option(
+    "--ignore",
+    multiple=True,
+    metavar="COLUMN",
+    help="Leave this column out in every table (e.g. wall-clock seconds such as planner_s).",
+)
+@command_options
+def compare(first: Path, second: Path, ignore: tuple[str, ...]) -> None:
+    """Compare the tables of two report folders (FIRST/STUDY/*.csv against SECOND/STUDY/*.csv).
+
+    Prints one row per table; exits 1 when any table differs or is in one folder only.
+    """
+    from workbench.errors import StudyError
+    from workbench.report import compare_reports
+
+    result = compare_reports(first, second, ignore)
+    table = Table(*result.columns)
+    for row in result.itertuples(index=False):
+        largest = "" if math.isnan(row.max_abs_difference) else f"{row.max_abs_difference:.3g}"
+        table.add_row(row.table, row.status, row.columns, largest)
+    _print_table(table)
+    different = int((result.status != "identical").sum())
+    if different:
+        raise StudyError(f"{different} of {len(result)} tables are not identical")
 
 
 @app.command()

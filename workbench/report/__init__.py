@@ -1,9 +1,11 @@
 """Study running and report assembly.
 
 :class:`StudyContext` is what a study script's ``run`` receives;
-:func:`run_study` runs one; :func:`build_report` writes ``reports/index.html``.
+:func:`run_study` runs one; :func:`build_report` writes ``reports/index.html``;
+:func:`compare_reports` tells which tables differ between two report folders.
 """
 
+from workbench.report.compare import compare_reports
 from workbench.report.html import build_report, markdown_to_html, table_html
 from workbench.report.parameters import Parameter, resolve_parameters
 from workbench.report.study import (
@@ -18,6 +20,7 @@ __all__ = [
     "StudyContext",
     "available_studies",
     "build_report",
+    "compare_reports",
     "load_study",
     "markdown_to_html",
     "resolve_parameters",
