@@ -121,10 +121,13 @@ def layouts(tmp_path):
         "sub",
         "missing.csv",
         " ",
+        "link_in.csv/sub/..",  # resolves to a file, but the system opens no file by that name
+        "sub/mine.csv/..",
     ],
 )
 def test_a_header_cannot_name_a_file_outside_its_folder(layouts, monkeypatch, reference):
     (layouts / "link_out.csv").symlink_to(layouts.parent / "outside.csv")
+    (layouts / "link_in.csv").symlink_to(layouts / "sub" / "mine.csv")
     reference = reference.format(outside=layouts.parent / "outside.csv")
     opened = []
     monkeypatch.setattr(tactile_frames, "read_layout", lambda p: opened.append(p))

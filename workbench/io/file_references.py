@@ -71,7 +71,11 @@ def referenced_file(
         raise IngestError(
             f"{text!r} leads outside the folder of the file that names it ({folder})", **where
         )
-    if not resolved.is_file():
+    try:  # as the system opens it: ``a_file/sub/..`` names no file, though it resolves to one
+        opened = target.resolve(strict=True)
+    except (OSError, RuntimeError):
+        opened = None
+    if opened != resolved or not resolved.is_file():
         raise IngestError(
             f"{text!r} is not a file in the folder of the file that names it", **where
         )
