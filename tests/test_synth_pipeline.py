@@ -45,10 +45,22 @@ def test_same_seed_same_bytes_and_existing_datasets_are_kept(small, tmp_path):
     for name, folder in again.items():
         assert snapshot(folder) == snapshot(out / name)
     before = snapshot(tmp_path / "haptic-default")
-    make_datasets(tmp_path, seed=5, small=True, only=["haptic-default"])  # exists: left alone
+    make_datasets(tmp_path, seed=0, small=True, only=["haptic-default"])  # as asked: left alone
     assert snapshot(tmp_path / "haptic-default") == before
+    make_datasets(tmp_path, seed=5, small=True, only=["haptic-default"])  # another seed: made again
+    remade = snapshot(tmp_path / "haptic-default")
+    assert remade != before
+    assert Dataset.open(tmp_path / "haptic-default").info["provenance"]["seed"] == 5
     make_datasets(tmp_path, seed=5, small=True, only=["haptic-default"], force=True)
-    assert snapshot(tmp_path / "haptic-default") != before
+    assert snapshot(tmp_path / "haptic-default") == remade  # same seed, same bytes
+
+
+def test_a_dataset_no_generator_made_is_left_alone(tmp_path):
+    """One's own recordings in a generator's folder are never replaced by synthetic ones."""
+    own = Dataset.create(tmp_path / "mocap-default", name="mocap-default")
+    before = snapshot(own.path)
+    make_datasets(tmp_path, seed=0, small=True, only=["mocap-default"])
+    assert snapshot(own.path) == before and len(Dataset.open(own.path)) == 0
 
 
 def test_unknown_generator():

@@ -181,7 +181,9 @@ def datasets_show(folder: Path, query: str | None, columns: str) -> None:
     help="Folder for the datasets (default: datasets/).",
 )
 @click.option("--only", multiple=True, help="Make only these datasets (repeatable).")
-@click.option("--force", is_flag=True, help="Remake datasets that already exist.")
+@click.option(
+    "--force", is_flag=True, help="Remake datasets that already exist, even as they were asked for."
+)
 @click.option(
     "--small",
     is_flag=True,
@@ -368,14 +370,14 @@ def _literal(text: str) -> Any:
 @click.option(
     "--small",
     is_flag=True,
-    help="Make missing datasets in their small versions (a quick look, not the papers' sizes).",
+    help="Use the datasets' small versions (a quick look, not the papers' sizes).",
 )
 @_parallel_options
 @command_options
 def reproduce(
     force_datasets: bool, small: bool, seed: int, jobs: int | None, scheduler: str | None
 ) -> None:
-    """Make the bundled datasets if missing, run every study, build the report.
+    """Make the bundled datasets if missing (or made with another seed or size), run every study, build the report.
 
     A study that fails does not stop the others: the report marks it with its error,
     and the command exits with status 1 once every study has run.

@@ -50,6 +50,10 @@ def make_datasets(
     """Generate and ingest the bundled datasets that are missing (or all, with ``force``).
 
     With ``small``, each generator writes its small version (:attr:`Generator.small`).
+    A dataset its generator made with another seed or size is made again, so
+    ``workbench reproduce`` after ``workbench reproduce --small`` (or with
+    another ``--seed``) runs on the datasets it asks for; a dataset in the
+    folder that no generator made (one's own recordings) is left as it is.
 
     Returns
     -------
@@ -65,12 +69,28 @@ def make_datasets(
     made = {}
     for name in names:
         folder = out / name
-        if force or not (folder / "dataset.json").exists():
+        if force or _made_otherwise(folder, name, seed=seed, small=small):
             make_dataset(
                 available[name], folder, seed=seed, small=small, n_jobs=n_jobs, scheduler=scheduler
             )
         made[name] = folder
     return made
+
+
+def _made_otherwise(folder: Path, name: str, *, seed: int, small: bool) -> bool:
+    """Whether ``folder`` lacks the dataset generator ``name`` makes with this seed and size.
+
+    True for a missing dataset and for one the generator made with other
+    settings; False for the asked one and for a dataset no generator made. A
+    damaged dataset is not replaced: its :class:`~workbench.errors.DatasetError`
+    is raised.
+    """
+    if not (folder / "dataset.json").exists():
+        return True
+    provenance = Dataset.open(folder).info.get("provenance") or {}
+    if provenance.get("generator") != name:
+        return False
+    return (provenance.get("seed"), provenance.get("small")) != (seed, small)
 
 
 def make_dataset(
