@@ -13,6 +13,7 @@ from workbench.geometry.frames import (
     continuous_quaternions,
     invert_pose,
     pose_is_valid,
+    pose_matrix,
     pose_to_matrix,
     relative_pose,
     transform_directions,
@@ -149,3 +150,12 @@ def test_continuous_quaternions_removes_sign_flips_and_skips_gaps():
     same_rotation(smooth[present], flipped[present])
     assert np.isnan(smooth[5]).all()
     assert continuous_quaternions(np.full((1, 4), np.nan)).shape == (1, 4)
+
+
+def test_pose_matrix_is_pose_to_matrix_of_one_pose():
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        position, quaternion = rng.normal(size=3), Rotation.random(rng=rng).as_quat()
+        single = pose_matrix(position, quaternion)
+        np.testing.assert_allclose(single, pose_to_matrix(position, quaternion), atol=1e-15)
+        np.testing.assert_array_equal(single[3], [0, 0, 0, 1])

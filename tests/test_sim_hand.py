@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from workbench.geometry import make_object
+from workbench.geometry import make_object, pose_matrix
 from workbench.sim import (
     BARRETT_BH8,
     CoupledDriver,
@@ -27,7 +27,7 @@ from workbench.sim import (
     wrist_from_thumb,
 )
 from workbench.sim.dynamics import disable_default_motors
-from workbench.sim.world import HandBody, pose_to_matrix4
+from workbench.sim.world import HandBody
 
 H = BARRETT_BH8
 L1, L2, DW, A1, R = 0.070, 0.050, 0.084, 0.050, H.link_radius
@@ -109,7 +109,7 @@ def test_urdf_in_pybullet_matches_numpy_kinematics(spread, thetas):
                     physicsClientId=cid,
                 )
                 np.testing.assert_allclose(
-                    pose_to_matrix4(state[4], state[5]), wrist @ expected, atol=1e-6
+                    pose_matrix(state[4], state[5]), wrist @ expected, atol=1e-6
                 )
                 np.testing.assert_allclose(poses[f"{finger}_{part}"], wrist @ expected, atol=1e-12)
     finally:
@@ -151,7 +151,7 @@ def test_another_hand_is_data_only(client):
             physicsClientId=client,
         )
         expected = finger_frames(gripper, finger, theta=theta).distal
-        np.testing.assert_allclose(pose_to_matrix4(state[4], state[5]), expected, atol=1e-6)
+        np.testing.assert_allclose(pose_matrix(state[4], state[5]), expected, atol=1e-6)
 
 
 @settings(deadline=None, max_examples=40)

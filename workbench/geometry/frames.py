@@ -26,6 +26,7 @@ __all__ = [
     "continuous_quaternions",
     "invert_pose",
     "pose_is_valid",
+    "pose_matrix",
     "pose_to_matrix",
     "relative_pose",
     "transform_directions",
@@ -186,6 +187,21 @@ def pose_to_matrix(position: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
     transform, valid = _transforms(position, quaternion)
     matrix = np.where(valid[:, None, None], np.reshape(transform.as_matrix(), (-1, 4, 4)), np.nan)
     return matrix[0] if single else matrix
+
+
+def pose_matrix(position, quaternion) -> np.ndarray:
+    """The 4 x 4 transform of one pose: a position and an (x, y, z, w) unit quaternion.
+
+    The single-pose form of :func:`pose_to_matrix` for code that converts one
+    pose at a time many times over (the simulation's bodies at every step):
+    about 20 times faster, with no check of missing samples. Its rotation comes
+    from ``Rotation.as_matrix`` rather than ``RigidTransform.as_matrix``, so
+    the two may differ in the last bit (about 1e-16).
+    """
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_quat(quaternion).as_matrix()
+    out[:3, 3] = position
+    return out
 
 
 def _apply(

@@ -37,24 +37,16 @@ import numpy as np
 import trimesh
 from scipy.spatial.transform import Rotation
 
-from workbench.geometry import RigidObject
+from workbench.geometry import RigidObject, pose_matrix
 from workbench.sim.cache import cached_file
 from workbench.sim.decomposition import convex_pieces, reduce_hull
 from workbench.sim.engine import pybullet as p
 from workbench.sim.hand_spec import HandSpec
 from workbench.sim.urdf import hand_urdf_path, joint_name, link_name
 
-__all__ = ["GraspWorld", "HandBody", "ObjectBody", "SimObject", "matrix_to_pose", "pose_to_matrix4"]
+__all__ = ["GraspWorld", "HandBody", "ObjectBody", "SimObject", "matrix_to_pose"]
 
 PALM_LINK = -1
-
-
-def pose_to_matrix4(position, quaternion) -> np.ndarray:
-    """4 x 4 transform from a position and an (x, y, z, w) quaternion."""
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_quat(quaternion).as_matrix()
-    out[:3, 3] = position
-    return out
 
 
 def matrix_to_pose(matrix: np.ndarray) -> tuple[list[float], list[float]]:
@@ -228,7 +220,7 @@ class ObjectBody:
     def pose(self) -> np.ndarray:
         """``T_world_object`` (4 x 4)."""
         position, quaternion = p.getBasePositionAndOrientation(self.id, physicsClientId=self.client)
-        return pose_to_matrix4(position, quaternion) @ self._body_from_object
+        return pose_matrix(position, quaternion) @ self._body_from_object
 
 
 class HandBody:
@@ -286,7 +278,7 @@ class HandBody:
             )
         # pybullet's base pose is the palm's inertial frame, not its link (wrist) frame.
         info = p.getDynamicsInfo(self.id, PALM_LINK, physicsClientId=client)
-        self.wrist_inertial = pose_to_matrix4(info[3], info[4])
+        self.wrist_inertial = pose_matrix(info[3], info[4])
         self._inertial_wrist = np.linalg.inv(self.wrist_inertial)
 
     def finger_links(self, finger: str) -> tuple[int, int]:
@@ -303,7 +295,7 @@ class HandBody:
     def pose(self) -> np.ndarray:
         """``T_world_wrist`` (4 x 4)."""
         position, quaternion = p.getBasePositionAndOrientation(self.id, physicsClientId=self.client)
-        return pose_to_matrix4(position, quaternion) @ self._inertial_wrist
+        return pose_matrix(position, quaternion) @ self._inertial_wrist
 
     def set_spread(self, spread: float) -> None:
         """Set every spreading finger's spread joint to ``spread`` (the F1-F2 coupling)."""
