@@ -9,7 +9,7 @@ import textwrap
 import numpy as np
 import pytest
 from numba.core.dispatcher import Dispatcher
-from numba.core.types import float64
+from numba.core.types import float32, float64
 
 from workbench.grasp.kernels import _raised_by_handler, array, kernel
 
@@ -121,13 +121,14 @@ def test_writeable_arrays_are_passed_with_the_signature_s_exact_types(monkeypatc
 
     numba looks for a conversion in Python code of its own, which a signal
     handler's exception leaves half-updated; the kernel passes a read-only view
-    instead, so that code is never reached.
+    instead, so that code is never reached. (numba keeps conversions per
+    process: the type here is one no other kernel uses.)
     """
 
-    @kernel(array(float64, 1, readonly=True))
+    @kernel(array(float32, 3, readonly=True))
     def total(x):  # pragma: no cover - compiled
         s = 0.0
-        for v in x:
+        for v in x.ravel():
             s += v
         return s
 
@@ -135,5 +136,5 @@ def test_writeable_arrays_are_passed_with_the_signature_s_exact_types(monkeypatc
         raise AssertionError("numba searched for a type conversion")
 
     monkeypatch.setattr(Dispatcher, "_search_new_conversions", refused)
-    x = np.arange(5.0)
-    assert total(x) == 10.0 and x.flags.writeable
+    x = np.arange(8, dtype=np.float32).reshape(2, 2, 2)
+    assert total(x) == 28.0 and x.flags.writeable

@@ -256,6 +256,8 @@ def test_baseline_embeds_final_poses():
         (TrajectoryClassifier(max_graph_points=1), ValueError, "max_graph_points"),
         (TrajectoryClassifier(n_jobs=True), TypeError, "n_jobs"),
         (TrajectoryClassifier(weight="gauss"), ValueError, "weight"),
+        (TrajectoryClassifier(kernel_width=float("nan")), ValueError, "kernel_width"),
+        (TrajectoryClassifier(random_state=1.5), ValueError, "random_state"),
         (FinalPoseLDAClassifier(n_neighbors=-1), ValueError, "n_neighbors"),
     ],
 )

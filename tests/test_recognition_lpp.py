@@ -155,6 +155,8 @@ def test_scikit_learn_estimator_checks():
         ({"regularization": -1e-3}, ValueError, "regularization"),
         ({"n_neighbors": "5"}, TypeError, "n_neighbors"),
         ({"pca_components": 0}, ValueError, "pca_components"),
+        ({"kernel_width": float("nan")}, ValueError, "kernel_width"),
+        ({"random_state": "seed"}, ValueError, "random_state"),
     ],
 )
 def test_fit_names_the_bad_hyperparameter(options, error, name):

@@ -67,6 +67,14 @@ def test_a_missing_folder_is_a_usage_error(tmp_path):
         compare_reports(tmp_path / "missing", tmp_path)
 
 
+def test_folders_without_tables_and_unknown_columns_are_usage_errors(two_runs):
+    study = two_runs[0] / "study"  # a study's folder, not a reports/ folder
+    with pytest.raises(UsageError, match="no study tables"):
+        compare_reports(study, study)
+    with pytest.raises(UsageError, match="'planer_s' is a column of no table"):
+        compare_reports(*two_runs, ignore=["planer_s"])
+
+
 def exit_code(*args: str) -> int:
     try:
         return main(["compare", *args])

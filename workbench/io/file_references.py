@@ -75,7 +75,7 @@ def referenced_file(
         opened = target.resolve(strict=True)
     except (OSError, RuntimeError):
         opened = None
-    if opened != resolved or not resolved.is_file():
+    if opened is None or not opened.is_file():
         raise IngestError(
             f"{text!r} is not a file in the folder of the file that names it", **where
         )

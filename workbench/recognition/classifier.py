@@ -25,7 +25,7 @@ from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from .hausdorff import METRICS, hausdorff_neighbors, pairwise_hausdorff
-from .hyperparameters import Integer, OneOf, Real, check_hyperparameters
+from .hyperparameters import Integer, OneOf, Real, Seed, check_hyperparameters
 from .knn import nearest_neighbors, neighbor_vote
 from .lpp import LocalityPreservingProjection
 from .trajectories import TrajectorySet, check_trajectories, pool_trajectories
@@ -164,6 +164,7 @@ class TrajectoryClassifier(_NearestTrajectories):
         "pca_components": Integer(1, optional=True),
         "max_graph_points": Integer(2, optional=True),
         "n_jobs": Integer(optional=True),
+        "random_state": Seed(),
     }
 
     def __init__(

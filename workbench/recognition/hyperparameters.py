@@ -16,9 +16,9 @@ from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from sklearn.utils import check_scalar
+from sklearn.utils import check_random_state, check_scalar
 
-__all__ = ["Integer", "OneOf", "Real", "check_hyperparameters"]
+__all__ = ["Integer", "OneOf", "Real", "Seed", "check_hyperparameters"]
 
 
 class Constraint(Protocol):
@@ -53,6 +53,8 @@ class Real:
             return
         if isinstance(value, bool):
             raise TypeError(f"{name} must be a real number, not a bool")
+        if isinstance(value, numbers.Real) and value != value:
+            raise ValueError(f"{name} must be a number, not NaN")
         check_scalar(
             value,
             name,
@@ -60,6 +62,19 @@ class Real:
             min_val=self.low,
             include_boundaries="neither" if self.strict else "left",
         )
+
+
+@dataclass(frozen=True)
+class Seed:
+    """What :func:`sklearn.utils.check_random_state` takes: None, an integer or a ``RandomState``."""
+
+    def check(self, value: Any, name: str) -> None:
+        try:
+            check_random_state(value)
+        except ValueError:
+            raise ValueError(
+                f"{name} must be None, an integer or a numpy RandomState, got {value!r}"
+            ) from None
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from sklearn.decomposition import PCA
 from sklearn.utils import check_random_state
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from .hyperparameters import Integer, OneOf, Real, check_hyperparameters
+from .hyperparameters import Integer, OneOf, Real, Seed, check_hyperparameters
 
 __all__ = ["LocalityPreservingProjection", "adjacency_graph"]
 
@@ -156,6 +156,7 @@ class LocalityPreservingProjection(
         "pca_components": Integer(1, optional=True),
         "regularization": Real(0),
         "max_graph_points": Integer(2, optional=True),
+        "random_state": Seed(),
     }
 
     def __init__(

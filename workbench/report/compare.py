@@ -6,7 +6,9 @@ machines, with two numbers of workers) should write the same tables. Each
 the other: byte for byte first, then, where the bytes differ, column by column,
 with the largest absolute difference of each numeric column that changed.
 Columns that measure the run itself rather than its results (wall-clock
-seconds such as ``planner_s``) can be left out by name.
+seconds such as ``planner_s``) can be left out by name. Studies write their
+floats with 6 significant digits (:meth:`~workbench.report.StudyContext.table`),
+so identical tables mean results equal to that precision.
 """
 
 from __future__ import annotations
@@ -48,7 +50,9 @@ def compare_reports(first: Path, second: Path, ignore: Iterable[str] = ()) -> pd
     Raises
     ------
     UsageError
-        When either folder does not exist.
+        When either folder does not exist, neither holds a study table (a
+        ``reports/`` folder holds one folder per study), or a column of
+        ``ignore`` is in no table.
     """
     for folder in (first, second):
         if not Path(folder).is_dir():
@@ -56,6 +60,20 @@ def compare_reports(first: Path, second: Path, ignore: Iterable[str] = ()) -> pd
     ignored = set(ignore)
     tables = {p.relative_to(first).as_posix() for p in Path(first).glob("*/*.csv")}
     others = {p.relative_to(second).as_posix() for p in Path(second).glob("*/*.csv")}
+    if not tables | others:
+        raise UsageError(
+            f"no study tables (STUDY/TABLE.csv) in {str(first)!r} or {str(second)!r}; "
+            "give two reports/ folders"
+        )
+    headers = {
+        column
+        for folder, names in ((first, tables), (second, others))
+        for name in names
+        for column in pd.read_csv(Path(folder, name), nrows=0).columns
+    }
+    unknown = sorted(ignored - headers)
+    if unknown:
+        raise UsageError(f"--ignore {unknown[0]!r} is a column of no table")
     rows = []
     for name in sorted(tables | others):
         if name not in others:

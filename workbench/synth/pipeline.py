@@ -26,14 +26,20 @@ from workbench.data import Dataset, unique_folder
 from workbench.data.writer_lock import writer_lock
 from workbench.errors import UsageError
 from workbench.synth.generator import Generator
-from workbench.synth.generator_table import GENERATORS
 
 #: Items a generated folder holds besides the tracked card.
 _GENERATED = ("raw", "dataset.json", "catalog.parquet", "recordings")
 
 
 def generators() -> dict[str, Generator]:
-    """The generators by name, in the order ``workbench datasets make`` runs them."""
+    """The generators by name, in the order ``workbench datasets make`` runs them.
+
+    The table (:mod:`workbench.synth.generator_table`) is imported here, not
+    with the package, so that importing :mod:`workbench.synth` does not load
+    every generator's models.
+    """
+    from workbench.synth.generator_table import GENERATORS
+
     return dict(GENERATORS)
 
 
