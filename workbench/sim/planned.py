@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.spatial.transform import Rotation
 
+from workbench.geometry import pose_matrix
 from workbench.sim.grasp_types import GraspType, grasp_type
 from workbench.sim.hand_spec import HandSpec
 from workbench.sim.uncertainty import DynamicGrasp
@@ -55,11 +55,10 @@ class PlannedGrasp:
         cls, record: pd.Series | dict, gtype: str | GraspType, hand: HandSpec
     ) -> PlannedGrasp:
         """From a thumb-constrained search row (pose, ``spread_deg``, ``theta_<finger>_deg``, ``px_m ...``)."""
-        wrist = np.eye(4)
-        wrist[:3, :3] = Rotation.from_quat(
-            [record[k] for k in ("qx", "qy", "qz", "qw")]
-        ).as_matrix()
-        wrist[:3, 3] = [record[k] for k in ("x_m", "y_m", "z_m")]
+        wrist = pose_matrix(
+            [record[k] for k in ("x_m", "y_m", "z_m")],
+            [record[k] for k in ("qx", "qy", "qz", "qw")],
+        )
         thetas = {f: float(np.radians(record[f"theta_{f}_deg"])) for f in hand.finger_names}
         return cls(
             wrist,

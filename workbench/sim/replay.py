@@ -20,8 +20,8 @@ from collections.abc import Iterable
 
 import numpy as np
 import pandas as pd
-from scipy.spatial.transform import Rotation
 
+from workbench.geometry import pose_matrix
 from workbench.sim.closing import CONTACT_TOL, PALM_TOL, ClosedGrasp, hand_contacts
 from workbench.sim.grasp_types import GraspType, grasp_type
 from workbench.sim.hand_spec import BARRETT_BH8, HandSpec
@@ -69,9 +69,7 @@ def record_configuration(
         raise ValueError(
             f"the record has non-finite values in {[k for k, v in zip(keys, values) if not np.isfinite(v)]}"
         )
-    wrist = np.eye(4)
-    wrist[:3, :3] = Rotation.from_quat(values[3:7]).as_matrix()
-    wrist[:3, 3] = values[:3]
+    wrist = pose_matrix(values[:3], values[3:7])
     thetas = {f: float(np.radians(v)) for f, v in zip(hand.finger_names, values[8:])}
     return wrist, float(np.radians(values[7])), thetas
 
