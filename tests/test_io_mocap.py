@@ -20,6 +20,7 @@ SAMPLES = Path(__file__).parents[1] / "datasets" / "samples" / "mocap"
 MOTIVE_MM = SAMPLES / "motive_thumb_mug_mm.csv"
 MOTIVE_EULER = SAMPLES / "motive_euler_xyz_m.csv"
 C3D_FILE = SAMPLES / "thumb_markers.c3d"
+MOTIVE_EXCERPT = Path(__file__).parent / "data" / "mocap" / "motive_take_excerpt.csv"
 
 
 @pytest.fixture(scope="module")
@@ -197,6 +198,23 @@ def test_frame_count_check_can_be_disabled(tmp_path):
     with pytest.raises(IngestError, match="header says 120"):
         read_motive_csv(path)
     assert read_motive_csv(path, check_frame_count=False).n_samples == 13
+
+
+def test_take_excerpt_is_refused_naming_the_option_then_reads_as_written():
+    with pytest.raises(IngestError, match="header says 2400") as caught:
+        read_recording(MOTIVE_EXCERPT, "mocap")
+    assert "-o check_frame_count=false" in str(caught.value)
+    assert "check_frame_count=False in Python" in str(caught.value)
+    recording = read_recording(MOTIVE_EXCERPT, "mocap", check_frame_count=False)
+    lines = MOTIVE_EXCERPT.read_bytes().decode().split("\r\n")[7:-1]
+    raw = np.array([[float(c) if c else np.nan for c in line.split(",")] for line in lines])
+    assert recording.n_samples == len(raw) == 36
+    time = recording.samples["time_s"].to_numpy()
+    np.testing.assert_allclose(time - time[0], raw[:, 1] - raw[0, 1], rtol=0, atol=1e-9)
+    values = recording.samples.drop(columns="time_s")
+    in_metres = np.where([c.endswith("_m") for c in values.columns], 1e-3, 1.0)
+    np.testing.assert_array_equal(values.to_numpy(), raw[:, 2:] * in_metres)
+    assert values["wrist_marker2.x_m"].isna().sum() == 3
 
 
 def test_slugged_names_are_unique():

@@ -365,7 +365,9 @@ def read_motive_csv(
     expected = header.get("Total Exported Frames")
     if check_frame_count and expected not in (None, "") and str(n_frames) != expected:
         raise IngestError(
-            f"file has {n_frames} frames, the header says {expected} (is it cut off?)",
+            f"file has {n_frames} frames, the header says {expected}: it is cut off, or an "
+            "excerpt of a longer take; an excerpt reads with -o check_frame_count=false "
+            "(check_frame_count=False in Python)",
             path=path,
             line=data_row_line(path, HEADER_LINES + 1, n_frames - 1),
             field="Total Exported Frames",
