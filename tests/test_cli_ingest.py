@@ -11,6 +11,7 @@ from test_dataset import snapshot
 from workbench.data import Dataset
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
+MOTIVE_EXCERPT = Path(__file__).resolve().parent / "data" / "mocap" / "motive_take_excerpt.csv"
 
 
 def test_ingest_detects_formats_and_applies_labels(tmp_path, capsys):
@@ -104,7 +105,18 @@ def test_a_bad_file_among_good_ones_leaves_the_dataset_unchanged(tmp_path, capsy
     assert snapshot(tmp_path / "ds") == before
 
 
-def test_reader_options_need_a_format(tmp_path, capsys):
+def test_reader_options_are_checked_against_the_detected_or_named_format(tmp_path, capsys):
+    code, _, err = invoke(
+        capsys,
+        "ingest",
+        "glove",
+        str(SAMPLES / "glove" / "s01_medium_wrap_5dt_raw.csv"),
+        "--dataset",
+        str(tmp_path / "ds"),
+        "-o",
+        "x=1",
+    )
+    assert code == 2 and "format 5dt-csv has no option 'x'" in err
     code, _, err = invoke(
         capsys,
         "ingest",
@@ -115,7 +127,7 @@ def test_reader_options_need_a_format(tmp_path, capsys):
         "-o",
         "x=1",
     )
-    assert code == 2 and "need --format" in err
+    assert code == 1 and "cyberglove18.tsv" in err and "name one with --format" in err
     code, _, err = invoke(
         capsys,
         "ingest",
@@ -129,6 +141,37 @@ def test_reader_options_need_a_format(tmp_path, capsys):
         "nonsense=1",
     )
     assert code == 2 and "no option 'nonsense'" in err
+
+
+def test_a_take_excerpt_ingests_with_the_option_its_error_names_and_no_format(tmp_path, capsys):
+    dataset = tmp_path / "ds"
+    code, _, err = invoke(capsys, "ingest", "mocap", str(MOTIVE_EXCERPT), "--dataset", str(dataset))
+    assert code == 1 and "-o check_frame_count=false" in err and err.count("\n") == 1
+    code, out, err = invoke(
+        capsys,
+        "ingest",
+        "mocap",
+        str(MOTIVE_EXCERPT),
+        "--dataset",
+        str(dataset),
+        "-o",
+        "check_frame_count=false",
+    )
+    assert code == 0, err
+    assert "added 1 recording(s)" in out
+    row = Dataset.open(dataset).catalog.iloc[0]
+    assert (row.format, row.n_samples) == ("motive-csv", 36)
+
+
+def test_reader_options_for_files_of_different_formats_need_a_format(tmp_path, capsys):
+    files = [str(MOTIVE_EXCERPT), str(SAMPLES / "mocap" / "thumb_markers.c3d")]
+    args = ["ingest", "mocap", *files, "--dataset", str(tmp_path / "ds")]
+    code, _, err = invoke(capsys, *args, "-o", "check_frame_count=false")
+    assert code == 2 and err.count("\n") == 1
+    assert "c3d (1 file), motive-csv (1 file)" in err and "pass --format" in err
+    assert not (tmp_path / "ds").exists()
+    code, _, err = invoke(capsys, *args[:2], files[0], *args[3:], "--format", "c3d", "-o", "x=1")
+    assert code == 2 and "format c3d has no option 'x'" in err
 
 
 def test_datasets_show_a_dataset_ingested_without_trials(tmp_path, capsys):

@@ -290,16 +290,14 @@ def ingest(
     every file needs a row; rows that match no file are reported.
     """
     from workbench.data import DEFAULT_WAIT_S, Dataset
-    from workbench.io import get_format, ingest_files, parse_options
+    from workbench.io import common_format, get_format, ingest_files, parse_options
     from workbench.io.ingest import meta_resolver
 
     options: dict[str, Any] = {}
     if reader_options:
-        if format_id is None:
-            raise UsageError("reader options (-o) need --format to say which reader they are for")
-        options = parse_options(
-            get_format(format_id, modality), _pairs(reader_options, "reader option")
-        )
+        # without --format, the options are for the one format every file is detected as
+        reader = get_format(format_id, modality) if format_id else common_format(paths, modality)
+        options = parse_options(reader, _pairs(reader_options, "reader option"))
     vocabularies = _grasp_types() if name_pattern else None
     labels = meta_resolver(
         list(paths),

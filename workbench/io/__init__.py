@@ -10,6 +10,7 @@ in one transaction. ``datasets/FORMATS.md`` documents every format.
 """
 
 from workbench.io.dispatch import (
+    common_format,
     detect_format,
     formats,
     get_format,
@@ -22,6 +23,7 @@ from workbench.io.ingest import ingest_files
 __all__ = [
     "FORMATS",
     "Format",
+    "common_format",
     "detect_format",
     "formats",
     "get_format",

@@ -9,7 +9,7 @@ file that is not what ``format`` says, and adds the caller's metadata labels.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -59,6 +59,35 @@ def detect_format(path: str | Path, modality: str | None = None) -> Format:
             path=path,
         )
     return matches[0]
+
+
+def common_format(paths: Sequence[str | Path], modality: str | None = None) -> Format:
+    """The one format every file of ``paths`` is detected as.
+
+    Reader options given without a format id are for this format's reader.
+
+    Raises
+    ------
+    FormatError
+        For a file no format recognises, naming the file.
+    UsageError
+        If the files are detected as different formats, naming each with its
+        number of files.
+    """
+    found: dict[str, int] = {}
+    for path in paths:
+        format_id = detect_format(path, modality).id
+        found[format_id] = found.get(format_id, 0) + 1
+    if len(found) > 1:
+        kinds = ", ".join(
+            f"{format_id} ({n} file{'s' if n > 1 else ''})"
+            for format_id, n in sorted(found.items())
+        )
+        raise UsageError(
+            f"the files are detected as different formats, {kinds}, and reader options (-o) "
+            "are for one reader; pass --format to name it, and ingest the others separately"
+        )
+    return FORMATS[next(iter(found))]
 
 
 def read_recording(
