@@ -106,27 +106,15 @@ def test_a_bad_file_among_good_ones_leaves_the_dataset_unchanged(tmp_path, capsy
 
 
 def test_reader_options_are_checked_against_the_detected_or_named_format(tmp_path, capsys):
-    code, _, err = invoke(
-        capsys,
-        "ingest",
-        "glove",
-        str(SAMPLES / "glove" / "s01_medium_wrap_5dt_raw.csv"),
-        "--dataset",
-        str(tmp_path / "ds"),
-        "-o",
-        "x=1",
-    )
+    def with_option(name: str) -> tuple[int, str, str]:
+        path = str(SAMPLES / "glove" / name)
+        return invoke(
+            capsys, "ingest", "glove", path, "--dataset", str(tmp_path / "ds"), "-o", "x=1"
+        )
+
+    code, _, err = with_option("s01_medium_wrap_5dt_raw.csv")
     assert code == 2 and "format 5dt-csv has no option 'x'" in err
-    code, _, err = invoke(
-        capsys,
-        "ingest",
-        "glove",
-        str(SAMPLES / "glove" / "cyberglove18.tsv"),
-        "--dataset",
-        str(tmp_path / "ds"),
-        "-o",
-        "x=1",
-    )
+    code, _, err = with_option("cyberglove18.tsv")
     assert code == 1 and "cyberglove18.tsv" in err and "name one with --format" in err
     code, _, err = invoke(
         capsys,
