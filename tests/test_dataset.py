@@ -127,6 +127,83 @@ def test_failure_during_commit_rolls_back(tmp_path, monkeypatch):
     assert snapshot(tmp_path / "ds") == before
 
 
+def fixed_reading(recording, scale: float = 0.5):
+    """``recording`` read again from the same bytes with other sensor values (a fixed calibration)."""
+    samples = recording.samples.copy()
+    samples[["thumb_mcp", "index_mcp"]] *= scale
+    return type(recording)(samples, recording.meta)
+
+
+def test_replace_reads_a_source_again_under_its_id(tmp_path):
+    ds = Dataset.create(tmp_path / "ds")
+    first, other = make_glove_recording(trial=1), make_glove_recording(trial=2)
+    ds.add([first, other])
+    rid, other_file = (
+        make_recording_id(first.meta),
+        tmp_path / "ds" / "recordings" / (make_recording_id(other.meta) + ".parquet"),
+    )
+    other_bytes = other_file.read_bytes()
+    result = ds.add([fixed_reading(first), make_glove_recording(trial=3)], replace=True)
+    assert result.replaced == [rid] and result.added == [
+        make_recording_id(make_glove_recording(trial=3).meta)
+    ]
+    assert "replaced 1" in result.summary()
+    reopened = Dataset.open(tmp_path / "ds")
+    assert sorted(reopened.ids()) == sorted([rid, make_recording_id(other.meta), result.added[0]])
+    assert reopened.read(rid) == fixed_reading(first)
+    assert other_file.read_bytes() == other_bytes
+    assert ds.add([fixed_reading(first)]).skipped == [rid]
+
+
+def test_replace_under_a_new_id_removes_the_old_recording(tmp_path):
+    ds = Dataset.create(tmp_path / "ds")
+    first = make_glove_recording()
+    ds.add([first])
+    old = make_recording_id(first.meta)
+    relabelled = first.with_meta(subject="s09")
+    result = ds.add([relabelled], replace=True)
+    new = make_recording_id(relabelled.meta)
+    assert result.replaced == [new] and result.added == [] and new != old
+    assert Dataset.open(tmp_path / "ds").ids() == [new]
+    assert sorted(p.stem for p in (tmp_path / "ds" / "recordings").iterdir()) == [new]
+
+
+def test_replace_keeps_ids_of_other_sources_and_the_all_or_nothing_rule(tmp_path, monkeypatch):
+    ds = Dataset.create(tmp_path / "ds")
+    ds.add([make_glove_recording(trial=1), make_glove_recording(trial=2)])
+    before = snapshot(tmp_path / "ds")
+    taken = make_glove_recording(trial=1).with_meta(trial=2)
+    with pytest.raises(DatasetError, match="already taken"):
+        ds.add([taken], replace=True)
+    assert snapshot(tmp_path / "ds") == before
+
+    def recordings():
+        yield fixed_reading(make_glove_recording(trial=1))
+        raise DatasetError("reader failed on the second file")
+
+    with pytest.raises(DatasetError, match="second file"):
+        ds.add(recordings(), replace=True)
+    assert snapshot(tmp_path / "ds") == before
+    real_replace = os.replace
+
+    def failing_replace(src, dst):
+        if Path(dst).name == "catalog.parquet":
+            raise OSError("disk full")
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(os, "replace", failing_replace)
+    with pytest.raises(OSError, match="disk full"):
+        ds.add(
+            [
+                fixed_reading(make_glove_recording(trial=1)),
+                make_glove_recording(trial=2).with_meta(subject="s05"),
+            ],
+            replace=True,
+        )
+    monkeypatch.undo()
+    assert snapshot(tmp_path / "ds") == before
+
+
 def test_leftovers_of_a_crash_are_removed_by_the_next_write(tmp_path):
     ds = Dataset.create(tmp_path / "ds")
     ds.add([make_glove_recording(trial=1)])

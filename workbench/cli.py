@@ -270,6 +270,12 @@ def datasets_make(
     default=None,
     help="Seconds to wait while another process writes to the same dataset, then fail [default: 300]",
 )
+@click.option(
+    "--replace",
+    is_flag=True,
+    help="Read files already in the dataset (same bytes) again and replace their recordings, "
+    "e.g. after fixing a column map or calibration; without it they are skipped.",
+)
 @command_options
 def ingest(
     modality: str,
@@ -282,12 +288,15 @@ def ingest(
     reader_options: tuple[str, ...],
     jobs: int,
     wait_s: float | None,
+    replace: bool,
 ) -> None:
     """Read MODALITY recordings from PATHS into a dataset, all or nothing.
 
     A name pattern that splits a file name in more than one way is settled by
     the grasp taxonomy's type names, else the file is refused. With a manifest,
-    every file needs a row; rows that match no file are reported.
+    every file needs a row; rows that match no file are reported. A file that
+    is already in the dataset is skipped, or with --replace read again in place
+    of its old recording; the summary counts the added, replaced and skipped.
     """
     from workbench.data import DEFAULT_WAIT_S, Dataset
     from workbench.io import get_format, ingest_files, parse_options
@@ -320,6 +329,7 @@ def ingest(
         meta_for=labels,
         options=options,
         n_jobs=jobs,
+        replace=replace,
         wait_s=wait_s,
     )
     click.echo(f"{dataset.path}: {result.summary()}")

@@ -38,6 +38,19 @@ write. Nothing else is touched and no symlink is followed or removed: a dataset
 whose ``dataset.json``, ``catalog.parquet`` or ``recordings/`` is a symlink is
 refused with a :class:`~workbench.errors.DatasetError`, and a symlink among the
 candidates above is left alone.
+
+Replacing. A transaction opened with ``replace=True`` reads a source file that
+is already in the dataset again instead of skipping it: "the same source file"
+means the same bytes (the ``sha256`` column, the identity the catalog keeps),
+so a file read again with a fixed column map or calibration replaces its
+recording, while a file whose bytes changed is a new source. The new reading
+keeps the old id when the id rules give the same one, else it takes its new id
+and the old recording is removed. Its catalog row is listed after the others.
+The commit keeps the all-or-nothing rule: an old recording file that a new one
+overwrites is first linked into the staging folder and put back if the commit
+fails, and an old file under an id that is not used any more is deleted only
+after the catalog names the new one (if that is interrupted, it is an unnamed
+file that the next writer removes).
 """
 
 from __future__ import annotations
@@ -97,14 +110,22 @@ def file_sha256(path: str | Path) -> str:
 
 @dataclass
 class AddResult:
-    """What :meth:`Dataset.add` did: ids written and ids already present."""
+    """What :meth:`Dataset.add` did: ids written, ids already present, ids read again.
+
+    ``replaced`` holds the ids under which recordings of a source file already
+    in the dataset were written again (``replace=True``); they are not in
+    ``added``.
+    """
 
     added: list[str] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
+    replaced: list[str] = field(default_factory=list)
 
     def summary(self) -> str:
         """One line for the command line."""
         text = f"added {len(self.added)} recording(s)"
+        if self.replaced:
+            text += f", replaced {len(self.replaced)} (same source file, read again)"
         if self.skipped:
             text += f", {len(self.skipped)} already present (same source file), left as they were"
         return text
@@ -260,11 +281,19 @@ class Dataset:
             yield self.read(recording_id)
 
     # -- writing -----------------------------------------------------------------
-    def add(self, recordings: Iterable[Recording], *, wait_s: float = DEFAULT_WAIT_S) -> AddResult:
+    def add(
+        self,
+        recordings: Iterable[Recording],
+        *,
+        replace: bool = False,
+        wait_s: float = DEFAULT_WAIT_S,
+    ) -> AddResult:
         """Add recordings in one transaction (all or nothing).
 
         Re-adding a recording from the same source file (same SHA-256) under the
-        same id is skipped and reported in :attr:`AddResult.skipped`. The
+        same id is skipped and reported in :attr:`AddResult.skipped`; with
+        ``replace``, it replaces the recording of that source file instead (see
+        the module docstring) and is reported in :attr:`AddResult.replaced`. The
         iterable is consumed lazily, inside the transaction, so a reader failing
         on its fifth file leaves the dataset unchanged.
 
@@ -272,6 +301,10 @@ class Dataset:
         ----------
         recordings
             The recordings to add.
+        replace
+            Replace the recording of a source file that is already in the
+            dataset (a file read again after its column map or calibration was
+            fixed) instead of skipping it.
         wait_s
             Seconds to wait for another writer to finish (see :meth:`transaction`).
 
@@ -279,23 +312,28 @@ class Dataset:
         ------
         DatasetError
             If an id is taken by a different source file, or the same source file
-            was already added under another id (different metadata).
+            was already added under another id (different metadata) and
+            ``replace`` is not set.
         DatasetBusyError
             If another writer holds the dataset for longer than ``wait_s``.
         """
-        with self.transaction(wait_s=wait_s) as tx:
+        with self.transaction(replace=replace, wait_s=wait_s) as tx:
             for recording in recordings:
                 tx.add(recording)
         return tx.result
 
     @contextlib.contextmanager
-    def transaction(self, *, wait_s: float = DEFAULT_WAIT_S) -> Iterator[_Transaction]:
+    def transaction(
+        self, *, replace: bool = False, wait_s: float = DEFAULT_WAIT_S
+    ) -> Iterator[_Transaction]:
         """Context manager that holds the writer lock and commits the added recordings on a clean exit.
 
         Waits up to ``wait_s`` seconds for another writer, then reads the
         dataset again, removes what an ended writer left behind (see the module
         docstring) and stages the recordings added through the yielded
-        transaction. On an error, nothing it wrote remains.
+        transaction; with ``replace``, a recording of a source file already in
+        the dataset replaces that file's recording (see :meth:`add`). On an
+        error, nothing it wrote remains.
 
         Raises
         ------
@@ -313,7 +351,9 @@ class Dataset:
                         self._remove_stale()
                     staging = unique_folder(self.path, _STAGING_PREFIX, "")
                     try:
-                        tx = _Transaction(self, staging, existed=existed, created=created)
+                        tx = _Transaction(
+                            self, staging, existed=existed, created=created, replace=replace
+                        )
                         yield tx
                         tx.commit()
                     finally:
@@ -406,23 +446,34 @@ class _Transaction:
     """Recordings staged for one :meth:`Dataset.transaction`.
 
     ``existed`` says whether the dataset was on disk when the transaction took
-    the lock; ``created`` collects what the commit writes for a new one.
+    the lock; ``created`` collects what the commit writes for a new one;
+    ``replace`` says whether a source file already in the dataset replaces its
+    recording, whose id is then collected in ``removed``.
     """
 
     def __init__(
-        self, dataset: Dataset, staging: Path, *, existed: bool, created: list[Path]
+        self,
+        dataset: Dataset,
+        staging: Path,
+        *,
+        existed: bool,
+        created: list[Path],
+        replace: bool = False,
     ) -> None:
         self.dataset = dataset
         self.staging = staging
         self.existed = existed
         self.created = created
+        self.replace = replace
+        self.removed: list[str] = []
         self.rows: list[dict[str, Any]] = []
         self.result = AddResult()
         catalog = dataset.catalog
         self._by_id = dict(zip(catalog["recording_id"], catalog["sha256"]))
-        self._by_sha = {
-            sha: rid for rid, sha in zip(catalog["recording_id"], catalog["sha256"]) if sha
-        }
+        self._by_sha: dict[str, list[str]] = {}
+        for rid, sha in zip(catalog["recording_id"], catalog["sha256"]):
+            if sha:
+                self._by_sha.setdefault(sha, []).append(rid)
 
     def add(self, recording: Recording) -> str:
         """Stage one recording; return its id."""
@@ -434,6 +485,10 @@ class _Transaction:
             raise DatasetError(
                 f"two recordings in one ingest would both be named {rid!r}", path=meta.source_path
             )
+        previous = self._by_sha.get(meta.sha256, []) if meta.sha256 else []
+        replacing = self.replace and bool(previous)
+        if replacing:
+            self._remove_source(meta.sha256)
         if rid in self._by_id:
             if meta.sha256 and self._by_id[rid] == meta.sha256:
                 self.result.skipped.append(rid)
@@ -442,16 +497,21 @@ class _Transaction:
                 f"recording id {rid!r} is already taken by another source file; give a distinct trial or label",
                 path=meta.source_path,
             )
-        previous = self._by_sha.get(meta.sha256) if meta.sha256 else None
-        if previous is not None:
+        if previous and not self.replace:
             raise DatasetError(
-                f"this source file is already in the dataset as {previous!r} with other metadata",
+                f"this source file is already in the dataset as {previous[-1]!r} with other metadata",
                 path=meta.source_path,
             )
         _write_recording(recording, self.staging / f"{rid}.parquet")
         self.rows.append(_catalog_row(rid, recording))
-        self.result.added.append(rid)
+        (self.result.replaced if replacing else self.result.added).append(rid)
         return rid
+
+    def _remove_source(self, sha256: str) -> None:
+        """Take the recordings of one source file out of what this transaction sees; the commit drops them."""
+        for rid in self._by_sha.pop(sha256):
+            del self._by_id[rid]
+            self.removed.append(rid)
 
     def _relocatable(self, recording: Recording) -> Recording:
         """Name a source file inside the dataset folder relative to it, so the folder can move."""
@@ -472,20 +532,45 @@ class _Transaction:
         if not self.rows:
             return
         new_rows = catalog_table(pd.DataFrame(self.rows, columns=list(CATALOG_COLUMNS)))
-        catalog = pa.concat_tables([catalog_table(dataset.catalog), new_rows]).to_pandas()
+        kept = dataset.catalog[~dataset.catalog["recording_id"].isin(self.removed)]
+        catalog = pa.concat_tables([catalog_table(kept), new_rows]).to_pandas()
         staged_catalog = self.staging / _CATALOG
         write_catalog(catalog, staged_catalog)
+        new_ids = [row["recording_id"] for row in self.rows]
+        kept_aside = self._keep_overwritten(set(self.removed) & set(new_ids))
         moved: list[Path] = []
         try:
-            for row in self.rows:
-                target = dataset._recording_file(row["recording_id"])
+            for rid in new_ids:
+                target = dataset._recording_file(rid)
                 os.replace(self.staging / target.name, target)
                 moved.append(target)
             os.replace(staged_catalog, dataset.path / _CATALOG)
         except BaseException:
             for target in moved:
-                target.unlink(missing_ok=True)
+                if target in kept_aside:
+                    os.replace(kept_aside[target], target)
+                else:
+                    target.unlink(missing_ok=True)
             raise
+        for rid in set(self.removed) - set(new_ids):
+            # Unnamed by the committed catalog: if this fails, the next writer removes it as stale.
+            with contextlib.suppress(OSError):
+                dataset._recording_file(rid).unlink()
+
+    def _keep_overwritten(self, recording_ids: set[str]) -> dict[Path, Path]:
+        """Link the files the commit will overwrite into the staging folder, to put back on failure."""
+        aside = self.staging / "replaced"
+        kept: dict[Path, Path] = {}
+        if recording_ids:
+            aside.mkdir()
+        for rid in sorted(recording_ids):
+            target = self.dataset._recording_file(rid)
+            kept[target] = aside / target.name
+            try:
+                os.link(target, kept[target])
+            except OSError:
+                shutil.copy2(target, kept[target])
+        return kept
 
 
 def _catalog_row(rid: str, recording: Recording) -> dict[str, Any]:

@@ -5,7 +5,10 @@ the dataset as they arrive, inside one :meth:`~workbench.data.Dataset.transactio
 a file that fails to read aborts the whole ingest and leaves the dataset as it
 was, with the error naming that file. The transaction holds the dataset's
 writer lock while the files are read; a second ingest into the same dataset
-waits for it (``wait_s``) and then adds its files on top.
+waits for it (``wait_s``) and then adds its files on top. With ``replace``, a
+file already in the dataset (same bytes) is read again and replaces its
+recording in the same transaction, e.g. after its column map or calibration was
+fixed.
 
 Labels are worked out for every file before anything is read
 (:func:`meta_resolver`), so a file name that does not fit the pattern or a
@@ -46,6 +49,7 @@ def ingest_files(
     options: Mapping[str, Any] | None = None,
     n_jobs: int | None = 1,
     scheduler: str | None = None,
+    replace: bool = False,
     wait_s: float = DEFAULT_WAIT_S,
 ) -> AddResult:
     """Read ``paths`` as ``modality`` recordings and add them to ``dataset``.
@@ -67,6 +71,9 @@ def ingest_files(
         Reader options passed to every file.
     n_jobs, scheduler
         Passed to :func:`workbench.parallel.parallel_imap`.
+    replace
+        Replace the recording of a file that is already in the dataset instead
+        of skipping it (see :meth:`workbench.data.Dataset.add`).
     wait_s
         Seconds to wait for another writer of the dataset to finish.
     """
@@ -75,7 +82,7 @@ def ingest_files(
     recordings = parallel_imap(
         reader, jobs, n_jobs=n_jobs, scheduler=scheduler, desc=f"ingesting {modality}"
     )
-    return dataset.add(recordings, wait_s=wait_s)
+    return dataset.add(recordings, replace=replace, wait_s=wait_s)
 
 
 @dataclass(frozen=True)
