@@ -5,6 +5,8 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+import numpy as np
+import pytest
 from test_cli import invoke
 from test_dataset import snapshot
 
@@ -292,3 +294,47 @@ def test_ingest_waits_a_bounded_time_for_another_writer(tmp_path, capsys):
     assert code == 2
     code, out, _ = invoke(capsys, "ingest", "--help")
     assert f"[default: {DEFAULT_WAIT_S:g}]" in out
+
+
+def test_replace_reads_a_file_again_after_its_column_map_was_fixed(tmp_path, capsys):
+    log = tmp_path / "cyberglove18.tsv"
+    shutil.copy(SAMPLES / "glove" / "cyberglove18.tsv", log)
+    spec = tmp_path / "cyberglove18.toml"
+    right = (SAMPLES / "glove" / "cyberglove18.toml").read_text()
+    swapped = right.replace("thumb_roll = 1", "thumb_roll = 2").replace(
+        "thumb_mcp = 2", "thumb_mcp = 1"
+    )
+    spec.write_text(swapped)
+    folder = tmp_path / "ds"
+    ingest = ("ingest", "glove", str(log), "--dataset", str(folder), "--format", "glove-csv")
+    ingest += ("-o", f"spec={spec}", "--meta", "subject=s01")
+    code, out, err = invoke(capsys, *ingest)
+    assert code == 0 and "added 1 recording(s)" in out, err
+    (rid,) = Dataset.open(folder).ids()
+    wrong = Dataset.open(folder).read(rid).samples
+    spec.write_text(right)
+    code, out, err = invoke(capsys, *ingest)
+    assert code == 0 and "added 0 recording(s), 1 already present" in out, err
+    assert Dataset.open(folder).read(rid).samples.equals(wrong)
+
+    code, out, err = invoke(capsys, *ingest, "--replace")
+    assert code == 0 and "added 0 recording(s), replaced 1 (same source file" in out, err
+    assert Dataset.open(folder).ids() == [rid]
+    fixed = Dataset.open(folder).read(rid).samples
+    raw = np.loadtxt(log, delimiter="\t")
+    assert fixed["thumb_roll"].tolist() == wrong["thumb_mcp"].tolist()
+    # The sensor's values are an affine map of file column 1, whatever the calibration.
+    assert np.corrcoef(fixed["thumb_roll"], raw[:, 1])[0, 1] == pytest.approx(1.0)
+
+    code, out, err = invoke(capsys, *ingest, "--replace", "--meta", "trial=2")
+    assert code == 0 and "replaced 1" in out, err
+    (new_rid,) = Dataset.open(folder).ids()
+    assert new_rid != rid and not (folder / "recordings" / f"{rid}.parquet").exists()
+    assert sorted(p.stem for p in (folder / "recordings").iterdir()) == [new_rid]
+    assert Dataset.open(folder).read(new_rid).samples.equals(fixed)
+
+    before = snapshot(folder)
+    spec.write_text(right.replace("thumb_roll = 1", "thumb_roll = 40"))
+    code, _, err = invoke(capsys, *ingest, "--replace", "--meta", "trial=2")
+    assert code == 1 and "cyberglove18" in err
+    assert snapshot(folder) == before
