@@ -10,7 +10,13 @@ import pandas as pd
 import pytest
 from conftest import make_glove_recording
 
-from workbench.data import CATALOG_COLUMNS, Dataset, make_recording_id, read_recording_file
+from workbench.data import (
+    CATALOG_COLUMNS,
+    Dataset,
+    Recording,
+    make_recording_id,
+    read_recording_file,
+)
 from workbench.errors import DatasetError
 
 
@@ -109,10 +115,8 @@ def test_failure_while_reading_leaves_the_dataset_unchanged(tmp_path):
     assert Dataset.open(tmp_path / "ds").ids() == ["glove-s01-mug-medium_wrap-t01"]
 
 
-def test_failure_during_commit_rolls_back(tmp_path, monkeypatch):
-    ds = Dataset.create(tmp_path / "ds")
-    ds.add([make_glove_recording(trial=1)])
-    before = snapshot(tmp_path / "ds")
+def fail_catalog_commit(monkeypatch) -> None:
+    """Make the atomic replace of ``catalog.parquet`` (the commit point) fail with a full disk."""
     real_replace = os.replace
 
     def failing_replace(src, dst):
@@ -121,6 +125,13 @@ def test_failure_during_commit_rolls_back(tmp_path, monkeypatch):
         return real_replace(src, dst)
 
     monkeypatch.setattr(os, "replace", failing_replace)
+
+
+def test_failure_during_commit_rolls_back(tmp_path, monkeypatch):
+    ds = Dataset.create(tmp_path / "ds")
+    ds.add([make_glove_recording(trial=1)])
+    before = snapshot(tmp_path / "ds")
+    fail_catalog_commit(monkeypatch)
     with pytest.raises(OSError, match="disk full"):
         ds.add([make_glove_recording(trial=2), make_glove_recording(trial=3)])
     monkeypatch.undo()
@@ -131,25 +142,23 @@ def fixed_reading(recording, scale: float = 0.5):
     """``recording`` read again from the same bytes with other sensor values (a fixed calibration)."""
     samples = recording.samples.copy()
     samples[["thumb_mcp", "index_mcp"]] *= scale
-    return type(recording)(samples, recording.meta)
+    return Recording(samples, recording.meta)
 
 
 def test_replace_reads_a_source_again_under_its_id(tmp_path):
     ds = Dataset.create(tmp_path / "ds")
     first, other = make_glove_recording(trial=1), make_glove_recording(trial=2)
     ds.add([first, other])
-    rid, other_file = (
-        make_recording_id(first.meta),
-        tmp_path / "ds" / "recordings" / (make_recording_id(other.meta) + ".parquet"),
-    )
+    rid, other_id = make_recording_id(first.meta), make_recording_id(other.meta)
+    other_file = tmp_path / "ds" / "recordings" / f"{other_id}.parquet"
     other_bytes = other_file.read_bytes()
-    result = ds.add([fixed_reading(first), make_glove_recording(trial=3)], replace=True)
-    assert result.replaced == [rid] and result.added == [
-        make_recording_id(make_glove_recording(trial=3).meta)
-    ]
-    assert "replaced 1" in result.summary()
+    new_file = make_glove_recording(trial=3)
+    new_id = make_recording_id(new_file.meta)
+    result = ds.add([fixed_reading(first), new_file], replace=True)
+    assert result.replaced == [rid] and result.added == [new_id]
+    assert "added 1 recording(s), replaced 1" in result.summary()
     reopened = Dataset.open(tmp_path / "ds")
-    assert sorted(reopened.ids()) == sorted([rid, make_recording_id(other.meta), result.added[0]])
+    assert reopened.ids() == [other_id, rid, new_id]
     assert reopened.read(rid) == fixed_reading(first)
     assert other_file.read_bytes() == other_bytes
     assert ds.add([fixed_reading(first)]).skipped == [rid]
@@ -184,14 +193,7 @@ def test_replace_keeps_ids_of_other_sources_and_the_all_or_nothing_rule(tmp_path
     with pytest.raises(DatasetError, match="second file"):
         ds.add(recordings(), replace=True)
     assert snapshot(tmp_path / "ds") == before
-    real_replace = os.replace
-
-    def failing_replace(src, dst):
-        if Path(dst).name == "catalog.parquet":
-            raise OSError("disk full")
-        return real_replace(src, dst)
-
-    monkeypatch.setattr(os, "replace", failing_replace)
+    fail_catalog_commit(monkeypatch)
     with pytest.raises(OSError, match="disk full"):
         ds.add(
             [
