@@ -50,7 +50,10 @@ The commit keeps the all-or-nothing rule: an old recording file that a new one
 overwrites is first linked into the staging folder and put back if the commit
 fails, and an old file under an id that is not used any more is deleted only
 after the catalog names the new one (if that is interrupted, it is an unnamed
-file that the next writer removes).
+file that the next writer removes). One window stays open: a writer killed
+(``kill -9``) after overwriting a file under its id and before the catalog
+commit leaves the new reading (which carries its own metadata) under the old
+catalog row; ingesting the file again with ``replace`` makes them agree.
 """
 
 from __future__ import annotations
