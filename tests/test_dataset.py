@@ -10,7 +10,13 @@ import pandas as pd
 import pytest
 from conftest import make_glove_recording
 
-from workbench.data import CATALOG_COLUMNS, Dataset, make_recording_id, read_recording_file
+from workbench.data import (
+    CATALOG_COLUMNS,
+    Dataset,
+    Recording,
+    make_recording_id,
+    read_recording_file,
+)
 from workbench.errors import DatasetError
 
 
@@ -109,10 +115,8 @@ def test_failure_while_reading_leaves_the_dataset_unchanged(tmp_path):
     assert Dataset.open(tmp_path / "ds").ids() == ["glove-s01-mug-medium_wrap-t01"]
 
 
-def test_failure_during_commit_rolls_back(tmp_path, monkeypatch):
-    ds = Dataset.create(tmp_path / "ds")
-    ds.add([make_glove_recording(trial=1)])
-    before = snapshot(tmp_path / "ds")
+def fail_catalog_commit(monkeypatch) -> None:
+    """Make the atomic replace of ``catalog.parquet`` (the commit point) fail with a full disk."""
     real_replace = os.replace
 
     def failing_replace(src, dst):
@@ -121,8 +125,83 @@ def test_failure_during_commit_rolls_back(tmp_path, monkeypatch):
         return real_replace(src, dst)
 
     monkeypatch.setattr(os, "replace", failing_replace)
+
+
+def test_failure_during_commit_rolls_back(tmp_path, monkeypatch):
+    ds = Dataset.create(tmp_path / "ds")
+    ds.add([make_glove_recording(trial=1)])
+    before = snapshot(tmp_path / "ds")
+    fail_catalog_commit(monkeypatch)
     with pytest.raises(OSError, match="disk full"):
         ds.add([make_glove_recording(trial=2), make_glove_recording(trial=3)])
+    monkeypatch.undo()
+    assert snapshot(tmp_path / "ds") == before
+
+
+def fixed_reading(recording, scale: float = 0.5):
+    """``recording`` read again from the same bytes with other sensor values (a fixed calibration)."""
+    samples = recording.samples.copy()
+    samples[["thumb_mcp", "index_mcp"]] *= scale
+    return Recording(samples, recording.meta)
+
+
+def test_replace_reads_a_source_again_under_its_id(tmp_path):
+    ds = Dataset.create(tmp_path / "ds")
+    first, other = make_glove_recording(trial=1), make_glove_recording(trial=2)
+    ds.add([first, other])
+    rid, other_id = make_recording_id(first.meta), make_recording_id(other.meta)
+    other_file = tmp_path / "ds" / "recordings" / f"{other_id}.parquet"
+    other_bytes = other_file.read_bytes()
+    new_file = make_glove_recording(trial=3)
+    new_id = make_recording_id(new_file.meta)
+    result = ds.add([fixed_reading(first), new_file], replace=True)
+    assert result.replaced == [rid] and result.added == [new_id]
+    assert "added 1 recording(s), replaced 1" in result.summary()
+    reopened = Dataset.open(tmp_path / "ds")
+    assert reopened.ids() == [other_id, rid, new_id]
+    assert reopened.read(rid) == fixed_reading(first)
+    assert other_file.read_bytes() == other_bytes
+    assert ds.add([fixed_reading(first)]).skipped == [rid]
+
+
+def test_replace_under_a_new_id_removes_the_old_recording(tmp_path):
+    ds = Dataset.create(tmp_path / "ds")
+    first = make_glove_recording()
+    ds.add([first])
+    old = make_recording_id(first.meta)
+    relabelled = first.with_meta(subject="s09")
+    result = ds.add([relabelled], replace=True)
+    new = make_recording_id(relabelled.meta)
+    assert result.replaced == [new] and result.added == [] and new != old
+    assert Dataset.open(tmp_path / "ds").ids() == [new]
+    assert sorted(p.stem for p in (tmp_path / "ds" / "recordings").iterdir()) == [new]
+
+
+def test_replace_keeps_ids_of_other_sources_and_the_all_or_nothing_rule(tmp_path, monkeypatch):
+    ds = Dataset.create(tmp_path / "ds")
+    ds.add([make_glove_recording(trial=1), make_glove_recording(trial=2)])
+    before = snapshot(tmp_path / "ds")
+    taken = make_glove_recording(trial=1).with_meta(trial=2)
+    with pytest.raises(DatasetError, match="already taken"):
+        ds.add([taken], replace=True)
+    assert snapshot(tmp_path / "ds") == before
+
+    def recordings():
+        yield fixed_reading(make_glove_recording(trial=1))
+        raise DatasetError("reader failed on the second file")
+
+    with pytest.raises(DatasetError, match="second file"):
+        ds.add(recordings(), replace=True)
+    assert snapshot(tmp_path / "ds") == before
+    fail_catalog_commit(monkeypatch)
+    with pytest.raises(OSError, match="disk full"):
+        ds.add(
+            [
+                fixed_reading(make_glove_recording(trial=1)),
+                make_glove_recording(trial=2).with_meta(subject="s05"),
+            ],
+            replace=True,
+        )
     monkeypatch.undo()
     assert snapshot(tmp_path / "ds") == before
 
