@@ -315,9 +315,8 @@ def ingest(
         name_pattern=name_pattern,
         vocabularies=vocabularies,
     )
-    dataset = Dataset.open_or_new(
-        dataset_dir
-    )  # written by the ingest's commit, left as it was if it fails
+    # written by the ingest's commit, left as it was if it fails
+    dataset = Dataset.open_or_new(dataset_dir)
     wait_s = DEFAULT_WAIT_S if wait_s is None else wait_s
     result = ingest_files(
         list(paths),

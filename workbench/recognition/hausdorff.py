@@ -62,14 +62,12 @@ _BLOCK_VALUES = 1 << 21
 class _Level:
     """One level of the cover hierarchy: blocks of consecutive samples of every set."""
 
-    landmarks: (
-        np.ndarray
-    )  # (n_nodes, D) the middle sample of each block: its distance to a target is exact
+    # (n_nodes, D) the middle sample of each block: its distance to a target is exact
+    landmarks: np.ndarray
     radius: np.ndarray  # (n_nodes,) largest distance from the landmark to a sample of the block
     owner: np.ndarray  # (n_nodes,) set of each block
-    child_start: (
-        np.ndarray
-    )  # (n_nodes,) first child block in the next level (first sample for the last level)
+    # (n_nodes,) first child block in the next level (first sample for the last level)
+    child_start: np.ndarray
     child_count: np.ndarray  # (n_nodes,)
 
 

@@ -181,9 +181,8 @@ def read_iobject_csv(
         raise _tactel_count_error(path, found, tactels, line=header_line)
     table = read_numeric_arrow(path, skip_lines=_N_HEADER)
 
-    data = np.empty(
-        (table.num_rows, 1 + found.n_tactels), order="F"
-    )  # one contiguous run per column
+    # one contiguous run per column
+    data = np.empty((table.num_rows, 1 + found.n_tactels), order="F")
     for j, name in enumerate(found.tactels, start=1):
         _copy_column(table.column(name), data[:, j])
     frame = table.column("frame").to_numpy()
