@@ -123,6 +123,7 @@ def layouts(tmp_path):
         " ",
         "link_in.csv/sub/..",  # resolves to a file, but the system opens no file by that name
         "sub/mine.csv/..",
+        "sub/\x00mine.csv",
     ],
 )
 def test_a_header_cannot_name_a_file_outside_its_folder(layouts, monkeypatch, reference):

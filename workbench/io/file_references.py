@@ -57,6 +57,8 @@ def referenced_file(
     text = str(name)
     if not text.strip():
         raise IngestError("names no file", **where)
+    if "\x00" in text:
+        raise IngestError(f"{text!r} holds a NUL character, which no file name can", **where)
     if PurePosixPath(text).is_absolute() or PureWindowsPath(text).anchor:
         raise IngestError(
             f"{text!r} is an absolute path; a file may only name files in its own folder", **where
