@@ -124,9 +124,9 @@ class Kernel:
     def __init__(self, function: Callable, signature: tuple):
         self.dispatcher = njit(cache=True, nogil=True, no_cfunc_wrapper=True)(function)
         self.signature = tuple(signature)
-        self._read_only = tuple(
-            isinstance(t, types.Array) and not t.mutable for t in self.signature
-        )
+        self._read_only = [
+            i for i, t in enumerate(self.signature) if isinstance(t, types.Array) and not t.mutable
+        ]
         self.__doc__ = function.__doc__
         self.__name__ = function.__name__
         self._compiled = False
@@ -143,10 +143,10 @@ class Kernel:
     def __call__(self, *args):
         if not self._compiled:
             self.compile()
-        args = tuple(
-            _read_only_view(arg) if read_only else arg
-            for arg, read_only in zip(args, self._read_only)
-        )
+        if self._read_only:
+            args = list(args)
+            for i in self._read_only:
+                args[i] = _read_only_view(args[i])
         try:
             return self.dispatcher(*args)
         except SystemError as error:  # a signal handler raised while the result was boxed
