@@ -43,7 +43,7 @@ from workbench.sim import QualitySettings, SearchGrid, SimObject, thumb_constrai
 from workbench.sim.task_execution import execute_grasp, task_motion, tool_in_hand
 from workbench.viz import task_figures as figures
 from workbench.viz.rerun import log_markdown
-from workbench.viz.task_rerun import log_arm_motion, log_tool_motion
+from workbench.viz.task_rerun import log_arm_motion, log_task_demonstration
 
 PARAMETERS = {
     # paper 000, Sec. 3 (the coverage measure of paper 001 Eq. 2 is that of paper 000): mu = 1, 8-edge cones,
@@ -310,18 +310,7 @@ def run(ctx) -> None:
         step = params["rerun_stride"]
         for task, (_rid, motion, links) in motions.items():
             tool = tools[task]
-            log_tool_motion(
-                stream,
-                f"world/{task}/tool",
-                tool.mesh.vertices,
-                tool.mesh.faces,
-                motion.time_s[::step],
-                motion.positions[::step],
-                motion.quaternions[::step],
-                tool.center_mass,
-                motion.disturbances[::step],
-                series=f"series/{task}/force",
-            )
+            log_task_demonstration(stream, task, tool, motion, step)
             picks = chosen[chosen.task == task].grasp.dropna().astype(int).unique()
             for grasp in picks:
                 if links[grasp - 1] is not None:

@@ -39,7 +39,7 @@ from workbench.sim import QualitySettings, SearchGrid, SimObject, thumb_constrai
 from workbench.sim.replay import replay_grasps
 from workbench.viz import task_figures as figures
 from workbench.viz.rerun import log_markdown
-from workbench.viz.task_rerun import log_contacts, log_tool_motion
+from workbench.viz.task_rerun import log_contacts, log_task_demonstration
 
 PARAMETERS = {
     # paper 000, Sec. 3: "we set the friction coefficient mu to be 1 ... an eight-sided pyramid"
@@ -302,19 +302,7 @@ def run(ctx) -> None:
                 if task not in shown:
                     recording = dataset.read(catalog[catalog.task == task].recording_id.iloc[0])
                     demo = demonstration(recording.samples, recording.meta.extra)
-                    step = params["rerun_stride"]
-                    log_tool_motion(
-                        stream,
-                        f"world/{task}/tool",
-                        tool.mesh.vertices,
-                        tool.mesh.faces,
-                        demo.time_s[::step],
-                        demo.positions[::step],
-                        demo.quaternions[::step],
-                        tool.center_mass,
-                        demo.disturbances[::step],
-                        series=f"series/{task}/force",
-                    )
+                    log_task_demonstration(stream, task, tool, demo, params["rerun_stride"])
                     shown.add(task)
                 _, _, top, contacts = curves[(name, task)]
                 if contacts and len(contacts[0]):

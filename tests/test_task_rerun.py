@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -11,6 +13,7 @@ from workbench.viz.task_rerun import (
     FORCE_ARROW_M_PER_N,
     log_arm_motion,
     log_contacts,
+    log_task_demonstration,
     log_tool_motion,
 )
 
@@ -136,3 +139,27 @@ def test_tool_motion_wrenches_contacts_and_arm(tmp_path):
         _named(chunks, "/world/writing/arm/grasp_1/links", "strips"),
     )
     assert len(strips) == 5 and np.allclose(np.array(strips[-1][0]), links[-1], atol=1e-6)
+
+
+def test_a_task_demonstration_logs_every_stride_th_sample_under_its_task(tmp_path):
+    tool = make_object("hammer")
+    demo = SimpleNamespace(
+        time_s=np.arange(5) * 0.01,
+        positions=np.column_stack([np.arange(5) * 0.01, np.zeros(5), np.zeros(5)]),
+        quaternions=np.tile([0.0, 0.0, 0.0, 1.0], (5, 1)),
+        disturbances=np.column_stack([np.arange(5.0), np.zeros((5, 5))]),
+    )
+    path = tmp_path / "demo.rrd"
+    with study_recording("task_test", path) as stream:
+        log_task_demonstration(stream, "hammering", tool, demo, stride=2)
+    chunks = read_rrd(path)
+    assert {
+        "/world/hammering/tool",
+        "/world/hammering/tool/mesh",
+        "/series/hammering/force",
+    } <= set(chunks)
+    entity = "/world/hammering/tool"
+    translations = np.array(
+        [row[0] for row in _column(chunks, entity, _named(chunks, entity, "translation"))]
+    )
+    assert np.allclose(translations, demo.positions[::2], atol=1e-6)

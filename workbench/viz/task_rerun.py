@@ -88,6 +88,38 @@ def log_tool_motion(
         )
 
 
+def log_task_demonstration(
+    stream: rr.RecordingStream, task: str, tool, demo, stride: int = 1
+) -> None:
+    """Log one demonstration of a tool task: the tool at ``world/<task>/tool``, its force series.
+
+    Parameters
+    ----------
+    task
+        The task's name, the entity under ``world/`` and ``series/``.
+    tool
+        The tool, with ``mesh`` and ``center_mass`` (e.g. a
+        :class:`~workbench.geometry.RigidObject`).
+    demo
+        The demonstration, with ``time_s``, ``positions``, ``quaternions`` and
+        ``disturbances`` per sample (a task demonstration or a task motion).
+    stride
+        Log every ``stride``-th sample.
+    """
+    log_tool_motion(
+        stream,
+        f"world/{task}/tool",
+        tool.mesh.vertices,
+        tool.mesh.faces,
+        demo.time_s[::stride],
+        demo.positions[::stride],
+        demo.quaternions[::stride],
+        tool.center_mass,
+        demo.disturbances[::stride],
+        series=f"series/{task}/force",
+    )
+
+
 def log_contacts(
     stream: rr.RecordingStream,
     entity: str,
