@@ -25,6 +25,16 @@ from workbench.io.tactile import (
 from workbench.io.tactile import frames as tactile_frames
 
 SAMPLES = Path(__file__).resolve().parents[1] / "datasets" / "samples"
+#: Column map of the semicolon lab logger sample (``haptic/lab_logger_semicolon.txt``).
+LAB_LOGGER_COLUMNS = {
+    "time_s": "t",
+    "fx_n": "Force X",
+    "fy_n": "Force Y",
+    "fz_n": "Force Z",
+    "tx_nm": "Torque X",
+    "ty_nm": "Torque Y",
+    "tz_nm": "Torque Z",
+}
 BAD = Path(__file__).parent / "data" / "bad"
 pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
@@ -261,21 +271,12 @@ def test_implausible_values_in_files_name_the_line_and_the_files_column(tmp_path
     source[5] = ";".join(cells)
     path = tmp_path / "log.txt"
     path.write_text("\n".join(source))
-    columns = {
-        "time_s": "t",
-        "fx_n": "Force X",
-        "fy_n": "Force Y",
-        "fz_n": "Force Z",
-        "tx_nm": "Torque X",
-        "ty_nm": "Torque Y",
-        "tz_nm": "Torque Z",
-    }
     with pytest.raises(IngestError) as info:
         read_recording(
             path,
             "haptic",
             format="haptic-columns",
-            columns=columns,
+            columns=LAB_LOGGER_COLUMNS,
             units={"time_s": "ms"},
             skip_lines=1,
             delimiter=";",
@@ -310,15 +311,7 @@ TEXT_FORMATS = [
         "lab_logger_semicolon.txt",
         "haptic-columns",
         {
-            "columns": {
-                "time_s": "t",
-                "fx_n": "Force X",
-                "fy_n": "Force Y",
-                "fz_n": "Force Z",
-                "tx_nm": "Torque X",
-                "ty_nm": "Torque Y",
-                "tz_nm": "Torque Z",
-            },
+            "columns": LAB_LOGGER_COLUMNS,
             "units": {"time_s": "ms"},
             "skip_lines": 1,
             "delimiter": ";",
