@@ -132,6 +132,7 @@ def layouts(tmp_path):
         "missing.csv",
         " ",
         "link_in.csv/sub/..",  # resolves to a file, but the system opens no file by that name
+        "link_in.csv/../mine.csv",
         "sub/mine.csv/..",
         "sub/\x00mine.csv",
     ],

@@ -11,6 +11,7 @@ a neighbour's data. Paths the user gives as reader options are not confined.
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path, PurePosixPath, PureWindowsPath
 
@@ -73,11 +74,12 @@ def referenced_file(
         raise IngestError(
             f"{text!r} leads outside the folder of the file that names it ({folder})", **where
         )
-    try:  # as the system opens it: ``a_file/sub/..`` names no file, though it resolves to one
-        opened = target.resolve(strict=True)
-    except (OSError, RuntimeError):
-        opened = None
-    if opened is None or not opened.is_file():
+    try:  # the file the system opens by that name must be the one checked: Path.resolve applies
+        # ``..`` after following a link, the system does not (``link_to_a_file/../x`` names no file)
+        opened = target.is_file() and os.path.samefile(target, resolved)
+    except OSError:
+        opened = False
+    if not opened:
         raise IngestError(
             f"{text!r} is not a file in the folder of the file that names it", **where
         )
