@@ -53,6 +53,7 @@ __all__ = [
     "DynamicWorld",
     "DynamicsSettings",
     "CoupledDriver",
+    "body_friction",
     "disable_default_motors",
     "dynamic_close",
 ]
@@ -105,6 +106,23 @@ class DynamicsSettings:
     def steps(self, seconds: float) -> int:
         """Number of time steps covering ``seconds``."""
         return max(1, int(np.ceil(seconds / self.time_step_s)))
+
+
+def body_friction(mu: float) -> float:
+    """Friction coefficient to give each body so that the contact between two of them has ``mu``.
+
+    Bullet gives a contact the product of its two bodies' lateral friction
+    coefficients (``btManifoldResult::calculateCombinedFriction``), so bodies
+    that each carry ``mu`` touch with ``mu**2``; each body carries ``sqrt(mu)``.
+
+    Raises
+    ------
+    ValueError
+        If ``mu`` is negative or not finite.
+    """
+    if not (np.isfinite(mu) and mu >= 0):
+        raise ValueError(f"mu must be finite and >= 0, got {mu!r}")
+    return float(np.sqrt(mu))
 
 
 def disable_default_motors(hand: HandBody) -> None:
@@ -340,7 +358,8 @@ class DynamicWorld(PybulletClient):
     settings
         Simulation parameters.
     friction
-        Friction coefficient of hand, object and table.
+        Friction coefficient of the contacts between hand, object and table;
+        each body gets :func:`body_friction` of it.
     recorder
         Called as ``recorder(time_s, world)`` every ``record_every`` steps
         (e.g. to log hand and object poses on a time timeline).
@@ -371,16 +390,15 @@ class DynamicWorld(PybulletClient):
             deterministicOverlappingPairs=1,
             physicsClientId=client,
         )
+        mu = body_friction(self.friction)
         half = [0.5, 0.5, 0.025]
         table = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
         self.table = p.createMultiBody(
             0.0, table, basePosition=[0, 0, -half[2]], physicsClientId=client
         )
-        p.changeDynamics(self.table, -1, lateralFriction=self.friction, physicsClientId=client)
-        self.object = ObjectBody(client, self.obj_spec, lateral_friction=self.friction)
-        self.hand = HandBody(
-            client, self.hand_spec, fixed_base=False, lateral_friction=self.friction
-        )
+        p.changeDynamics(self.table, -1, lateralFriction=mu, physicsClientId=client)
+        self.object = ObjectBody(client, self.obj_spec, lateral_friction=mu)
+        self.hand = HandBody(client, self.hand_spec, fixed_base=False, lateral_friction=mu)
         disable_default_motors(self.hand)
         self.constraint = p.createConstraint(
             self.hand.id,

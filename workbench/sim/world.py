@@ -281,13 +281,12 @@ class HandBody:
                 self.joints[finger.name, part] = by_name[joint_name(finger.name, part)]
                 if part != "spread":
                     self.links[by_name[link_name(finger.name, part)]] = (finger.name, part)
+        # Separate calls: pybullet ignores the whole change of a capsule link (the fingers) that
+        # sets its collision margin, whose margin is the capsule's radius.
         for link in self.links:
+            p.changeDynamics(self.id, link, collisionMargin=0.0, physicsClientId=client)
             p.changeDynamics(
-                self.id,
-                link,
-                lateralFriction=lateral_friction,
-                collisionMargin=0.0,
-                physicsClientId=client,
+                self.id, link, lateralFriction=lateral_friction, physicsClientId=client
             )
         # pybullet's base pose is the palm's inertial frame, not its link (wrist) frame.
         info = p.getDynamicsInfo(self.id, PALM_LINK, physicsClientId=client)
