@@ -91,6 +91,9 @@ PARAMETERS = {
     # paper 002, Fig. 7: approach directions around the object and rolls of the hand about each
     "n_directions": Parameter(26, ge=1),
     "n_rolls": Parameter(8, ge=1),
+    # also approach along the object's principal axes (from above, from the sides: the palm normal of lowest
+    # skewness, Eq. 10), as planners on shape primitives do
+    "along_axes": True,
     # grasps kept per object: this many of the best-ranked candidates that meet the criteria of
     # paper 002 Sec. 3.3 (epsilon, skewness, and every threshold of the execution at the nominal pose)
     "grasps_per_object": Parameter(2, ge=1),
@@ -100,6 +103,10 @@ PARAMETERS = {
     # the hand (open on the approach, closed, and preshaped for execution) must stay this far above the table
     # the object rests on, m (paper 002 Sec. 3.2: the object on a supporting plane); the planner plans with it
     "min_table_clearance_m": Parameter(0.002, ge=0),
+    # spread preshapes of F1 and F2, degrees (paper 002 Sec. 4: the spread is a preshape parameter of a grasp;
+    # paper 003 searches it): turned by 30 degrees the two fingers and the thumb close from three sides
+    # instead of two, which holds a cone from above where the fingers side by side let it slip out
+    "spreads_deg": [0.0, 30.0],
     # the hand is closed where it touched and backed off along the approach by these distances, m (start
     # poses, paper 002 Sec. 4): fingers closing from further out wrap a low object (the cone) above the table
     "standoffs_m": [0.0, 0.01, 0.02, 0.03, 0.04],
@@ -244,6 +251,8 @@ def _plan(name: str, params: dict):
         _object(name, params),
         n_directions=params["n_directions"],
         n_rolls=params["n_rolls"],
+        spreads_deg=params["spreads_deg"],
+        along_axes=params["along_axes"],
         standoffs_m=params["standoffs_m"],
         min_table_clearance_m=params["min_table_clearance_m"],
         settings=_quality(params),

@@ -40,6 +40,9 @@ References
 ----------
 .. [1] Paper 002, Sec. 4 and Fig. 7 (approach directions, start poses).
 .. [2] Paper 003, Sec. 5.2 (comparison with GraspIt!).
+.. [3] A. T. Miller, S. Knoop, H. I. Christensen, P. K. Allen, "Automatic grasp
+   planning using shape primitives", ICRA 2003 (approaches along and across a
+   primitive's axis).
 """
 
 from __future__ import annotations
@@ -60,7 +63,13 @@ from workbench.sim.table_clearance import table_clearance, table_top
 from workbench.sim.thumb_search import SearchResult, rank_candidates
 from workbench.sim.world import GraspWorld, SimObject
 
-__all__ = ["UNCONSTRAINED", "approach_directions", "approach_start", "unconstrained_search"]
+__all__ = [
+    "UNCONSTRAINED",
+    "approach_directions",
+    "approach_start",
+    "principal_directions",
+    "unconstrained_search",
+]
 
 #: Grasp type of the baseline: the hand's thumb, every finger closing, no palm rule.
 UNCONSTRAINED = GraspType("unconstrained", palm="any")
@@ -81,6 +90,24 @@ def approach_directions(n: int) -> np.ndarray:
     phi = np.pi * (1.0 + 5.0**0.5) * k
     r = np.sqrt(1.0 - z**2)
     return -np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
+
+
+def principal_directions(obj: SimObject) -> np.ndarray:
+    """The six approach directions along the object's principal axes, both senses.
+
+    Planners that grasp shape primitives approach a cylinder or a cone along
+    its axis and perpendicular to it (Miller et al. [3]_); a palm normal along
+    a principal axis also has the lowest skewness of paper 002 (Eq. 10), which
+    a lattice of directions reaches only by chance.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 3)
+        ``+a_0, -a_0, +a_1, ...`` for the rows ``a_i`` of ``obj.principal_axes``.
+    """
+    axes = np.asarray(obj.principal_axes, dtype=float)
+    axes = axes / np.linalg.norm(axes, axis=1, keepdims=True)
+    return np.stack([axes, -axes], axis=1).reshape(-1, 3)
 
 
 def _reach(hand: HandSpec) -> float:
@@ -216,6 +243,7 @@ def unconstrained_search(
     spreads_deg=(0.0,),
     standoffs_m=(0.0,),
     min_table_clearance_m: float | None = None,
+    along_axes: bool = False,
     gtype: str | GraspType = UNCONSTRAINED,
     thumb_point=None,
     settings: QualitySettings = QualitySettings(),
@@ -240,6 +268,9 @@ def unconstrained_search(
     min_table_clearance_m
         Plan with the table the object rests on, keeping the hand at least
         this far above it, m (module docstring); None plans on the object alone.
+    along_axes
+        Also approach along the object's principal axes (:func:`principal_directions`),
+        numbered after the lattice's ``n_directions``.
     gtype
         Grasp type whose palm rule applies (default: none).
     thumb_point
@@ -278,10 +309,13 @@ def unconstrained_search(
         thumb_point=None if thumb_point is None else np.asarray(thumb_point, dtype=float),
         min_clearance=None if min_table_clearance_m is None else float(min_table_clearance_m),
     )
+    directions = approach_directions(n_directions)
+    if along_axes:
+        directions = np.vstack([directions, principal_directions(obj)])
     start = time.perf_counter()
     frames = parallel_map(
         work,
-        list(enumerate(approach_directions(n_directions))),
+        list(enumerate(directions)),
         n_jobs=n_jobs,
         scheduler=scheduler,
         desc="unconstrained search",
