@@ -1,4 +1,4 @@
-"""End to end: the pose-uncertainty study with a small workload (two objects, few samples, via overrides)."""
+"""End to end: the pose-uncertainty study with a small workload (three objects, few samples, via overrides)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,11 @@ from workbench.report import run_study
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERRIDES = {
-    "objects": {"sphere": {"radius": 0.04}, "cylinder": {"radius": 0.035, "height": 0.12}},
+    "objects": {
+        "sphere": {"radius": 0.04},
+        "cylinder": {"radius": 0.035, "height": 0.12},
+        "cone": {"radius": 0.04, "height": 0.10},
+    },
     "n_directions": 26,
     "n_rolls": 8,
     "grasps_per_object": 2,
@@ -38,8 +42,12 @@ def report(tmp_path_factory) -> Path:
 @pytest.mark.slow
 def test_grasps_clear_the_table_and_close(report):
     grasps = pd.read_csv(report / "grasps.csv")
-    # two grasps of each object lift it and meet every threshold at the nominal pose
-    assert len(grasps) == 4 and set(grasps.object) == {"sphere", "cylinder"}
+    # two grasps of each object lift it and meet every threshold at the nominal pose, the cone's
+    # from above along its axis with F1 and F2 spread
+    assert len(grasps) == 6 and set(grasps.object) == {"sphere", "cylinder", "cone"}
+    cone = grasps[grasps.object == "cone"]
+    assert np.allclose(cone[["approach_x", "approach_y", "approach_z"]], [0.0, 0.0, -1.0])
+    assert np.allclose(cone.spread_deg, 30.0)
     assert (grasps.groupby("object").size() == 2).all()
     assert (grasps.table_clearance_m >= 0.002).all() and (grasps.static_epsilon >= 0.05).all()
     planner = pd.read_csv(report / "planner.csv").set_index("object")
