@@ -1,8 +1,11 @@
 """Study: grasps under planar object pose uncertainty, by dynamic simulation (paper 002).
 
 Grasps are generated as paper 002 describes (Sec. 4, Fig. 7): approach
-directions around each primitive object, the open hand moving in until it
-touches and closing its fingers (the unconstrained planner of
+directions around each primitive object and along its principal axes (as
+planners on shape primitives approach along and across an axis; a palm normal
+along an axis has the lowest skewness, Eq. 10), F1 and F2 spread as a preshape
+(Sec. 4), the open hand moving in until it touches and closing its fingers
+(the unconstrained planner of
 :mod:`workbench.sim.baseline`, planning with the table the object rests on:
 approach lines raised and approaches stopped so that the open hand clears the
 table, closed hands below it rejected, and the hand backed off from where it
