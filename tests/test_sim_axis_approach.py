@@ -17,8 +17,6 @@ from workbench.sim.baseline import approach_directions, principal_directions
 from workbench.sim.replay import planned_grasp
 from workbench.sim.uncertainty import Thresholds, object_skewness
 
-H = BARRETT_BH8
-
 
 @pytest.fixture(scope="module")
 def cone() -> SimObject:
@@ -71,9 +69,9 @@ def test_a_cone_on_the_table_is_lifted_from_above_by_three_fingers_around_its_sl
     assert best.epsilon >= Thresholds().q1_min
     outcome = simulate_grasp(
         (0.0, 0.0, 0.0),
-        hand=H,
+        hand=BARRETT_BH8,
         obj=cone,
-        grasp=planned_grasp(best, UNCONSTRAINED).dynamic(H, np.radians(20.0)),
+        grasp=planned_grasp(best, UNCONSTRAINED).dynamic(BARRETT_BH8, np.radians(20.0)),
     )
     assert outcome["lifted"] and outcome["force_closure"]
     assert outcome["success"] and outcome["q1"] >= Thresholds().q1_min
