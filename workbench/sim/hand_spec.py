@@ -79,6 +79,7 @@ References
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -290,14 +291,15 @@ class HandSpec:
 
 
 def _within(value: float, limits: tuple[float, float], what: str) -> float:
+    # scalar arithmetic: the closing loops call this for every joint they set
     value = float(value)
     lo, hi = limits
-    if not np.isfinite(value) or value < lo - 1e-9 or value > hi + 1e-9:
+    if not math.isfinite(value) or value < lo - 1e-9 or value > hi + 1e-9:
         raise ValueError(
             f"{what} = {np.degrees(value):.3f} deg is outside "
             f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}] deg"
         )
-    return float(np.clip(value, lo, hi))
+    return float(min(max(value, lo), hi))
 
 
 _AW, _A1, _A2, _A3, _DW = 0.025, 0.050, 0.070, 0.050, 0.084

@@ -448,12 +448,20 @@ class GraspWorld(PybulletClient):
             p.changeDynamics(self.table, -1, collisionMargin=0.0, physicsClientId=self.client)
 
     def _piece_gaps(self, link: int) -> np.ndarray:
-        """Distance from one hand link's bounding box to each piece's, m (a lower bound of their distance)."""
+        """Distance from one hand link's bounding box to each piece's, m (a lower bound of their distance).
+
+        An object of one piece gets 0, so that piece is always queried: the
+        query returns nothing beyond its distance bound anyway, and the boxes'
+        test costs more than the query it would save.
+        """
+        if len(self.pieces) == 1:
+            return np.zeros(1)
         low, high = np.array(p.getAABB(self.hand.id, link, physicsClientId=self.client))
         piece_low, piece_high = self._piece_boxes
-        return np.linalg.norm(
-            np.maximum(0.0, np.maximum(piece_low - high, low - piece_high)), axis=1
-        )
+        gap = np.maximum(piece_low - high, low - piece_high)
+        np.maximum(gap, 0.0, out=gap)
+        # the row norms, as numpy.linalg.norm computes them, without its dispatch
+        return np.sqrt(np.add.reduce(gap * gap, axis=1))
 
     def _rows(self, link: int, body: int, max_distance: float) -> list[tuple]:
         """pybullet closest points within ``max_distance`` between one hand link and one body."""
