@@ -11,7 +11,11 @@ command runs them: each bundled dataset is made by its generator and ingested,
 each study runs, then the report is built. Prints the seconds and the share of
 the total of every stage, the peak resident memory of this process and its
 workers, and the load average before and after (the stages use every worker,
-so anything else running on the machine inflates them). With ``--profile
+so anything else running on the machine inflates them). Beside the seconds,
+each stage's CPU seconds (this process and every worker it started) and
+the cores they kept busy on average (CPU seconds over wall seconds): a stage
+near the number of cores is bound by computation, one near 1 by a serial
+part (the bound on what more workers could gain). With ``--profile
 STUDY`` that study also runs once more under :mod:`cProfile` in one process
 (``--jobs 1``) and the functions with the largest cumulative time are printed.
 """
@@ -27,17 +31,34 @@ import tempfile
 import time
 from pathlib import Path
 
+import psutil
 from fresh_project import fresh_project
 
 from workbench.report import available_studies, build_report, run_study
 from workbench.synth import generators, make_datasets
 
 
-def _timed(stages: list[tuple[str, float]], name: str, work) -> None:
-    start = time.perf_counter()
+def _cpu_seconds() -> float:
+    """CPU seconds of this process, its live descendants and the children it has reaped."""
+    me = psutil.Process()
+    live = [me, *me.children(recursive=True)]
+    seconds = 0.0
+    for process in live:
+        try:
+            times = process.cpu_times()
+        except psutil.NoSuchProcess:
+            continue
+        seconds += times.user + times.system
+    reaped = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return seconds + reaped.ru_utime + reaped.ru_stime
+
+
+def _timed(stages: list[tuple[str, float, float]], name: str, work) -> None:
+    start, cpu = time.perf_counter(), _cpu_seconds()
     work()
-    stages.append((name, time.perf_counter() - start))
-    print(f"  {name:<40} {stages[-1][1]:>8.1f} s", flush=True)
+    wall = time.perf_counter() - start
+    stages.append((name, wall, _cpu_seconds() - cpu))
+    print(f"  {name:<40} {wall:>8.1f} s {stages[-1][2] / wall:>5.2f} cores", flush=True)
 
 
 def _peak_rss_gb() -> float:
@@ -56,7 +77,7 @@ def main() -> None:
     print(f"cores: {os.cpu_count()}, workers: {args.jobs or os.cpu_count()}")
     print(f"datasets: the bundled generators, seed 0, {'small' if args.small else 'full'} size")
     print(f"load average before: {os.getloadavg()}")
-    stages: list[tuple[str, float]] = []
+    stages: list[tuple[str, float, float]] = []
     with tempfile.TemporaryDirectory() as tmp:
         root = fresh_project(Path(tmp))
         for name in generators():
@@ -74,11 +95,19 @@ def main() -> None:
                 lambda study=study: run_study(study, root=root, n_jobs=args.jobs),
             )
         _timed(stages, "report", lambda: build_report(root / "reports"))
-        total = sum(seconds for _, seconds in stages)
-        print(f"\n{'stage':<42} {'s':>8} {'share':>7}")
-        for name, seconds in sorted(stages, key=lambda stage: -stage[1]):
-            print(f"{name:<42} {seconds:>8.1f} {seconds / total:>7.1%}")
-        print(f"{'all stages':<42} {total:>8.1f} {1:>7.1%}")
+        total = sum(wall for _, wall, _ in stages)
+        cpu = sum(seconds for _, _, seconds in stages)
+        print(f"\n{'stage':<42} {'s':>8} {'share':>7} {'cpu s':>8} {'cores':>6}")
+        for name, wall, seconds in sorted(stages, key=lambda stage: -stage[1]):
+            print(
+                f"{name:<42} {wall:>8.1f} {wall / total:>7.1%} {seconds:>8.1f} {seconds / wall:>6.2f}"
+            )
+        print(f"{'all stages':<42} {total:>8.1f} {1:>7.1%} {cpu:>8.1f} {cpu / total:>6.2f}")
+        cores = args.jobs or os.cpu_count() or 1
+        print(
+            f"at {cores} busy cores the stages' CPU seconds would take {cpu / cores:.1f} s "
+            f"(the wall time if nothing ran serially)"
+        )
         print(f"peak resident memory: {_peak_rss_gb():.2f} GB")
         print(f"load average after: {os.getloadavg()}")
         if args.profile:
