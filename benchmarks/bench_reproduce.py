@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    python benchmarks/bench_reproduce.py [--small] [--jobs N] [--profile STUDY]
+    python benchmarks/bench_reproduce.py [--small] [--jobs N] [--profile STUDY] [--studies-at-once N]
 
 In a fresh project folder (a copy of ``analyses/`` and ``datasets/reference/``
 in a temporary directory, so ``datasets/`` and ``reports/`` start empty) the
@@ -18,6 +18,12 @@ near the number of cores is bound by computation, one near 1 by a serial
 part (the bound on what more workers could gain). With ``--profile
 STUDY`` that study also runs once more under :mod:`cProfile` in one process
 (``--jobs 1``) and the functions with the largest cumulative time are printed.
+
+With ``--studies-at-once N`` the studies then run once more, N at a time, each
+in a process of its own (``workbench reproduce --studies-at-once N``), into a
+second reports folder on the same datasets: the seconds of that phase beside
+the one-after-another studies above, their ratio, and whether every table of
+the two runs is identical (``workbench compare``, timing columns left out).
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ import cProfile
 import os
 import pstats
 import resource
+import shutil
 import tempfile
 import time
 from pathlib import Path
@@ -34,7 +41,8 @@ from pathlib import Path
 import psutil
 from fresh_project import fresh_project
 
-from workbench.report import available_studies, build_report, run_study
+from workbench.report import available_studies, build_report, compare_reports, run_study
+from workbench.report.study_processes import run_studies
 from workbench.synth import generators, make_datasets
 
 
@@ -67,12 +75,32 @@ def _peak_rss_gb() -> float:
     return max(own, children) / 1024**2
 
 
+#: Columns that time the run itself, left out when the two runs' tables are compared.
+TIMING_COLUMNS = ("planner_s", "search_s", "baseline_s", "fit_predict_s")
+
+
+def _side_by_side(root: Path, studies: list[str], at_once: int, jobs: int | None) -> float:
+    """Run the studies ``at_once`` at a time, each in its own process; return the seconds."""
+    start = time.perf_counter()
+    for outcome in run_studies(studies, root=root, at_once=at_once, jobs=jobs):
+        print(f"  {outcome.study:<40} done at {time.perf_counter() - start:>6.1f} s", flush=True)
+        if outcome.error is not None:
+            raise SystemExit(f"{outcome.study} failed: {outcome.error}")
+    return time.perf_counter() - start
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--small", action="store_true", help="the small datasets (--small)")
     parser.add_argument("--jobs", type=int, default=None, help="workers (default: CPUs)")
     parser.add_argument("--profile", metavar="STUDY", help="profile this study afterwards")
     parser.add_argument("--top", type=int, default=25, help="functions printed by --profile")
+    parser.add_argument(
+        "--studies-at-once",
+        type=int,
+        default=1,
+        help="also run the studies this many at a time (workbench reproduce --studies-at-once)",
+    )
     args = parser.parse_args()
     print(f"cores: {os.cpu_count()}, workers: {args.jobs or os.cpu_count()}")
     print(f"datasets: the bundled generators, seed 0, {'small' if args.small else 'full'} size")
@@ -110,6 +138,24 @@ def main() -> None:
         )
         print(f"peak resident memory: {_peak_rss_gb():.2f} GB")
         print(f"load average after: {os.getloadavg()}")
+        if args.studies_at_once > 1:
+            one_by_one = sum(wall for name, wall, _ in stages if name.startswith("study "))
+            shutil.move(root / "reports", root / "reports-one-by-one")
+            print(f"\nthe studies again, {args.studies_at_once} at a time:")
+            side_by_side = _side_by_side(
+                root, available_studies(root), args.studies_at_once, args.jobs
+            )
+            changed = compare_reports(
+                root / "reports-one-by-one", root / "reports", ignore=TIMING_COLUMNS
+            )
+            changed = changed[changed["status"] != "identical"]
+            print(
+                f"studies one after another {one_by_one:.1f} s, {args.studies_at_once} at a time "
+                f"{side_by_side:.1f} s: {one_by_one / side_by_side:.2f}x; "
+                + ("every table identical" if changed.empty else f"{len(changed)} tables differ")
+            )
+            if not changed.empty:
+                print(changed.to_string(index=False))
         if args.profile:
             profile = cProfile.Profile()
             profile.runcall(run_study, args.profile, root=root, n_jobs=1)

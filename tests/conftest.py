@@ -7,6 +7,7 @@ from collections.abc import Iterator
 
 import numpy as np
 import pandas as pd
+import psutil
 import pytest
 
 from workbench.data import Recording, RecordingMeta
@@ -53,3 +54,11 @@ def local_dask_scheduler(n_workers: int = 2) -> Iterator[str]:
         dashboard_address=None,
     ) as cluster:
         yield cluster.scheduler_address
+
+
+def process_alive(process: psutil.Process) -> bool:
+    """Whether a process still runs (a zombie whose parent died may never be reaped: it does not run)."""
+    try:
+        return process.status() != psutil.STATUS_ZOMBIE
+    except psutil.NoSuchProcess:
+        return False

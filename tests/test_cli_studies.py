@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -15,8 +16,9 @@ import time
 import urllib.request
 from pathlib import Path
 
+import psutil
 import pytest
-from conftest import local_dask_scheduler
+from conftest import local_dask_scheduler, process_alive
 from test_cli import invoke, run_cli
 
 from workbench.data import Dataset
@@ -133,6 +135,75 @@ def test_reproduce_runs_every_study_and_reports_the_failed_one(tmp_path, cli):
     assert cli(root, "report").returncode == 0
     page = (root / "reports" / "index.html").read_text()
     assert "The last run failed" not in page and "(failed)" not in page
+
+
+def test_reproduce_side_by_side_writes_what_one_by_one_writes_and_reports_the_failed_one(
+    tmp_path, cli
+):
+    broken = STUDY.replace('"fail": False', '"fail": True')
+    studies = {"a_first": STUDY, "b_broken": broken, "c_last": STUDY.replace("3, ge=1", "4, ge=1")}
+    one_by_one = make_root(tmp_path / "one", studies)
+    side_by_side = make_root(tmp_path / "two", studies)
+    assert cli(one_by_one, "reproduce", "--quiet", "--jobs", "1").returncode == 1
+    result = cli(side_by_side, "reproduce", "--quiet", "--jobs", "1", "--studies-at-once", "2")
+    assert result.returncode == 1
+    assert "1 of 3 studies failed (b_broken)" in one_line(result)
+    assert "b_broken: failed: RuntimeError: the solver diverged" in result.stdout
+    assert sorted(line.split(":")[0] for line in result.stdout.splitlines()[:3]) == [
+        "a_first",
+        "b_broken",
+        "c_last",
+    ]
+    for study in ("a_first", "c_last"):
+        assert (side_by_side / "reports" / study / "values.csv").read_bytes() == (
+            one_by_one / "reports" / study / "values.csv"
+        ).read_bytes()
+    assert (side_by_side / "reports" / "c_last" / "values.csv").read_text() == "n,mu\n4,0.5\n"
+    record = json.loads((side_by_side / "reports" / "b_broken.failed.json").read_text())
+    assert record["error"] == "RuntimeError: the solver diverged"
+    assert "The last run failed" in (side_by_side / "reports" / "index.html").read_text()
+
+
+def test_studies_side_by_side_end_soon_after_reproduce_is_killed(tmp_path):
+    """kill -9 of reproduce running two studies at once: both study processes are gone within 30 s."""
+    sleeper = textwrap.dedent(
+        """
+        import os
+        import time
+        from pathlib import Path
+
+
+        def run(ctx):
+            (Path(ctx.root) / f"pid_{os.getpid()}").touch()
+            time.sleep(600)
+        """
+    )
+    root = make_root(tmp_path, {"a_sleeps": sleeper, "b_sleeps": sleeper})
+    environment = {k: v for k, v in os.environ.items() if k not in UNSET}
+    environment.update(WORKBENCH_ROOT=str(root))
+    command = [sys.executable, "-m", "workbench", "reproduce", "--quiet", "--studies-at-once", "2"]
+    main = subprocess.Popen(command, env=environment, stdout=subprocess.DEVNULL)
+    studies = []
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(root.glob("pid_*"))) < 2:
+            assert main.poll() is None and time.monotonic() < deadline, "the studies never started"
+            time.sleep(0.2)
+        studies = [psutil.Process(int(f.name.removeprefix("pid_"))) for f in root.glob("pid_*")]
+        assert {p.ppid() for p in studies} == {main.pid}
+        main.kill()
+        main.wait()
+        deadline = time.monotonic() + 30
+        while any(process_alive(p) for p in studies) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not [p.pid for p in studies if process_alive(p)], (
+            "a study outlived reproduce by 30 s"
+        )
+    finally:
+        main.kill()
+        for process in studies:
+            with contextlib.suppress(psutil.NoSuchProcess):
+                process.kill()
 
 
 def test_a_failed_rerun_keeps_its_previous_results_under_the_mark(tmp_path, cli):

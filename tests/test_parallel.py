@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 import psutil
-from conftest import local_dask_scheduler
+from conftest import local_dask_scheduler, process_alive
 
 from workbench.parallel import parallel_map
 
@@ -42,14 +42,6 @@ def test_local_cluster_gives_the_local_results(monkeypatch):
         assert parallel_map(seeded_work, ITEMS) == local
 
 
-def _alive(process) -> bool:
-    """Whether a process still runs (a zombie whose parent died may never be reaped: it does not run)."""
-    try:
-        return process.status() != psutil.STATUS_ZOMBIE
-    except psutil.NoSuchProcess:
-        return False
-
-
 def test_workers_exit_soon_after_their_parent_is_killed(tmp_path):
     """kill -9 of a run with two busy workers: every process it started is gone within 30 s."""
     script = textwrap.dedent(f"""
@@ -76,9 +68,9 @@ def test_workers_exit_soon_after_their_parent_is_killed(tmp_path):
         main.kill()
         main.wait()
         deadline = time.monotonic() + 30
-        while any(_alive(p) for p in descendants) and time.monotonic() < deadline:
+        while any(process_alive(p) for p in descendants) and time.monotonic() < deadline:
             time.sleep(0.2)
-        survivors = [p.pid for p in descendants if _alive(p)]
+        survivors = [p.pid for p in descendants if process_alive(p)]
         assert not survivors, (
             f"{len(survivors)} of {len(descendants)} processes outlived their parent by 30 s"
         )

@@ -434,6 +434,9 @@ def run(
 ) -> None:
     """Run the study STUDY (the name of a script in analyses/); results go to reports/STUDY/."""
     from workbench.report import run_study
+    from workbench.report.study_processes import watch_starter
+
+    watch_starter()
 
     overrides = {key: _literal(text) for key, text in _pairs(settings, "parameter").items()}
     folder = run_study(
@@ -463,6 +466,14 @@ def _literal(text: str) -> Any:
     is_flag=True,
     help="Use the datasets' small versions (a quick look, not the papers' sizes).",
 )
+@click.option(
+    "--studies-at-once",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="Run this many studies side by side, each in a process of its own with --jobs workers "
+    "(their results are the same; the serial parts of one overlap another's work).",
+)
 @_replicates_option
 @_ablations_option
 @_parallel_options
@@ -470,6 +481,7 @@ def _literal(text: str) -> Any:
 def reproduce(
     force_datasets: bool,
     small: bool,
+    studies_at_once: int,
     replicates: int,
     ablations: bool,
     seed: int,
@@ -483,7 +495,8 @@ def reproduce(
     """
     from workbench.errors import StudyError
     from workbench.paths import project_root
-    from workbench.report import available_studies, build_report, declares_ablations, run_study
+    from workbench.report import available_studies, build_report, declares_ablations
+    from workbench.report.study_processes import run_studies
     from workbench.synth import make_datasets
 
     root = project_root()
@@ -497,25 +510,21 @@ def reproduce(
     )
     studies = available_studies(root)
     failed = []
-    for study in studies:
-        try:
-            click.echo(
-                f"{study}: "
-                + str(
-                    run_study(
-                        study,
-                        root=root,
-                        seed=seed,
-                        n_jobs=jobs,
-                        scheduler=scheduler,
-                        replicates=replicates,
-                        ablations=ablations and declares_ablations(study, root),
-                    )
-                )
-            )
-        except Exception as error:  # recorded for the report; the next study still runs
-            failed.append(study)
-            click.echo(f"{study}: failed: {error_line(error)}")
+    for outcome in run_studies(
+        studies,
+        root=root,
+        at_once=studies_at_once,
+        seed=seed,
+        jobs=jobs,
+        scheduler=scheduler,
+        replicates=replicates,
+        ablations={study: ablations and declares_ablations(study, root) for study in studies},
+    ):
+        if outcome.error is None:
+            click.echo(f"{outcome.study}: {outcome.folder}")
+        else:  # recorded for the report; the other studies still run
+            failed.append(outcome.study)
+            click.echo(f"{outcome.study}: failed: {outcome.error}")
     page = build_report(root / "reports")
     click.echo(f"report: {page}")
     if failed:
