@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import contextlib
+import subprocess
+import time
 from collections.abc import Iterator
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -62,3 +65,26 @@ def process_alive(process: psutil.Process) -> bool:
         return process.status() != psutil.STATUS_ZOMBIE
     except psutil.NoSuchProcess:
         return False
+
+
+def marked_pids(
+    main: subprocess.Popen, folder: Path, prefix: str, count: int, timeout_s: float = 120.0
+) -> list[int]:
+    """Wait while ``main`` runs until ``count`` processes have left a file ``<prefix><pid>`` in ``folder``."""
+    deadline = time.monotonic() + timeout_s
+    while len(list(folder.glob(f"{prefix}*"))) < count:
+        assert main.poll() is None and time.monotonic() < deadline, f"no {count} {prefix}* files"
+        time.sleep(0.2)
+    return [int(f.name.removeprefix(prefix)) for f in folder.glob(f"{prefix}*")]
+
+
+def survivors_of_kill(
+    main: subprocess.Popen, processes: list[psutil.Process], timeout_s: float = 30.0
+) -> list[int]:
+    """``kill -9`` of ``main``; the pids of ``processes`` still running ``timeout_s`` later."""
+    main.kill()
+    main.wait()
+    deadline = time.monotonic() + timeout_s
+    while any(process_alive(p) for p in processes) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    return [p.pid for p in processes if process_alive(p)]

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import psutil
 import pytest
-from conftest import local_dask_scheduler, process_alive
+from conftest import local_dask_scheduler, marked_pids, survivors_of_kill
 from test_cli import invoke, run_cli
 
 from workbench.data import Dataset
@@ -185,20 +185,9 @@ def test_studies_side_by_side_end_soon_after_reproduce_is_killed(tmp_path):
     main = subprocess.Popen(command, env=environment, stdout=subprocess.DEVNULL)
     studies = []
     try:
-        deadline = time.monotonic() + 120
-        while len(list(root.glob("pid_*"))) < 2:
-            assert main.poll() is None and time.monotonic() < deadline, "the studies never started"
-            time.sleep(0.2)
-        studies = [psutil.Process(int(f.name.removeprefix("pid_"))) for f in root.glob("pid_*")]
+        studies = [psutil.Process(pid) for pid in marked_pids(main, root, "pid_", 2)]
         assert {p.ppid() for p in studies} == {main.pid}
-        main.kill()
-        main.wait()
-        deadline = time.monotonic() + 30
-        while any(process_alive(p) for p in studies) and time.monotonic() < deadline:
-            time.sleep(0.2)
-        assert not [p.pid for p in studies if process_alive(p)], (
-            "a study outlived reproduce by 30 s"
-        )
+        assert not survivors_of_kill(main, studies), "a study outlived reproduce by 30 s"
     finally:
         main.kill()
         for process in studies:

@@ -6,11 +6,10 @@ import contextlib
 import subprocess
 import sys
 import textwrap
-import time
 
 import numpy as np
 import psutil
-from conftest import local_dask_scheduler, process_alive
+from conftest import local_dask_scheduler, marked_pids, survivors_of_kill
 
 from workbench.parallel import parallel_map
 
@@ -58,19 +57,10 @@ def test_workers_exit_soon_after_their_parent_is_killed(tmp_path):
     main = subprocess.Popen([sys.executable, "-c", script])
     descendants = []
     try:
-        deadline = time.monotonic() + 120
-        while len(list(tmp_path.glob("busy_*"))) < 2:
-            assert main.poll() is None and time.monotonic() < deadline, "the workers never started"
-            time.sleep(0.2)
+        workers = set(marked_pids(main, tmp_path, "busy_", 2))
         descendants = psutil.Process(main.pid).children(recursive=True)
-        workers = {int(f.name.removeprefix("busy_")) for f in tmp_path.glob("busy_*")}
         assert workers <= {p.pid for p in descendants}
-        main.kill()
-        main.wait()
-        deadline = time.monotonic() + 30
-        while any(process_alive(p) for p in descendants) and time.monotonic() < deadline:
-            time.sleep(0.2)
-        survivors = [p.pid for p in descendants if process_alive(p)]
+        survivors = survivors_of_kill(main, descendants)
         assert not survivors, (
             f"{len(survivors)} of {len(descendants)} processes outlived their parent by 30 s"
         )
