@@ -33,6 +33,7 @@ from workbench.recognition import (
     FinalPoseLDAClassifier,
     MiniRocketClassifier,
     TrajectoryClassifier,
+    TrajectorySet,
     baselines_available,
     bootstrap_clusters,
     confusion_table,
@@ -273,6 +274,8 @@ def run(ctx) -> None:
     compared = estimators(params, ctx.seed) | baseline_estimators(params, ctx.seed, ctx.n_jobs)
     results: dict[str, list] = {method: [] for method in compared}
     seconds: dict[str, list] = {method: [] for method in compared}
+    # validated and pooled once: every protocol and method indexes the same set (and its resamplings)
+    data = TrajectorySet(X)
     for protocol in PROTOCOLS:
         for method, estimator in compared.items():
             if method == "minirocket" and protocol == "known_objects":
@@ -280,7 +283,7 @@ def run(ctx) -> None:
                     continue
             start = time.perf_counter()
             results[method].append(
-                evaluate_protocol(estimator, X, y, groups[protocol], protocol, n_jobs=ctx.n_jobs)
+                evaluate_protocol(estimator, data, y, groups[protocol], protocol, n_jobs=ctx.n_jobs)
             )
             seconds[method].append(time.perf_counter() - start)
 

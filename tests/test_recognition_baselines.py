@@ -8,11 +8,13 @@ import pandas as pd
 import pytest
 from joblib import Parallel, delayed
 from sklearn.base import clone
+from sklearn.model_selection import LeaveOneGroupOut
 
 from workbench.recognition import (
     DTWNeighborsClassifier,
     MiniRocketClassifier,
     TrajectoryClassifier,
+    TrajectorySet,
     baselines,
     baselines_available,
     evaluate_protocol,
@@ -136,6 +138,28 @@ def test_minirocket_fits_in_threads_are_those_of_one_thread():
 
 
 @needs_sktime
+def test_minirocket_is_sktime_s_rocket_classifier_on_the_resampled_series():
+    """The steps called one by one give the pipeline's ridge and predictions, bit for bit."""
+    from sktime.classification.kernel_based import RocketClassifier
+
+    X, _, _ = paths(5, n_per_class=20)
+    y = np.random.default_rng(1).integers(3, size=len(X))  # random labels: the ridge decides
+    test, _, _ = paths(6, n_per_class=20)
+    ours = MiniRocketClassifier(840, random_state=3).fit(X, y)
+    theirs = RocketClassifier(
+        num_kernels=840, rocket_transform="minirocket", use_multivariate="yes", random_state=3
+    ).fit(resample_trajectories(X, ours.n_samples_), y)
+    ridge = theirs.estimator_.classifier_
+    np.testing.assert_array_equal(ours.ridge_.coef_, ridge.coef_)
+    assert ours.ridge_.alpha_ == ridge.alpha_
+    predicted = ours.predict(test)
+    np.testing.assert_array_equal(
+        predicted, theirs.predict(resample_trajectories(test, ours.n_samples_))
+    )
+    assert len(set(predicted)) > 1
+
+
+@needs_sktime
 @pytest.mark.parametrize(("n_neighbors", "window"), [(1, None), (3, None), (1, 0.1), (3, 0.25)])
 def test_dtw_baseline_is_sktime_s_dependent_dtw_on_the_resampled_series(n_neighbors, window):
     from sktime.classification.distance_based import KNeighborsTimeSeriesClassifier
@@ -217,3 +241,26 @@ def test_the_rates_figure_names_a_method_missing_under_a_protocol():
         "MiniRocket + ridge (3 s)",
         "1-NN, dependent DTW (2 s)",
     ]
+
+
+@needs_sktime
+@pytest.mark.parametrize("estimator", [DTWNeighborsClassifier(3), MiniRocketClassifier(840)])
+def test_folds_of_a_trajectory_set_resample_once_and_predict_as_lists(estimator, monkeypatch):
+    X, y, groups = paths(7)
+    data, pooled = TrajectorySet(X), []
+    resample = baselines.resample_trajectories
+
+    def counted(items, n_samples):
+        if len(items) == len(X):
+            pooled.append(n_samples)
+        return resample(items, n_samples)
+
+    monkeypatch.setattr(baselines, "resample_trajectories", counted)
+    folds = list(LeaveOneGroupOut().split(X, y, groups))
+    for train, test in folds:
+        on_set = clone(estimator).fit(data[train], y[train]).predict(data[test])
+        on_lists = clone(estimator).fit([X[i] for i in train], y[train])
+        np.testing.assert_array_equal(on_set, on_lists.predict([X[i] for i in test]))
+    # the set resampled its whole pool once per training length, for fits and predictions alike
+    lengths = {max(9, *(len(X[i]) for i in train)) for train, _ in folds}
+    assert sorted(pooled) == sorted(lengths)

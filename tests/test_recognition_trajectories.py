@@ -3,6 +3,7 @@
 import numpy as np
 import pandas as pd
 import pytest
+from joblib import Parallel, delayed
 from sklearn.model_selection import LeaveOneGroupOut
 from sklearn.utils import _safe_indexing
 
@@ -67,3 +68,28 @@ def test_trajectory_set_indexing_shares_the_pool_and_works_with_scikit_learn():
         data[len(sets)]
     with pytest.raises(ValueError, match="features"):
         check_trajectories(data, n_features=3)
+
+
+def final_samples(items, calls):
+    calls.append(len(items))
+    return np.stack([item[-1] for item in items])
+
+
+def test_per_trajectory_arrays_are_computed_once_and_equal_those_of_the_subset():
+    sets = trajectories(3)
+    data, calls = TrajectorySet(sets), []
+    for index in (np.array([4, 0, 4]), np.arange(len(sets)), np.array([8])):
+        np.testing.assert_array_equal(
+            data[index].per_trajectory("final", lambda items: final_samples(items, calls)),
+            np.stack([sets[i][-1] for i in index]),
+        )
+    assert calls == [len(sets)]  # the pool's, once
+    threaded, calls = TrajectorySet(sets), []
+    together = Parallel(n_jobs=4, prefer="threads")(
+        delayed(threaded[np.array([i])].per_trajectory)(
+            "final", lambda items: final_samples(items, calls)
+        )
+        for i in range(len(sets))
+    )
+    assert calls == [len(sets)]
+    np.testing.assert_array_equal(np.concatenate(together), [s[-1] for s in sets])

@@ -7,7 +7,7 @@ neighbours are found exactly, with lower-bound pruning (:mod:`workbench.recognit
 those of sktime's ``KNeighborsTimeSeriesClassifier`` with the ``dtw`` distance.
 :class:`MiniRocketClassifier` is MiniRocket: random dilated convolution kernels over all sensors,
 the share of positive values of each convolution as features, and a ridge classifier with a
-cross-validated penalty, sktime's estimator. Both take, as the interface of
+cross-validated penalty, the steps of sktime's ``RocketClassifier``. Both take, as the interface of
 :mod:`workbench.recognition`, ``X`` as a list of ``(T_i, D)`` trajectories (or a
 :class:`~workbench.recognition.TrajectorySet`), so :func:`~workbench.recognition.evaluate_protocol`
 runs them under the same protocols and folds as the paper's methods.
@@ -26,12 +26,14 @@ import threading
 import numpy as np
 from scipy.interpolate import make_interp_spline
 from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.linear_model import RidgeClassifierCV
+from sklearn.preprocessing import StandardScaler
 from sklearn.utils.validation import check_is_fitted
 
 from .dtw import band_radius, dtw_envelopes, dtw_neighbors
 from .hyperparameters import Integer, Real, check_hyperparameters
 from .knn import neighbor_vote
-from .trajectories import check_labels, check_trajectories
+from .trajectories import TrajectorySet, check_labels, check_trajectories
 
 __all__ = [
     "DTWNeighborsClassifier",
@@ -83,6 +85,17 @@ def resample_trajectories(trajectories, n_samples: int) -> np.ndarray:
     return np.stack(out).transpose(0, 2, 1)
 
 
+def _resampled(X, trajectories: list[np.ndarray], n_samples: int) -> np.ndarray:
+    """:func:`resample_trajectories` of ``trajectories``, the validated ``X``; a
+    :class:`~workbench.recognition.TrajectorySet` resamples its pool once per length for all its
+    subsets (the folds of a protocol)."""
+    if isinstance(X, TrajectorySet):
+        return X.per_trajectory(
+            ("resampled", n_samples), lambda every: resample_trajectories(every, n_samples)
+        )
+    return resample_trajectories(trajectories, n_samples)
+
+
 class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
     """Shared part of the baselines: resampling to the longest training trajectory."""
 
@@ -121,7 +134,7 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
         self.classes_ = np.unique(y)
         self.n_features_in_ = trajectories[0].shape[1]
         self.n_samples_ = max(self._min_samples, max(len(t) for t in trajectories))
-        self._fit_resampled(resample_trajectories(trajectories, self.n_samples_), y)
+        self._fit_resampled(_resampled(X, trajectories, self.n_samples_), y)
         return self
 
     def predict(self, X) -> np.ndarray:
@@ -140,7 +153,7 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
         trajectories = check_trajectories(
             X, n_features=self.n_features_in_, estimator=type(self).__name__
         )
-        return self._predict_resampled(resample_trajectories(trajectories, self.n_samples_))
+        return self._predict_resampled(_resampled(X, trajectories, self.n_samples_))
 
 
 class DTWNeighborsClassifier(_EqualLengthClassifier):
@@ -205,7 +218,13 @@ class DTWNeighborsClassifier(_EqualLengthClassifier):
 
 
 class MiniRocketClassifier(_EqualLengthClassifier):
-    """MiniRocket features and a ridge classifier (sktime's ``RocketClassifier``).
+    """MiniRocket features and a ridge classifier (the pipeline of sktime's ``RocketClassifier``).
+
+    The steps are those ``RocketClassifier(rocket_transform="minirocket", use_multivariate="yes")``
+    chains: sktime's ``MiniRocketMultivariate`` transform, its features as float64, scikit-learn's
+    ``StandardScaler(with_mean=False)`` and ``RidgeClassifierCV(alphas=logspace(-3, 3, 10))``, called
+    here one after another, so the predictions are that classifier's without its conversions of the
+    feature table between the steps.
 
     Parameters
     ----------
@@ -218,9 +237,12 @@ class MiniRocketClassifier(_EqualLengthClassifier):
 
     Attributes
     ----------
-    estimator_ : sktime.classification.kernel_based.RocketClassifier
-        The multivariate MiniRocket transform, scaling, and ``RidgeClassifierCV`` over
-        ``alphas = logspace(-3, 3, 10)``.
+    transform_ : sktime.transformations.rocket.MiniRocketMultivariate
+        The fitted multivariate MiniRocket transform.
+    scaler_ : sklearn.preprocessing.StandardScaler
+        Scaling of its features (no centring), fitted on the training features.
+    ridge_ : sklearn.linear_model.RidgeClassifierCV
+        Over ``alphas = logspace(-3, 3, 10)``, on the scaled training features.
     n_samples_ : int
         Length every trajectory is resampled to (the longest training trajectory, at least 9, the
         length of MiniRocket's kernels).
@@ -229,11 +251,12 @@ class MiniRocketClassifier(_EqualLengthClassifier):
 
     Notes
     -----
-    sktime draws the kernels from numpy's global generator and sets numba's thread count for the
-    process, so fits and predictions of this class run one at a time even when folds run in
-    threads (each may use ``n_jobs`` threads itself); that keeps them reproducible. The first fit
-    in a new environment compiles sktime's numba kernels (tens of seconds); numba caches them on
-    disk for later runs.
+    sktime draws the kernels from numpy's global generator and sets numba's thread count around
+    its convolutions, so the transform's fits and convolutions run one at a time even when folds
+    run in threads (each may use ``n_jobs`` threads itself); that keeps them reproducible. The
+    scaling and the ridge fits of folds in threads run side by side. The first fit in a new
+    environment compiles sktime's numba kernels (tens of seconds); numba caches them on disk for
+    later runs.
 
     References
     ----------
@@ -256,18 +279,24 @@ class MiniRocketClassifier(_EqualLengthClassifier):
     def _fit_resampled(self, resampled: np.ndarray, y: np.ndarray) -> None:
         if not baselines_available():
             raise ImportError(_EXTRA)
-        from sktime.classification.kernel_based import RocketClassifier
+        from sktime.transformations.rocket import MiniRocketMultivariate
 
-        estimator = RocketClassifier(
-            num_kernels=self.n_kernels,
-            rocket_transform="minirocket",
-            use_multivariate="yes",
-            random_state=self.random_state,
-            n_jobs=self.n_jobs,
+        transform = MiniRocketMultivariate(
+            num_kernels=self.n_kernels, random_state=self.random_state, n_jobs=self.n_jobs
         )
         with _GLOBAL_STATE:
-            self.estimator_ = estimator.fit(resampled, y)
+            self.transform_ = transform.fit(resampled)
+        features = self._features(resampled)
+        self.scaler_ = StandardScaler(with_mean=False).fit(features)
+        self.ridge_ = RidgeClassifierCV(alphas=np.logspace(-3, 3, 10)).fit(
+            self.scaler_.transform(features), y
+        )
+
+    def _features(self, resampled: np.ndarray) -> np.ndarray:
+        """The MiniRocket features of the series, as the float64 array sktime's pipeline makes."""
+        with _GLOBAL_STATE:
+            table = self.transform_.transform(resampled)
+        return table.to_numpy(dtype=float)
 
     def _predict_resampled(self, resampled: np.ndarray) -> np.ndarray:
-        with _GLOBAL_STATE:
-            return np.asarray(self.estimator_.predict(resampled))
+        return self.ridge_.predict(self.scaler_.transform(self._features(resampled)))

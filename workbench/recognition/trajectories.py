@@ -10,7 +10,8 @@ trajectories of one sample each (so that a plain feature matrix is a valid input
 from __future__ import annotations
 
 import numbers
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -196,7 +197,9 @@ class TrajectorySet(Sequence):
     indexing with an array of positions (what ``cross_val_predict`` does for every fold) returns a
     subset that shares the pool instead of copying arrays, and the per-sensor mean and variance of any
     subset are combined from the moments of its own trajectories. A trajectory's moments depend on that
-    trajectory alone, so a training subset learns nothing from the trajectories it leaves out.
+    trajectory alone, so a training subset learns nothing from the trajectories it leaves out. Other
+    such per-trajectory arrays (:meth:`per_trajectory`) are computed once for the whole pool and shared
+    by every subset too.
 
     Parameters
     ----------
@@ -212,6 +215,8 @@ class TrajectorySet(Sequence):
         self._means = means
         self._squares = np.add.reduceat(deviation**2, pool.starts)
         self._index = np.arange(pool.n_sets)
+        self._derived: dict[Hashable, np.ndarray] = {}
+        self._derived_lock = threading.Lock()
 
     @property
     def n_features(self) -> int:
@@ -237,6 +242,7 @@ class TrajectorySet(Sequence):
             return self._pool.points[start : start + self._pool.lengths[i]]
         subset = object.__new__(TrajectorySet)
         subset._pool, subset._means, subset._squares = self._pool, self._means, self._squares
+        subset._derived, subset._derived_lock = self._derived, self._derived_lock
         subset._index = self._index[key]
         if subset._index.ndim != 1 or not len(subset._index):
             raise IndexError(f"a TrajectorySet subset needs a non-empty 1-D key; got {key!r}")
@@ -253,6 +259,32 @@ class TrajectorySet(Sequence):
         starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
         owner = np.repeat(np.arange(len(lengths), dtype=np.intp), lengths)
         return PooledTrajectories(points, starts, lengths, owner)
+
+    def per_trajectory(
+        self, key: Hashable, compute: Callable[[list[np.ndarray]], np.ndarray]
+    ) -> np.ndarray:
+        """``compute`` of the trajectories of this set, from one call on every trajectory of the pool.
+
+        Parameters
+        ----------
+        key : hashable
+            Names what ``compute`` computes: the pool's result is kept under it, shared by every
+            subset of the set (and by threads), and computed once.
+        compute : callable
+            Maps a list of trajectories to an array with one item per trajectory along its first
+            axis, each item a function of its trajectory alone (so that the items of a subset are
+            those ``compute`` gives for the subset itself).
+
+        Returns
+        -------
+        ndarray
+            The items of this set's trajectories, in its order.
+        """
+        with self._derived_lock:
+            if key not in self._derived:
+                pool = self._pool
+                self._derived[key] = compute(pool.split(pool.points))
+        return self._derived[key][self._index]
 
     def sample_moments(self) -> tuple[np.ndarray, np.ndarray]:
         """Per-sensor mean and (population) variance of all samples of the set.
