@@ -237,6 +237,11 @@ def test_anchor_profiles_bound_the_hausdorff_distance_from_below(seed, dim, n_an
     )
     full = pairwise_hausdorff(xs, ys)
     assert np.all(bounds <= full)
+    # the profiles are the extremes of each set's distances to each anchor
+    for trajectory, profile in zip(ys, anchor_profiles(pool_trajectories(ys), anchors)):
+        distances = cdist(trajectory, anchors)
+        expected = np.concatenate([distances.min(axis=0), distances.max(axis=0)])
+        np.testing.assert_allclose(profile, expected, rtol=4 * np.finfo(float).eps, atol=1e-300)
     # one anchor on a single-point set: the bound is the distance itself
     point = rng.normal(size=(1, dim))
     single = profile_bounds(
@@ -252,11 +257,19 @@ def test_exact_pair_squares_equal_the_matrix():
     xs, ys = awkward_sets(rng, 5, 3), random_sets(rng, 9, 3, walk=True)
     pool_x, pool_y = pool_trajectories(xs), pool_trajectories(ys)
     origin = common_origin(pool_x, pool_y)
-    blocks_x, blocks_y = Blocks.of(pool_x, origin, 64), Blocks.of(pool_y, origin, 64)
     rows = rng.integers(len(xs), size=40)
     cols = rng.integers(len(ys), size=40)
-    squares = exact_pair_squares(blocks_x, blocks_y, rows, cols)
+    squares = exact_pair_squares(pool_x, pool_y, origin, rows, cols)
     np.testing.assert_array_equal(np.sqrt(squares), pairwise_hausdorff(xs, ys)[rows, cols])
+    # the sets gathered as one block are those of the pool's blocks, augmented alike
+    whole, chosen = Blocks.of(pool_y, origin, 64), Blocks.of_sets(pool_y, origin, cols)
+    points = np.concatenate([ys[c] for c in cols])
+    np.testing.assert_array_equal(chosen.pool.points, points)
+    np.testing.assert_array_equal(chosen.norm, whole.norm[cols])
+    expanded = chosen.left @ chosen.right.T  # the expansion, within its cancellation error
+    np.testing.assert_allclose(
+        expanded, cdist(points, points) ** 2, atol=1e-12 * chosen.norm.max() * 1e4
+    )
 
 
 def test_neighbors_of_more_than_the_references_and_bad_anchors():

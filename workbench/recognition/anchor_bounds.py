@@ -19,14 +19,18 @@ Pattern Recognition Letters 15(1), 1994.
 from __future__ import annotations
 
 import numpy as np
+from numba.core.types import float64, int64
 from scipy.spatial.distance import cdist
+
+from workbench.grasp.kernels import array, kernel
 
 from .trajectories import PooledTrajectories
 
 __all__ = ["anchor_profiles", "choose_anchors", "pair_profile_bounds", "profile_bounds"]
 
-# points of a pool measured against the anchors at a time
-_CHUNK_POINTS = 1 << 16
+# the points of a pool and the anchors; the first point and the length of every set
+_POINTS = array(float64, 2, True)
+_INDEX = array(int64, 1, True)
 # the rounding error of the profiles and of their differences, in units of (D + 2) * eps * scale
 _ERROR_FACTOR = 8.0
 
@@ -51,31 +55,53 @@ def choose_anchors(points: np.ndarray, n_anchors: int) -> np.ndarray:
     return sample[chosen]
 
 
+@kernel(_POINTS, _INDEX, _INDEX, _POINTS, array(float64, 2), array(float64, 2))
+def _squared_extremes(points, starts, lengths, anchors, nearest, farthest):  # pragma: no cover
+    """``nearest[s, a]`` and ``farthest[s, a]``: the smallest and the largest squared distance from
+    anchor ``a`` to a point of set ``s`` (the points ``starts[s]`` to ``starts[s] + lengths[s] - 1``),
+    each summed over the coordinates in order."""
+    for s in range(starts.shape[0]):
+        for a in range(anchors.shape[0]):
+            low, high = np.inf, 0.0
+            for p in range(starts[s], starts[s] + lengths[s]):
+                total = 0.0
+                for c in range(points.shape[1]):
+                    total += (points[p, c] - anchors[a, c]) ** 2
+                low, high = min(low, total), max(high, total)
+            nearest[s, a], farthest[s, a] = low, high
+
+
 def anchor_profiles(pool: PooledTrajectories, anchors: np.ndarray) -> np.ndarray:
     """Distance from every anchor to the nearest and to the farthest point of every set.
+
+    The squared distances of one set's points to one anchor are reduced in one pass over them
+    (a compiled loop) and only the extremes are square-rooted: the square root is monotone and
+    correctly rounded, so the root of the least square is the least root.
 
     Returns
     -------
     ndarray of shape (n_sets, 2 * n_anchors)
         Nearest distances, then farthest distances.
     """
-    nearest = np.empty((pool.n_sets, len(anchors)))
-    farthest = np.empty_like(nearest)
-    ends = pool.starts + pool.lengths
-    first = 0
-    while first < pool.n_sets:
-        last = max(first + 1, int(np.searchsorted(ends, pool.starts[first] + _CHUNK_POINTS)))
-        rows = slice(int(pool.starts[first]), int(ends[last - 1]))
-        distances = cdist(pool.points[rows], anchors)
-        offsets = pool.starts[first:last] - pool.starts[first]
-        nearest[first:last] = np.minimum.reduceat(distances, offsets, axis=0)
-        farthest[first:last] = np.maximum.reduceat(distances, offsets, axis=0)
-        first = last
-    return np.hstack([nearest, farthest])
+    extremes = np.empty((pool.n_sets, 2 * len(anchors)))
+    nearest, farthest = extremes[:, : len(anchors)], extremes[:, len(anchors) :]
+    squares = np.empty((2, pool.n_sets, len(anchors)))
+    _squared_extremes(
+        np.ascontiguousarray(pool.points, dtype=np.float64),
+        pool.starts.astype(np.int64),
+        pool.lengths.astype(np.int64),
+        np.ascontiguousarray(anchors, dtype=np.float64),
+        squares[0],
+        squares[1],
+    )
+    np.sqrt(squares[0], out=nearest)
+    np.sqrt(squares[1], out=farthest)
+    return extremes
 
 
 def _rounding(rows: np.ndarray, cols: np.ndarray, n_features: int) -> float:
-    """Bound of the rounding error of a difference of profiles (distances computed by ``cdist``)."""
+    """Bound of the rounding error of a difference of profiles (roots of squared distances summed
+    over the coordinates, as :func:`anchor_profiles` computes them)."""
     scale = max(float(rows.max(initial=0.0)), float(cols.max(initial=0.0)))
     return _ERROR_FACTOR * (n_features + 2) * np.finfo(float).eps * scale
 

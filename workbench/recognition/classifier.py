@@ -15,6 +15,7 @@ trajectories in every fold.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 from scipy.spatial.distance import cdist
@@ -23,7 +24,7 @@ from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
 from sklearn.utils import check_random_state
 from sklearn.utils.validation import check_is_fitted
 
-from .hausdorff import METRICS, hausdorff_neighbors, pairwise_hausdorff
+from .hausdorff import METRICS, pairwise_hausdorff, pooled_hausdorff_neighbors
 from .hyperparameters import Boolean, Integer, OneOf, Real, Seed, check_hyperparameters
 from .knn import WEIGHTS, nearest_neighbors, neighbor_vote
 from .lpp import LocalityPreservingProjection
@@ -247,7 +248,9 @@ class TrajectoryClassifier(_NearestTrajectories):
             self.offset_ = -self.sensor_mean_ / self.sensor_scale_
         else:
             self._fit_lpp(pool.points)
-        self.embedding_ = pool.split(pool.points @ self.projection_ + self.offset_)
+        # the references pooled as the neighbour search takes them, and one view per trajectory
+        self._embedded_pool = replace(pool, points=pool.points @ self.projection_ + self.offset_)
+        self.embedding_ = pool.split(self._embedded_pool.points)
         return self
 
     def _fit_lpp(self, points: np.ndarray) -> None:
@@ -281,7 +284,9 @@ class TrajectoryClassifier(_NearestTrajectories):
 
     def _embedded_neighbors(self, embedded, k: int) -> tuple[np.ndarray, np.ndarray]:
         if self.metric == "hausdorff":  # exact neighbours without the whole distance matrix
-            return hausdorff_neighbors(embedded, self.embedding_, k, n_jobs=self.n_jobs)
+            return pooled_hausdorff_neighbors(
+                pool_trajectories(embedded), self._embedded_pool, k, n_jobs=self.n_jobs
+            )
         return super()._embedded_neighbors(embedded, k)
 
 

@@ -20,7 +20,7 @@ import numpy as np
 from joblib import Parallel, delayed, effective_n_jobs
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from .anchor_bounds import anchor_profiles, choose_anchors, pair_profile_bounds, profile_bounds
 from .set_distances import (
@@ -40,6 +40,7 @@ __all__ = [
     "mean_pairwise_distance",
     "modified_hausdorff_distance",
     "pairwise_hausdorff",
+    "pooled_hausdorff_neighbors",
 ]
 
 Metric = Literal["hausdorff", "directed_hausdorff", "modified_hausdorff", "mean_pairwise"]
@@ -58,6 +59,9 @@ _SCREEN_ANCHORS = 4
 _QUERY_CHUNK = 512
 # largest number of float64 values held by one temporary array of the mean pairwise distance
 _BLOCK_VALUES = 1 << 21
+# numpy's BLAS, found once: threadpool_limits looks for it again on every call (milliseconds, as
+# long as a neighbour search of one held-out trajectory)
+_THREADPOOLS = ThreadpoolController()
 
 
 def _mean_to_targets(
@@ -152,7 +156,7 @@ def _pairwise(
     blocks_x = Blocks.of(pool_x, origin, block_points)
     blocks_y = blocks_x if same else Blocks.of(pool_y, origin, block_points)
     # the products of blocks are small: more BLAS threads only contend; n_jobs shares the blocks
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _THREADPOOLS.limit(limits=1, user_api="blas"):
         squares = exact_hausdorff_squares(
             blocks_x, blocks_y, same=same, symmetric=metric == "hausdorff", n_jobs=n_jobs
         )
@@ -197,22 +201,34 @@ def hausdorff_neighbors(
     Y. Lin and Y. Sun, IJRR 2015, Section 3, Eqs. (1)-(3) and the kNN rule; M. L. Micó, J. Oncina and
     E. Vidal, Pattern Recognition Letters 15(1), 1994 (eliminating candidates by lower bounds).
     """
+    xs = check_trajectories(X, name="X")
+    ys = check_trajectories(Y, name="Y", n_features=xs[0].shape[1])
+    return pooled_hausdorff_neighbors(
+        pool_trajectories(xs), pool_trajectories(ys), k, n_anchors=n_anchors, n_jobs=n_jobs
+    )
+
+
+def pooled_hausdorff_neighbors(
+    pool_x: PooledTrajectories,
+    pool_y: PooledTrajectories,
+    k: int,
+    *,
+    n_anchors: int = _ANCHORS,
+    n_jobs: int | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`hausdorff_neighbors` of pooled trajectories (validated ones, see
+    :func:`~workbench.recognition.check_trajectories`), for a caller that keeps its references pooled."""
     if not isinstance(k, (int, np.integer)) or isinstance(k, bool) or k < 1:
         raise ValueError(f"k must be a positive integer; got {k!r}")
     if not isinstance(n_anchors, (int, np.integer)) or n_anchors < 1:
         raise ValueError(f"n_anchors must be a positive integer; got {n_anchors!r}")
-    xs = check_trajectories(X, name="X")
-    ys = check_trajectories(Y, name="Y", n_features=xs[0].shape[1])
-    k = min(int(k), len(ys))
-    pool_y = pool_trajectories(ys)
+    k = min(int(k), pool_y.n_sets)
     anchors = choose_anchors(pool_y.points, int(n_anchors))
-    pool_x = pool_trajectories(xs)
     profile_x = anchor_profiles(pool_x, anchors)
     profile_y = anchor_profiles(pool_y, anchors)
     origin = common_origin(pool_x, pool_y)
-    blocks_x = Blocks.of(pool_x, origin, BLOCK_POINTS)
-    blocks_y = Blocks.of(pool_y, origin, BLOCK_POINTS)
-    n_features = xs[0].shape[1]
+    n_features = pool_x.points.shape[1]
+    n_references = pool_y.n_sets
 
     # the profiles of the first anchors (the most spread out) screen all pairs, all profiles the rest
     screen = np.arange(min(_SCREEN_ANCHORS, len(anchors)))
@@ -221,13 +237,13 @@ def hausdorff_neighbors(
     def search(queries: slice) -> tuple[np.ndarray, np.ndarray]:
         bounds = profile_bounds(profile_x[queries][:, screen], profile_y[:, screen], n_features)
         # the k most promising references of every query, measured, bound the k-th distance above
-        if k < len(ys):
+        if k < n_references:
             promising = np.argpartition(bounds, k - 1, axis=1)[:, :k]
         else:
-            promising = np.broadcast_to(np.arange(len(ys)), bounds.shape)
+            promising = np.broadcast_to(np.arange(n_references), bounds.shape)
         rows = np.repeat(np.arange(len(bounds)), k)
         cols = promising.ravel()
-        values = exact_pair_squares(blocks_x, blocks_y, queries.start + rows, cols)
+        values = exact_pair_squares(pool_x, pool_y, origin, queries.start + rows, cols)
         kth = np.sqrt(values.reshape(promising.shape).max(axis=1))
         candidate = bounds <= kth[:, None]
         candidate[rows, cols] = False
@@ -237,7 +253,7 @@ def hausdorff_neighbors(
         )
         kept = fine <= kth[more_rows]
         more_rows, more_cols = more_rows[kept], more_cols[kept]
-        more = exact_pair_squares(blocks_x, blocks_y, queries.start + more_rows, more_cols)
+        more = exact_pair_squares(pool_x, pool_y, origin, queries.start + more_rows, more_cols)
         rows = np.concatenate([rows, more_rows])
         cols = np.concatenate([cols, more_cols])
         values = np.sqrt(np.concatenate([values, more]))
@@ -249,9 +265,9 @@ def hausdorff_neighbors(
         chosen = ranked[take]
         return values[chosen].reshape(-1, k), cols[chosen].reshape(-1, k)
 
-    chunks = range(0, len(xs), _QUERY_CHUNK)
+    chunks = range(0, pool_x.n_sets, _QUERY_CHUNK)
     n_workers = max(1, min(effective_n_jobs(n_jobs), len(chunks)))
-    with threadpool_limits(limits=1, user_api="blas"):  # small products: see _pairwise
+    with _THREADPOOLS.limit(limits=1, user_api="blas"):  # small products: see _pairwise
         found = Parallel(n_jobs=n_workers, prefer="threads")(
             delayed(search)(slice(start, start + _QUERY_CHUNK)) for start in chunks
         )

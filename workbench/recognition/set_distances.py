@@ -84,6 +84,22 @@ class Blocks:
     @classmethod
     def of(cls, pool: PooledTrajectories, origin: np.ndarray, block_points: int) -> Blocks:
         """Centre ``pool`` on ``origin`` and cut it into blocks of about ``block_points`` points."""
+        return cls._augmented(pool, origin, _partition(pool, block_points))
+
+    @classmethod
+    def of_sets(cls, pool: PooledTrajectories, origin: np.ndarray, sets: np.ndarray) -> Blocks:
+        """The sets ``sets`` of ``pool`` (in that order, repeats allowed) as one block, centred on
+        ``origin``: only their points are gathered and augmented."""
+        lengths = pool.lengths[sets]
+        rows = _ragged_rows(pool.starts[sets], lengths)
+        owner = np.repeat(np.arange(len(sets)), lengths)
+        chosen = PooledTrajectories(pool.points[rows], np.cumsum(lengths) - lengths, lengths, owner)
+        return cls._augmented(chosen, origin, np.array([0, len(sets)]))
+
+    @classmethod
+    def _augmented(
+        cls, pool: PooledTrajectories, origin: np.ndarray, first_set: np.ndarray
+    ) -> Blocks:
         n, dims = pool.points.shape
         left, right = np.empty((n, dims + 2)), np.empty((n, dims + 2))
         centred = np.subtract(pool.points, origin, out=left[:, :dims])
@@ -92,18 +108,7 @@ class Blocks:
         left[:, dims], left[:, dims + 1] = squares, 1.0
         right[:, dims], right[:, dims + 1] = 1.0, squares
         norm = np.maximum.reduceat(squares, pool.starts)
-        return cls(pool, left, right, norm, _partition(pool, block_points))
-
-    def subset(self, sets: np.ndarray) -> Blocks:
-        """The sets ``sets`` (in that order, repeats allowed) as one block."""
-        lengths = self.pool.lengths[sets]
-        rows = _ragged_rows(self.pool.starts[sets], lengths)
-        starts = np.cumsum(lengths) - lengths
-        owner = np.repeat(np.arange(len(sets)), lengths)
-        pool = PooledTrajectories(self.pool.points[rows], starts, lengths, owner)
-        return Blocks(
-            pool, self.left[rows], self.right[rows], self.norm[sets], np.array([0, len(sets)])
-        )
+        return cls(pool, left, right, norm, first_set)
 
     @property
     def n_blocks(self) -> int:
@@ -337,17 +342,24 @@ def exact_hausdorff_squares(
     return out
 
 
-def exact_pair_squares(x: Blocks, y: Blocks, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+def exact_pair_squares(
+    x: PooledTrajectories,
+    y: PooledTrajectories,
+    origin: np.ndarray,
+    rows: np.ndarray,
+    cols: np.ndarray,
+) -> np.ndarray:
     """Exact squared Hausdorff distances (Eq. 3) of the pairs of sets ``(rows[n], cols[n])``.
 
     Each set of ``x`` named is one block, measured against one block of all the sets of ``y`` it is
-    paired with: a single wide product whose reductions run along long rows and columns.
+    paired with (:meth:`Blocks.of_sets`, both centred on ``origin``): a single wide product whose
+    reductions run along long rows and columns. Only the points of the sets named are augmented.
     """
     out = np.empty(len(rows))
     order = np.argsort(rows, kind="stable")
     starts = np.flatnonzero(np.diff(rows[order], prepend=-1))
     for chosen in np.split(order, starts[1:]) if len(rows) else []:
-        source = x.subset(rows[chosen[:1]])
-        targets = y.subset(cols[chosen])
+        source = Blocks.of_sets(x, origin, rows[chosen[:1]])
+        targets = Blocks.of_sets(y, origin, cols[chosen])
         out[chosen] = exact_hausdorff_squares(source, targets, same=False, symmetric=True)[0]
     return out
