@@ -1,5 +1,7 @@
 """Trajectory collections: validation, pooling and the TrajectorySet used across folds."""
 
+import pickle
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -84,6 +86,8 @@ def test_per_trajectory_arrays_are_computed_once_and_equal_those_of_the_subset()
             np.stack([sets[i][-1] for i in index]),
         )
     assert calls == [len(sets)]  # the pool's, once
+    copied = pickle.loads(pickle.dumps(data[np.array([2])]))  # a set with its arrays pickles
+    np.testing.assert_array_equal(copied.per_trajectory("final", None), [sets[2][-1]])
     threaded, calls = TrajectorySet(sets), []
     together = Parallel(n_jobs=4, prefer="threads")(
         delayed(threaded[np.array([i])].per_trajectory)(

@@ -184,6 +184,11 @@ def pool_trajectories(trajectories: Sequence[np.ndarray]) -> PooledTrajectories:
     return PooledTrajectories(np.concatenate(trajectories, axis=0), starts, lengths, owner)
 
 
+_DERIVED = threading.Lock()
+"""Held while a :meth:`TrajectorySet.per_trajectory` array is looked up or computed (a module lock,
+so that the sets stay picklable)."""
+
+
 def _ragged_rows(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     """Concatenation of ``arange(s, s + n)`` for every pair of ``starts`` and ``lengths``."""
     offsets = np.cumsum(lengths) - lengths
@@ -216,7 +221,6 @@ class TrajectorySet(Sequence):
         self._squares = np.add.reduceat(deviation**2, pool.starts)
         self._index = np.arange(pool.n_sets)
         self._derived: dict[Hashable, np.ndarray] = {}
-        self._derived_lock = threading.Lock()
 
     @property
     def n_features(self) -> int:
@@ -242,7 +246,7 @@ class TrajectorySet(Sequence):
             return self._pool.points[start : start + self._pool.lengths[i]]
         subset = object.__new__(TrajectorySet)
         subset._pool, subset._means, subset._squares = self._pool, self._means, self._squares
-        subset._derived, subset._derived_lock = self._derived, self._derived_lock
+        subset._derived = self._derived
         subset._index = self._index[key]
         if subset._index.ndim != 1 or not len(subset._index):
             raise IndexError(f"a TrajectorySet subset needs a non-empty 1-D key; got {key!r}")
@@ -280,7 +284,7 @@ class TrajectorySet(Sequence):
         ndarray
             The items of this set's trajectories, in its order.
         """
-        with self._derived_lock:
+        with _DERIVED:
             if key not in self._derived:
                 pool = self._pool
                 self._derived[key] = compute(pool.split(pool.points))
