@@ -244,7 +244,10 @@ def test_the_rates_figure_names_a_method_missing_under_a_protocol():
 
 
 @needs_sktime
-@pytest.mark.parametrize("estimator", [DTWNeighborsClassifier(3), MiniRocketClassifier(840)])
+@pytest.mark.parametrize(
+    "estimator",
+    [DTWNeighborsClassifier(3), DTWNeighborsClassifier(1, window=0.2), MiniRocketClassifier(840)],
+)
 def test_folds_of_a_trajectory_set_resample_once_and_predict_as_lists(estimator, monkeypatch):
     X, y, groups = paths(7)
     data, pooled = TrajectorySet(X), []
@@ -258,9 +261,14 @@ def test_folds_of_a_trajectory_set_resample_once_and_predict_as_lists(estimator,
     monkeypatch.setattr(baselines, "resample_trajectories", counted)
     folds = list(LeaveOneGroupOut().split(X, y, groups))
     for train, test in folds:
-        on_set = clone(estimator).fit(data[train], y[train]).predict(data[test])
+        on_set = clone(estimator).fit(data[train], y[train])
         on_lists = clone(estimator).fit([X[i] for i in train], y[train])
-        np.testing.assert_array_equal(on_set, on_lists.predict([X[i] for i in test]))
+        np.testing.assert_array_equal(
+            on_set.predict(data[test]), on_lists.predict([X[i] for i in test])
+        )
+        if isinstance(estimator, DTWNeighborsClassifier):  # the envelopes taken from the pool's
+            for ours, theirs in zip(on_set._envelopes, on_lists._envelopes):
+                np.testing.assert_array_equal(ours, theirs)
     # the set resampled its whole pool once per training length, for fits and predictions alike
     lengths = {max(9, *(len(X[i]) for i in train)) for train, _ in folds}
     assert sorted(pooled) == sorted(lengths)

@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import importlib.util
 import threading
+from collections.abc import Callable, Hashable
+from functools import cached_property
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
@@ -85,15 +87,41 @@ def resample_trajectories(trajectories, n_samples: int) -> np.ndarray:
     return np.stack(out).transpose(0, 2, 1)
 
 
-def _resampled(X, trajectories: list[np.ndarray], n_samples: int) -> np.ndarray:
-    """:func:`resample_trajectories` of ``trajectories``, the validated ``X``; a
-    :class:`~workbench.recognition.TrajectorySet` resamples its pool once per length for all its
-    subsets (the folds of a protocol)."""
-    if isinstance(X, TrajectorySet):
-        return X.per_trajectory(
-            ("resampled", n_samples), lambda every: resample_trajectories(every, n_samples)
-        )
-    return resample_trajectories(trajectories, n_samples)
+class _Series:
+    """Trajectories resampled to one length, and arrays derived from each resampled series; those of
+    a :class:`~workbench.recognition.TrajectorySet` are computed once for its whole pool, for all its
+    subsets (the folds of a protocol).
+
+    Parameters
+    ----------
+    X : sequence of array-like of shape (T_i, D), or TrajectorySet
+    trajectories : list of ndarray of shape (T_i, D)
+        ``X`` validated (:func:`~workbench.recognition.check_trajectories`).
+    n_samples : int
+    """
+
+    def __init__(self, X, trajectories: list[np.ndarray], n_samples: int):
+        self._X, self._trajectories, self._n_samples = X, trajectories, n_samples
+
+    @cached_property
+    def resampled(self) -> np.ndarray:
+        """:func:`resample_trajectories` of the trajectories, shape (n, D, n_samples)."""
+        n_samples = self._n_samples
+        if isinstance(self._X, TrajectorySet):
+            return self._X.per_trajectory(
+                ("resampled", n_samples), lambda every: resample_trajectories(every, n_samples)
+            )
+        return resample_trajectories(self._trajectories, n_samples)
+
+    def derived(self, key: Hashable, compute: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+        """``compute`` of :attr:`resampled`: an array with one item per series, each a function of
+        its series alone, kept under ``key``."""
+        if isinstance(self._X, TrajectorySet):
+            n_samples = self._n_samples
+            return self._X.per_trajectory(
+                (key, n_samples), lambda every: compute(_Series(every, [], n_samples).resampled)
+            )
+        return compute(self.resampled)
 
 
 class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
@@ -103,12 +131,13 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
     # shortest series the method takes
     _min_samples = 2
 
-    def _fit_resampled(self, resampled: np.ndarray, y: np.ndarray) -> None:
-        """Fit on the training series, shape (n, D, n_samples_) (sktime's ``numpy3D``)."""
+    def _fit_resampled(self, series: _Series, y: np.ndarray) -> None:
+        """Fit on the training series, ``series.resampled`` of shape (n, D, n_samples_) (sktime's
+        ``numpy3D``)."""
         raise NotImplementedError
 
-    def _predict_resampled(self, resampled: np.ndarray) -> np.ndarray:
-        """Classes of the series, shape (n, D, n_samples_)."""
+    def _predict_resampled(self, series: _Series) -> np.ndarray:
+        """Classes of the series, ``series.resampled`` of shape (n, D, n_samples_)."""
         raise NotImplementedError
 
     def fit(self, X, y):
@@ -134,7 +163,7 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
         self.classes_ = np.unique(y)
         self.n_features_in_ = trajectories[0].shape[1]
         self.n_samples_ = max(self._min_samples, max(len(t) for t in trajectories))
-        self._fit_resampled(_resampled(X, trajectories, self.n_samples_), y)
+        self._fit_resampled(_Series(X, trajectories, self.n_samples_), y)
         return self
 
     def predict(self, X) -> np.ndarray:
@@ -153,7 +182,7 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
         trajectories = check_trajectories(
             X, n_features=self.n_features_in_, estimator=type(self).__name__
         )
-        return self._predict_resampled(_resampled(X, trajectories, self.n_samples_))
+        return self._predict_resampled(_Series(X, trajectories, self.n_samples_))
 
 
 class DTWNeighborsClassifier(_EqualLengthClassifier):
@@ -200,15 +229,22 @@ class DTWNeighborsClassifier(_EqualLengthClassifier):
         self.n_neighbors = n_neighbors
         self.window = window
 
-    def _fit_resampled(self, resampled: np.ndarray, y: np.ndarray) -> None:
-        self.references_ = np.ascontiguousarray(resampled.transpose(0, 2, 1))
+    def _fit_resampled(self, series: _Series, y: np.ndarray) -> None:
+        self.references_ = np.ascontiguousarray(series.resampled.transpose(0, 2, 1))
         self.labels_ = y
-        self._radius = band_radius(self.n_samples_, self.window)
-        self._envelopes = dtw_envelopes(self.references_, self._radius)
+        self._radius = radius = band_radius(self.n_samples_, self.window)
+        # each reference's envelopes are its own: upper and lower side by side along axis 1
+        envelopes = series.derived(
+            ("envelopes", radius),
+            lambda resampled: np.stack(
+                dtw_envelopes(np.ascontiguousarray(resampled.transpose(0, 2, 1)), radius), axis=1
+            ),
+        )
+        self._envelopes = tuple(np.ascontiguousarray(envelopes[:, side]) for side in range(2))
 
-    def _predict_resampled(self, resampled: np.ndarray) -> np.ndarray:
+    def _predict_resampled(self, series: _Series) -> np.ndarray:
         distances, indices = dtw_neighbors(
-            resampled.transpose(0, 2, 1),
+            series.resampled.transpose(0, 2, 1),
             self.references_,
             min(self.n_neighbors, len(self.references_)),
             radius=self._radius,
@@ -276,7 +312,7 @@ class MiniRocketClassifier(_EqualLengthClassifier):
         self.random_state = random_state
         self.n_jobs = n_jobs
 
-    def _fit_resampled(self, resampled: np.ndarray, y: np.ndarray) -> None:
+    def _fit_resampled(self, series: _Series, y: np.ndarray) -> None:
         if not baselines_available():
             raise ImportError(_EXTRA)
         from sktime.transformations.rocket import MiniRocketMultivariate
@@ -285,8 +321,8 @@ class MiniRocketClassifier(_EqualLengthClassifier):
             num_kernels=self.n_kernels, random_state=self.random_state, n_jobs=self.n_jobs
         )
         with _GLOBAL_STATE:
-            self.transform_ = transform.fit(resampled)
-        features = self._features(resampled)
+            self.transform_ = transform.fit(series.resampled)
+        features = self._features(series.resampled)
         self.scaler_ = StandardScaler(with_mean=False).fit(features)
         self.ridge_ = RidgeClassifierCV(alphas=np.logspace(-3, 3, 10)).fit(
             self.scaler_.transform(features), y
@@ -298,5 +334,5 @@ class MiniRocketClassifier(_EqualLengthClassifier):
             table = self.transform_.transform(resampled)
         return table.to_numpy(dtype=float)
 
-    def _predict_resampled(self, resampled: np.ndarray) -> np.ndarray:
-        return self.ridge_.predict(self.scaler_.transform(self._features(resampled)))
+    def _predict_resampled(self, series: _Series) -> np.ndarray:
+        return self.ridge_.predict(self.scaler_.transform(self._features(series.resampled)))

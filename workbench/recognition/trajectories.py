@@ -184,9 +184,9 @@ def pool_trajectories(trajectories: Sequence[np.ndarray]) -> PooledTrajectories:
     return PooledTrajectories(np.concatenate(trajectories, axis=0), starts, lengths, owner)
 
 
-_DERIVED = threading.Lock()
+_DERIVED = threading.RLock()
 """Held while a :meth:`TrajectorySet.per_trajectory` array is looked up or computed (a module lock,
-so that the sets stay picklable)."""
+so that the sets stay picklable; reentrant, as one array may be computed from another)."""
 
 
 def _ragged_rows(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
@@ -244,12 +244,16 @@ class TrajectorySet(Sequence):
             i = self._index[key]
             start = self._pool.starts[i]
             return self._pool.points[start : start + self._pool.lengths[i]]
+        index = self._index[key]
+        if index.ndim != 1 or not len(index):
+            raise IndexError(f"a TrajectorySet subset needs a non-empty 1-D key; got {key!r}")
+        return self._of_pool(index)
+
+    def _of_pool(self, index: np.ndarray) -> TrajectorySet:
+        """The trajectories ``index`` of the pool, sharing it (and its per-trajectory arrays)."""
         subset = object.__new__(TrajectorySet)
         subset._pool, subset._means, subset._squares = self._pool, self._means, self._squares
-        subset._derived = self._derived
-        subset._index = self._index[key]
-        if subset._index.ndim != 1 or not len(subset._index):
-            raise IndexError(f"a TrajectorySet subset needs a non-empty 1-D key; got {key!r}")
+        subset._derived, subset._index = self._derived, index
         return subset
 
     def pooled(self) -> PooledTrajectories:
@@ -265,7 +269,7 @@ class TrajectorySet(Sequence):
         return PooledTrajectories(points, starts, lengths, owner)
 
     def per_trajectory(
-        self, key: Hashable, compute: Callable[[list[np.ndarray]], np.ndarray]
+        self, key: Hashable, compute: Callable[[TrajectorySet], np.ndarray]
     ) -> np.ndarray:
         """``compute`` of the trajectories of this set, from one call on every trajectory of the pool.
 
@@ -275,9 +279,10 @@ class TrajectorySet(Sequence):
             Names what ``compute`` computes: the pool's result is kept under it, shared by every
             subset of the set (and by threads), and computed once.
         compute : callable
-            Maps a list of trajectories to an array with one item per trajectory along its first
-            axis, each item a function of its trajectory alone (so that the items of a subset are
-            those ``compute`` gives for the subset itself).
+            Maps the set of all the pool's trajectories to an array with one item per trajectory
+            along its first axis, each item a function of its trajectory alone (so that the items of
+            a subset are those ``compute`` gives for the subset itself). It may ask that set for
+            other per-trajectory arrays.
 
         Returns
         -------
@@ -286,8 +291,7 @@ class TrajectorySet(Sequence):
         """
         with _DERIVED:
             if key not in self._derived:
-                pool = self._pool
-                self._derived[key] = compute(pool.split(pool.points))
+                self._derived[key] = compute(self._of_pool(np.arange(self._pool.n_sets)))
         return self._derived[key][self._index]
 
     def sample_moments(self) -> tuple[np.ndarray, np.ndarray]:
