@@ -25,6 +25,7 @@ import pandas as pd
 
 from workbench.data.grasp_types import HUMAN_GRASP_TYPES, to_robot_types
 from workbench.io.glove import GLOVE_14_SENSORS
+from workbench.parallel import default_n_jobs
 from workbench.recognition import (
     BOOTSTRAP_CLUSTERS,
     METRICS,
@@ -271,7 +272,9 @@ def run(ctx) -> None:
     # a replicate or ablation keeps only the claims, which the baselines do not feed
     if ctx.replicate is not None:
         params = {**params, "baselines": False}
-    compared = estimators(params, ctx.seed) | baseline_estimators(params, ctx.seed, ctx.n_jobs)
+    # the run's workers (default: the CPUs) share the folds; joblib would read None as one thread
+    n_jobs = ctx.n_jobs or default_n_jobs()
+    compared = estimators(params, ctx.seed) | baseline_estimators(params, ctx.seed, n_jobs)
     results: dict[str, list] = {method: [] for method in compared}
     seconds: dict[str, list] = {method: [] for method in compared}
     # validated and pooled once: every protocol and method indexes the same set (and its resamplings)
@@ -283,7 +286,7 @@ def run(ctx) -> None:
                     continue
             start = time.perf_counter()
             results[method].append(
-                evaluate_protocol(estimator, data, y, groups[protocol], protocol, n_jobs=ctx.n_jobs)
+                evaluate_protocol(estimator, data, y, groups[protocol], protocol, n_jobs=n_jobs)
             )
             seconds[method].append(time.perf_counter() - start)
 

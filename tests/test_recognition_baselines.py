@@ -1,6 +1,7 @@
 """The sktime baselines (1-NN dependent DTW, MiniRocket) and the public benchmark check of the trajectory method."""
 
 import importlib.util
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -272,3 +273,21 @@ def test_folds_of_a_trajectory_set_resample_once_and_predict_as_lists(estimator,
     # the set resampled its whole pool once per training length, for fits and predictions alike
     lengths = {max(9, *(len(X[i]) for i in train)) for train, _ in folds}
     assert sorted(pooled) == sorted(lengths)
+
+
+@needs_sktime
+def test_folds_in_threads_share_a_trajectory_set_and_predict_as_one_thread():
+    """Folds fitted in threads look up and compute the set's arrays at once without waiting forever."""
+    X, y, _ = paths(8, n_per_class=60)
+    data, found = TrajectorySet(X), []
+    worker = threading.Thread(
+        target=lambda: found.append(
+            evaluate_protocol(DTWNeighborsClassifier(), data, y, None, "known_objects", n_jobs=4)
+        ),
+        daemon=True,
+    )
+    worker.start()
+    worker.join(120)
+    assert not worker.is_alive(), "the folds' threads wait on each other"
+    alone = evaluate_protocol(DTWNeighborsClassifier(), X, y, None, "known_objects", n_jobs=1)
+    np.testing.assert_array_equal(found[0].y_pred, alone.y_pred)

@@ -23,7 +23,6 @@ from __future__ import annotations
 import importlib.util
 import threading
 from collections.abc import Callable, Hashable
-from functools import cached_property
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
@@ -98,20 +97,23 @@ class _Series:
     trajectories : list of ndarray of shape (T_i, D)
         ``X`` validated (:func:`~workbench.recognition.check_trajectories`).
     n_samples : int
+
+    Attributes
+    ----------
+    resampled : ndarray of shape (n, D, n_samples)
+        :func:`resample_trajectories` of the trajectories.
     """
 
     def __init__(self, X, trajectories: list[np.ndarray], n_samples: int):
-        self._X, self._trajectories, self._n_samples = X, trajectories, n_samples
-
-    @cached_property
-    def resampled(self) -> np.ndarray:
-        """:func:`resample_trajectories` of the trajectories, shape (n, D, n_samples)."""
-        n_samples = self._n_samples
-        if isinstance(self._X, TrajectorySet):
-            return self._X.per_trajectory(
+        self._X, self._n_samples = X, n_samples
+        # every classifier reads the series: resampled (or looked up in the set) at once, so that
+        # no lock but the set's is ever held around a resampling
+        if isinstance(X, TrajectorySet):
+            self.resampled = X.per_trajectory(
                 ("resampled", n_samples), lambda every: resample_trajectories(every, n_samples)
             )
-        return resample_trajectories(self._trajectories, n_samples)
+        else:
+            self.resampled = resample_trajectories(trajectories, n_samples)
 
     def derived(self, key: Hashable, compute: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
         """``compute`` of :attr:`resampled`: an array with one item per series, each a function of
