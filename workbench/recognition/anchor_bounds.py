@@ -83,20 +83,17 @@ def anchor_profiles(pool: PooledTrajectories, anchors: np.ndarray) -> np.ndarray
     ndarray of shape (n_sets, 2 * n_anchors)
         Nearest distances, then farthest distances.
     """
-    extremes = np.empty((pool.n_sets, 2 * len(anchors)))
-    nearest, farthest = extremes[:, : len(anchors)], extremes[:, len(anchors) :]
-    squares = np.empty((2, pool.n_sets, len(anchors)))
+    nearest = np.empty((pool.n_sets, len(anchors)))
+    farthest = np.empty_like(nearest)
     _squared_extremes(
         np.ascontiguousarray(pool.points, dtype=np.float64),
         pool.starts.astype(np.int64),
         pool.lengths.astype(np.int64),
         np.ascontiguousarray(anchors, dtype=np.float64),
-        squares[0],
-        squares[1],
+        nearest,
+        farthest,
     )
-    np.sqrt(squares[0], out=nearest)
-    np.sqrt(squares[1], out=farthest)
-    return extremes
+    return np.sqrt(np.hstack([nearest, farthest]))
 
 
 def _rounding(rows: np.ndarray, cols: np.ndarray, n_features: int) -> float:
