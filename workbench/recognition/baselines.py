@@ -7,7 +7,7 @@ neighbours are found exactly, with lower-bound pruning (:mod:`workbench.recognit
 those of sktime's ``KNeighborsTimeSeriesClassifier`` with the ``dtw`` distance.
 :class:`MiniRocketClassifier` is MiniRocket: random dilated convolution kernels over all sensors,
 the share of positive values of each convolution as features, and a ridge classifier with a
-cross-validated penalty, sktime's estimator. Both take, as the interface of
+cross-validated penalty, the steps of sktime's ``RocketClassifier``. Both take, as the interface of
 :mod:`workbench.recognition`, ``X`` as a list of ``(T_i, D)`` trajectories (or a
 :class:`~workbench.recognition.TrajectorySet`), so :func:`~workbench.recognition.evaluate_protocol`
 runs them under the same protocols and folds as the paper's methods.
@@ -22,16 +22,19 @@ from __future__ import annotations
 
 import importlib.util
 import threading
+from collections.abc import Callable, Hashable
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
 from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.linear_model import RidgeClassifierCV
+from sklearn.preprocessing import StandardScaler
 from sklearn.utils.validation import check_is_fitted
 
 from .dtw import band_radius, dtw_envelopes, dtw_neighbors
 from .hyperparameters import Integer, Real, check_hyperparameters
 from .knn import neighbor_vote
-from .trajectories import check_labels, check_trajectories
+from .trajectories import TrajectorySet, check_labels, check_trajectories
 
 __all__ = [
     "DTWNeighborsClassifier",
@@ -83,6 +86,46 @@ def resample_trajectories(trajectories, n_samples: int) -> np.ndarray:
     return np.stack(out).transpose(0, 2, 1)
 
 
+class _Series:
+    """Trajectories resampled to one length, and arrays derived from each resampled series; those of
+    a :class:`~workbench.recognition.TrajectorySet` are computed once for its whole pool, for all its
+    subsets (the folds of a protocol).
+
+    Parameters
+    ----------
+    X : sequence of array-like of shape (T_i, D), or TrajectorySet
+    trajectories : list of ndarray of shape (T_i, D)
+        ``X`` validated (:func:`~workbench.recognition.check_trajectories`).
+    n_samples : int
+
+    Attributes
+    ----------
+    resampled : ndarray of shape (n, D, n_samples)
+        :func:`resample_trajectories` of the trajectories.
+    """
+
+    def __init__(self, X, trajectories: list[np.ndarray], n_samples: int):
+        self._X, self._n_samples = X, n_samples
+        # every classifier reads the series: resampled (or looked up in the set) at once, so that
+        # no lock but the set's is ever held around a resampling
+        if isinstance(X, TrajectorySet):
+            self.resampled = X.per_trajectory(
+                ("resampled", n_samples), lambda every: resample_trajectories(every, n_samples)
+            )
+        else:
+            self.resampled = resample_trajectories(trajectories, n_samples)
+
+    def derived(self, key: Hashable, compute: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+        """``compute`` of :attr:`resampled`: an array with one item per series, each a function of
+        its series alone, kept under ``key``."""
+        if isinstance(self._X, TrajectorySet):
+            n_samples = self._n_samples
+            return self._X.per_trajectory(
+                (key, n_samples), lambda every: compute(_Series(every, [], n_samples).resampled)
+            )
+        return compute(self.resampled)
+
+
 class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
     """Shared part of the baselines: resampling to the longest training trajectory."""
 
@@ -90,12 +133,13 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
     # shortest series the method takes
     _min_samples = 2
 
-    def _fit_resampled(self, resampled: np.ndarray, y: np.ndarray) -> None:
-        """Fit on the training series, shape (n, D, n_samples_) (sktime's ``numpy3D``)."""
+    def _fit_resampled(self, series: _Series, y: np.ndarray) -> None:
+        """Fit on the training series, ``series.resampled`` of shape (n, D, n_samples_) (sktime's
+        ``numpy3D``)."""
         raise NotImplementedError
 
-    def _predict_resampled(self, resampled: np.ndarray) -> np.ndarray:
-        """Classes of the series, shape (n, D, n_samples_)."""
+    def _predict_resampled(self, series: _Series) -> np.ndarray:
+        """Classes of the series, ``series.resampled`` of shape (n, D, n_samples_)."""
         raise NotImplementedError
 
     def fit(self, X, y):
@@ -121,7 +165,7 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
         self.classes_ = np.unique(y)
         self.n_features_in_ = trajectories[0].shape[1]
         self.n_samples_ = max(self._min_samples, max(len(t) for t in trajectories))
-        self._fit_resampled(resample_trajectories(trajectories, self.n_samples_), y)
+        self._fit_resampled(_Series(X, trajectories, self.n_samples_), y)
         return self
 
     def predict(self, X) -> np.ndarray:
@@ -140,7 +184,7 @@ class _EqualLengthClassifier(ClassifierMixin, BaseEstimator):
         trajectories = check_trajectories(
             X, n_features=self.n_features_in_, estimator=type(self).__name__
         )
-        return self._predict_resampled(resample_trajectories(trajectories, self.n_samples_))
+        return self._predict_resampled(_Series(X, trajectories, self.n_samples_))
 
 
 class DTWNeighborsClassifier(_EqualLengthClassifier):
@@ -187,15 +231,22 @@ class DTWNeighborsClassifier(_EqualLengthClassifier):
         self.n_neighbors = n_neighbors
         self.window = window
 
-    def _fit_resampled(self, resampled: np.ndarray, y: np.ndarray) -> None:
-        self.references_ = np.ascontiguousarray(resampled.transpose(0, 2, 1))
+    def _fit_resampled(self, series: _Series, y: np.ndarray) -> None:
+        self.references_ = np.ascontiguousarray(series.resampled.transpose(0, 2, 1))
         self.labels_ = y
-        self._radius = band_radius(self.n_samples_, self.window)
-        self._envelopes = dtw_envelopes(self.references_, self._radius)
+        self._radius = radius = band_radius(self.n_samples_, self.window)
+        # each reference's envelopes are its own: upper and lower side by side along axis 1
+        envelopes = series.derived(
+            ("envelopes", radius),
+            lambda resampled: np.stack(
+                dtw_envelopes(np.ascontiguousarray(resampled.transpose(0, 2, 1)), radius), axis=1
+            ),
+        )
+        self._envelopes = tuple(np.ascontiguousarray(envelopes[:, side]) for side in range(2))
 
-    def _predict_resampled(self, resampled: np.ndarray) -> np.ndarray:
+    def _predict_resampled(self, series: _Series) -> np.ndarray:
         distances, indices = dtw_neighbors(
-            resampled.transpose(0, 2, 1),
+            series.resampled.transpose(0, 2, 1),
             self.references_,
             min(self.n_neighbors, len(self.references_)),
             radius=self._radius,
@@ -205,7 +256,13 @@ class DTWNeighborsClassifier(_EqualLengthClassifier):
 
 
 class MiniRocketClassifier(_EqualLengthClassifier):
-    """MiniRocket features and a ridge classifier (sktime's ``RocketClassifier``).
+    """MiniRocket features and a ridge classifier (the pipeline of sktime's ``RocketClassifier``).
+
+    The steps are those ``RocketClassifier(rocket_transform="minirocket", use_multivariate="yes")``
+    chains: sktime's ``MiniRocketMultivariate`` transform, its features as float64, scikit-learn's
+    ``StandardScaler(with_mean=False)`` and ``RidgeClassifierCV(alphas=logspace(-3, 3, 10))``, called
+    here one after another, so the predictions are that classifier's without its conversions of the
+    feature table between the steps.
 
     Parameters
     ----------
@@ -218,9 +275,12 @@ class MiniRocketClassifier(_EqualLengthClassifier):
 
     Attributes
     ----------
-    estimator_ : sktime.classification.kernel_based.RocketClassifier
-        The multivariate MiniRocket transform, scaling, and ``RidgeClassifierCV`` over
-        ``alphas = logspace(-3, 3, 10)``.
+    transform_ : sktime.transformations.rocket.MiniRocketMultivariate
+        The fitted multivariate MiniRocket transform.
+    scaler_ : sklearn.preprocessing.StandardScaler
+        Scaling of its features (no centring), fitted on the training features.
+    ridge_ : sklearn.linear_model.RidgeClassifierCV
+        Over ``alphas = logspace(-3, 3, 10)``, on the scaled training features.
     n_samples_ : int
         Length every trajectory is resampled to (the longest training trajectory, at least 9, the
         length of MiniRocket's kernels).
@@ -229,11 +289,12 @@ class MiniRocketClassifier(_EqualLengthClassifier):
 
     Notes
     -----
-    sktime draws the kernels from numpy's global generator and sets numba's thread count for the
-    process, so fits and predictions of this class run one at a time even when folds run in
-    threads (each may use ``n_jobs`` threads itself); that keeps them reproducible. The first fit
-    in a new environment compiles sktime's numba kernels (tens of seconds); numba caches them on
-    disk for later runs.
+    sktime draws the kernels from numpy's global generator and sets numba's thread count around
+    its convolutions, so the transform's fits and convolutions run one at a time even when folds
+    run in threads (each may use ``n_jobs`` threads itself); that keeps them reproducible. The
+    scaling and the ridge fits of folds in threads run side by side. The first fit in a new
+    environment compiles sktime's numba kernels (tens of seconds); numba caches them on disk for
+    later runs.
 
     References
     ----------
@@ -253,21 +314,27 @@ class MiniRocketClassifier(_EqualLengthClassifier):
         self.random_state = random_state
         self.n_jobs = n_jobs
 
-    def _fit_resampled(self, resampled: np.ndarray, y: np.ndarray) -> None:
+    def _fit_resampled(self, series: _Series, y: np.ndarray) -> None:
         if not baselines_available():
             raise ImportError(_EXTRA)
-        from sktime.classification.kernel_based import RocketClassifier
+        from sktime.transformations.rocket import MiniRocketMultivariate
 
-        estimator = RocketClassifier(
-            num_kernels=self.n_kernels,
-            rocket_transform="minirocket",
-            use_multivariate="yes",
-            random_state=self.random_state,
-            n_jobs=self.n_jobs,
+        transform = MiniRocketMultivariate(
+            num_kernels=self.n_kernels, random_state=self.random_state, n_jobs=self.n_jobs
         )
         with _GLOBAL_STATE:
-            self.estimator_ = estimator.fit(resampled, y)
+            self.transform_ = transform.fit(series.resampled)
+        features = self._features(series.resampled)
+        self.scaler_ = StandardScaler(with_mean=False).fit(features)
+        self.ridge_ = RidgeClassifierCV(alphas=np.logspace(-3, 3, 10)).fit(
+            self.scaler_.transform(features), y
+        )
 
-    def _predict_resampled(self, resampled: np.ndarray) -> np.ndarray:
+    def _features(self, resampled: np.ndarray) -> np.ndarray:
+        """The MiniRocket features of the series, as the float64 array sktime's pipeline makes."""
         with _GLOBAL_STATE:
-            return np.asarray(self.estimator_.predict(resampled))
+            table = self.transform_.transform(resampled)
+        return table.to_numpy(dtype=float)
+
+    def _predict_resampled(self, series: _Series) -> np.ndarray:
+        return self.ridge_.predict(self.scaler_.transform(self._features(series.resampled)))

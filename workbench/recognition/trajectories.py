@@ -10,7 +10,8 @@ trajectories of one sample each (so that a plain feature matrix is a valid input
 from __future__ import annotations
 
 import numbers
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -183,6 +184,11 @@ def pool_trajectories(trajectories: Sequence[np.ndarray]) -> PooledTrajectories:
     return PooledTrajectories(np.concatenate(trajectories, axis=0), starts, lengths, owner)
 
 
+_DERIVED = threading.RLock()
+"""Held while a :meth:`TrajectorySet.per_trajectory` array is looked up or computed (a module lock,
+so that the sets stay picklable; reentrant, as one array may be computed from another)."""
+
+
 def _ragged_rows(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     """Concatenation of ``arange(s, s + n)`` for every pair of ``starts`` and ``lengths``."""
     offsets = np.cumsum(lengths) - lengths
@@ -196,7 +202,9 @@ class TrajectorySet(Sequence):
     indexing with an array of positions (what ``cross_val_predict`` does for every fold) returns a
     subset that shares the pool instead of copying arrays, and the per-sensor mean and variance of any
     subset are combined from the moments of its own trajectories. A trajectory's moments depend on that
-    trajectory alone, so a training subset learns nothing from the trajectories it leaves out.
+    trajectory alone, so a training subset learns nothing from the trajectories it leaves out. Other
+    such per-trajectory arrays (:meth:`per_trajectory`) are computed once for the whole pool and shared
+    by every subset too.
 
     Parameters
     ----------
@@ -212,6 +220,7 @@ class TrajectorySet(Sequence):
         self._means = means
         self._squares = np.add.reduceat(deviation**2, pool.starts)
         self._index = np.arange(pool.n_sets)
+        self._derived: dict[Hashable, np.ndarray] = {}
 
     @property
     def n_features(self) -> int:
@@ -235,11 +244,16 @@ class TrajectorySet(Sequence):
             i = self._index[key]
             start = self._pool.starts[i]
             return self._pool.points[start : start + self._pool.lengths[i]]
+        index = self._index[key]
+        if index.ndim != 1 or not len(index):
+            raise IndexError(f"a TrajectorySet subset needs a non-empty 1-D key; got {key!r}")
+        return self._of_pool(index)
+
+    def _of_pool(self, index: np.ndarray) -> TrajectorySet:
+        """The trajectories ``index`` of the pool, sharing it (and its per-trajectory arrays)."""
         subset = object.__new__(TrajectorySet)
         subset._pool, subset._means, subset._squares = self._pool, self._means, self._squares
-        subset._index = self._index[key]
-        if subset._index.ndim != 1 or not len(subset._index):
-            raise IndexError(f"a TrajectorySet subset needs a non-empty 1-D key; got {key!r}")
+        subset._derived, subset._index = self._derived, index
         return subset
 
     def pooled(self) -> PooledTrajectories:
@@ -253,6 +267,32 @@ class TrajectorySet(Sequence):
         starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
         owner = np.repeat(np.arange(len(lengths), dtype=np.intp), lengths)
         return PooledTrajectories(points, starts, lengths, owner)
+
+    def per_trajectory(
+        self, key: Hashable, compute: Callable[[TrajectorySet], np.ndarray]
+    ) -> np.ndarray:
+        """``compute`` of the trajectories of this set, from one call on every trajectory of the pool.
+
+        Parameters
+        ----------
+        key : hashable
+            Names what ``compute`` computes: the pool's result is kept under it, shared by every
+            subset of the set (and by threads), and computed once.
+        compute : callable
+            Maps the set of all the pool's trajectories to an array with one item per trajectory
+            along its first axis, each item a function of its trajectory alone (so that the items of
+            a subset are those ``compute`` gives for the subset itself). It may ask that set for
+            other per-trajectory arrays.
+
+        Returns
+        -------
+        ndarray
+            The items of this set's trajectories, in its order.
+        """
+        with _DERIVED:
+            if key not in self._derived:
+                self._derived[key] = compute(self._of_pool(np.arange(self._pool.n_sets)))
+        return self._derived[key][self._index]
 
     def sample_moments(self) -> tuple[np.ndarray, np.ndarray]:
         """Per-sensor mean and (population) variance of all samples of the set.
