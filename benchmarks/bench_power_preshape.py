@@ -28,14 +28,15 @@ demonstrated one), for comparison.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import trimesh
 
-from analyses.thumb_constrained_planning import PARAMETERS
 from workbench.data.grasp_types import HUMAN_TO_ROBOT
 from workbench.geometry import make_object
+from workbench.report.study import load_study_module
 from workbench.sim import BARRETT_BH8, GraspWorld, SimObject
 from workbench.sim.grasp_types import grasp_type
 from workbench.sim.kinematics import finger_frames, wrist_from_thumb
@@ -44,6 +45,11 @@ from workbench.sim.thumb_search import search_placement
 
 POWER = grasp_type("power")
 PREFLEXIONS = np.radians(np.arange(0.0, 141.0, 5.0))
+
+#: The study's parameters (its objects' dimensions), read from the script in analyses/.
+PARAMETERS = load_study_module(
+    "thumb_constrained_planning", Path(__file__).resolve().parents[1]
+).PARAMETERS
 
 
 def _finger_clearances(world: GraspWorld, finger: str, wrist: np.ndarray) -> str:
