@@ -25,7 +25,6 @@ import pandas as pd
 
 from workbench.data.grasp_types import HUMAN_GRASP_TYPES, to_robot_types
 from workbench.io.glove import GLOVE_14_SENSORS
-from workbench.parallel import default_n_jobs
 from workbench.recognition import (
     BOOTSTRAP_CLUSTERS,
     METRICS,
@@ -273,7 +272,7 @@ def run(ctx) -> None:
     if ctx.replicate is not None:
         params = {**params, "baselines": False}
     # the run's workers (default: the CPUs) share the folds; joblib would read None as one thread
-    n_jobs = ctx.n_jobs or default_n_jobs()
+    n_jobs = ctx.workers
     compared = estimators(params, ctx.seed) | baseline_estimators(params, ctx.seed, n_jobs)
     results: dict[str, list] = {method: [] for method in compared}
     seconds: dict[str, list] = {method: [] for method in compared}

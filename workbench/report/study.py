@@ -169,6 +169,14 @@ class StudyContext:
         }
         return merged
 
+    @property
+    def workers(self) -> int:
+        """Local workers of this run: ``n_jobs``, else the default (:func:`~workbench.parallel.default_n_jobs`).
+
+        For a study that hands them to a library reading ``None`` as one (joblib, scikit-learn).
+        """
+        return self.n_jobs or default_n_jobs()
+
     def map(self, func: Callable[[Any], Any], items: Iterable[Any], desc: str) -> list[Any]:
         """The parallel map with this run's ``n_jobs`` and ``scheduler``."""
         return parallel_map(func, items, n_jobs=self.n_jobs, scheduler=self.scheduler, desc=desc)
@@ -335,7 +343,7 @@ class StudyContext:
                 None if self.started is None else round(time.perf_counter() - self.started, 3)
             ),
             "cores": os.cpu_count(),
-            "n_jobs": self.n_jobs or default_n_jobs(),
+            "n_jobs": self.workers,
         }
         if self.scheduler:
             record["scheduler"] = self.scheduler
