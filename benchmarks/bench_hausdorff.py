@@ -9,10 +9,12 @@ Run from the repository root::
 For every kind of data it prints the data, the number of pairs of sets, and the median over the
 repeats of three computations run side by side on one BLAS thread: the loop of
 ``scipy.spatial.distance.directed_hausdorff`` (both directions, every distinct pair), our
-``pairwise_hausdorff``, and the floor, the squared-distance products alone: for the same pairs of
-blocks, ``‖x‖² + ‖y‖² - 2 X Yᵀ`` as one matrix product of the augmented points
+``pairwise_hausdorff``, and the floor of a BLAS-blocked computation, which needs every point-to-point
+squared distance: for all pairs of blocks of about 1024 points of whole sets,
+``‖x‖² + ‖y‖² - 2 X Yᵀ`` as one matrix product of the augmented points
 ``[x, ‖x‖², 1] · [-2y, 1, ‖y‖²]ᵀ`` (cheaper than the product and two broadcast additions), with no
-reduction. The kinds:
+reduction. ``pairwise_hausdorff`` scans with early breaks instead, so it may take less than the
+floor. The kinds:
 
 (a) the recognition study's trajectories of ``glove-default`` (read by the study's own
     ``_trajectory``), raw (14 sensors) and in the study's LPP embedding (3-D, which the classifier
@@ -24,7 +26,7 @@ reduction. The kinds:
 
 ``--neighbors N`` times ``hausdorff_neighbors`` (k = 5, two threads) for N synthetic glove-like
 trajectories of 50-150 samples of 14 sensors (``bench_recognition.synthetic_glove``) against N
-others, and prints the share of pairs measured exactly.
+others, and prints the share of pairs scanned (exactly, or until they exceed a k-th distance).
 """
 
 from __future__ import annotations
@@ -40,13 +42,14 @@ from bench_recognition import synthetic_glove
 from scipy.spatial.distance import directed_hausdorff as scipy_directed_hausdorff
 from threadpoolctl import threadpool_limits
 
-import workbench.recognition.set_distances as set_distances
+import workbench.recognition.hausdorff as hausdorff
 from workbench.data.dataset import Dataset
 from workbench.recognition import hausdorff_neighbors, pairwise_hausdorff, pool_trajectories
-from workbench.recognition.set_distances import BLOCK_POINTS, Blocks, common_origin
 from workbench.report.study import load_study_module
 
 REPEATS = 3
+# points per block of the floor's products: one product of two blocks stays within a core's cache
+BLOCK_POINTS = 1024
 
 
 def scipy_loop(xs: list[np.ndarray], ys: list[np.ndarray] | None) -> np.ndarray:
@@ -63,18 +66,32 @@ def scipy_loop(xs: list[np.ndarray], ys: list[np.ndarray] | None) -> np.ndarray:
     return out
 
 
+def augmented_blocks(points: np.ndarray, starts: np.ndarray, origin: np.ndarray) -> list:
+    """``[x, ‖x‖², 1]`` and ``[-2x, 1, ‖x‖²]`` of the centred points, in blocks of whole sets of
+    about ``BLOCK_POINTS`` points."""
+    centred = points - origin
+    squares = np.einsum("ij,ij->i", centred, centred)[:, None]
+    ones = np.ones_like(squares)
+    left = np.hstack([centred, squares, ones])
+    right = np.hstack([-2.0 * centred, ones, squares])
+    boundaries = np.arange(0, len(points), BLOCK_POINTS)
+    cuts = np.unique(starts[np.searchsorted(starts, boundaries, side="right") - 1])
+    edges = np.append(cuts, len(points))
+    return [(left[a:b], right[a:b]) for a, b in zip(edges[:-1], edges[1:])]
+
+
 def products_floor(xs: list[np.ndarray], ys: list[np.ndarray] | None) -> None:
-    """The squared-distance products of the pairs of blocks ``pairwise_hausdorff`` computes."""
+    """The squared-distance products of all pairs of blocks (each unordered pair once for a set
+    against itself), without any reduction: what a BLAS-blocked computation cannot do without."""
     same = ys is None
     pool_x = pool_trajectories(xs)
     pool_y = pool_x if same else pool_trajectories(ys)
-    origin = common_origin(pool_x) if same else common_origin(pool_x, pool_y)
-    x = Blocks.of(pool_x, origin, BLOCK_POINTS)
-    y = x if same else Blocks.of(pool_y, origin, BLOCK_POINTS)
-    for row in range(x.n_blocks):
-        left = x.left[x.rows(row)]
-        for col in range(row if same else 0, y.n_blocks):
-            left @ y.right[y.rows(col)].T
+    origin = np.concatenate([pool_x.points, pool_y.points]).mean(axis=0)
+    x = augmented_blocks(pool_x.points, pool_x.starts, origin)
+    y = x if same else augmented_blocks(pool_y.points, pool_y.starts, origin)
+    for row, (left, _) in enumerate(x):
+        for _, right in y[row if same else 0 :]:
+            left @ right.T
 
 
 def side_by_side(label: str, xs: list[np.ndarray], ys: list[np.ndarray] | None = None) -> None:
@@ -157,24 +174,24 @@ def bench_neighbors(n: int, n_jobs: int) -> None:
     trajectories = synthetic_glove(2 * n, seed=3, lengths=(50, 150))[0]
     queries, references = trajectories[:n], trajectories[n:]
     measured = [0]
-    exact = set_distances.exact_hausdorff_squares
+    exact = hausdorff.pair_squares
 
     def counting(*args, **kwargs):
         out = exact(*args, **kwargs)
         measured[0] += out.size
         return out
 
-    set_distances.exact_hausdorff_squares = counting
+    hausdorff.pair_squares = counting
     try:
         with threadpool_limits(1):
             start = time.perf_counter()
             hausdorff_neighbors(queries, references, 5, n_jobs=n_jobs)
             elapsed = time.perf_counter() - start
     finally:
-        set_distances.exact_hausdorff_squares = exact
+        hausdorff.pair_squares = exact
     print(
         f"hausdorff_neighbors: {n} x {n} glove-like trajectories (50-150 samples x 14 sensors), "
-        f"k = 5, n_jobs={n_jobs}: {elapsed:.1f} s, pairs measured exactly "
+        f"k = 5, n_jobs={n_jobs}: {elapsed:.1f} s, pairs scanned "
         f"{measured[0]} ({measured[0] / n / n:.2%})"
     )
 

@@ -19,7 +19,7 @@ from workbench.recognition import (
     pool_trajectories,
 )
 from workbench.recognition.anchor_bounds import anchor_profiles, choose_anchors, profile_bounds
-from workbench.recognition.set_distances import Blocks, common_origin, exact_pair_squares
+from workbench.recognition.early_break import BOUND_MARGIN, pair_squares, scan_ordered
 
 
 def random_sets(rng, n, dim=3, low=1, high=60, walk=False):
@@ -55,13 +55,15 @@ def test_self_matrix_on_trajectories_matches_scipy_and_is_symmetric():
     assert np.all(np.diag(matrix) == 0)
 
 
-def test_values_do_not_depend_on_pruning_or_threads():
+def test_values_do_not_depend_on_threads_or_the_matrix_around_them():
     rng = np.random.default_rng(4)
     xs = random_sets(rng, 30, 3, low=20, high=200, walk=True)
     reference = pairwise_hausdorff(xs)
-    for block_points in (1, 50, 200, 5000):
-        np.testing.assert_array_equal(pairwise_hausdorff(xs, block_points=block_points), reference)
     np.testing.assert_array_equal(pairwise_hausdorff(xs, n_jobs=2), reference)
+    np.testing.assert_array_equal(pairwise_hausdorff(xs, xs, n_jobs=2), reference)
+    # other pivots (the bounds every scan starts at) change nothing
+    for chosen in (slice(0, 9), slice(3, 30, 2), slice(None, None, -1)):
+        np.testing.assert_array_equal(pairwise_hausdorff(xs[chosen]), reference[chosen][:, chosen])
 
 
 def test_point_order_is_irrelevant_and_rigid_motions_preserve_distances():
@@ -157,8 +159,6 @@ def test_bad_arguments():
     sets = [np.zeros((2, 2))]
     with pytest.raises(ValueError, match="metric"):
         pairwise_hausdorff(sets, metric="frechet")
-    with pytest.raises(ValueError, match="block_points"):
-        pairwise_hausdorff(sets, block_points=0)
     with pytest.raises(ValueError, match="k must"):
         hausdorff_neighbors(sets, sets, 0)
 
@@ -186,18 +186,19 @@ def awkward_sets(rng, n, dim):
 
 
 @settings(deadline=None, max_examples=30)
-@given(seed=st.integers(0, 2**32 - 1), dim=st.integers(1, 14), block_points=st.integers(1, 300))
-def test_awkward_sets_equal_scipy(seed, dim, block_points):
-    """Exact (the very numbers of scipy) where the expansion ‖x‖² + ‖y‖² - 2x·y loses digits."""
+@given(seed=st.integers(0, 2**32 - 1), dim=st.integers(1, 14))
+def test_awkward_sets_equal_scipy(seed, dim):
+    """Exact (the very numbers of scipy) on duplicates, single points and sets far apart in scale,
+    where bounds through pivot sets are tight or far from the values."""
     rng = np.random.default_rng(seed)
     xs, ys = awkward_sets(rng, 4, dim), awkward_sets(rng, 3, dim)
     for a, b in ((xs, None), (xs, ys)):
         expected = scipy_matrix(a, a if b is None else b)
-        found = pairwise_hausdorff(a, b, block_points=block_points)
+        found = pairwise_hausdorff(a, b)
         np.testing.assert_array_equal(found, expected)
         directed = np.array([[scipy_directed(p, q)[0] for q in (a if b is None else b)] for p in a])
         np.testing.assert_array_equal(
-            pairwise_hausdorff(a, b, metric="directed_hausdorff", block_points=block_points),
+            pairwise_hausdorff(a, b, metric="directed_hausdorff"),
             directed,
         )
 
@@ -252,24 +253,36 @@ def test_anchor_profiles_bound_the_hausdorff_distance_from_below(seed, dim, n_an
     np.testing.assert_allclose(single, pairwise_hausdorff([point], ys), rtol=1e-12)
 
 
-def test_exact_pair_squares_equal_the_matrix():
+def test_pair_squares_from_floors_and_below_ceilings_are_exact():
     rng = np.random.default_rng(11)
     xs, ys = awkward_sets(rng, 5, 3), random_sets(rng, 9, 3, walk=True)
-    pool_x, pool_y = pool_trajectories(xs), pool_trajectories(ys)
-    origin = common_origin(pool_x, pool_y)
-    rows = rng.integers(len(xs), size=40)
-    cols = rng.integers(len(ys), size=40)
-    squares = exact_pair_squares(pool_x, pool_y, origin, rows, cols)
-    np.testing.assert_array_equal(np.sqrt(squares), pairwise_hausdorff(xs, ys)[rows, cols])
-    # the sets gathered as one block are those of the pool's blocks, augmented alike
-    whole, chosen = Blocks.of(pool_y, origin, 64), Blocks.of_sets(pool_y, origin, cols)
-    points = np.concatenate([ys[c] for c in cols])
-    np.testing.assert_array_equal(chosen.pool.points, points)
-    np.testing.assert_array_equal(chosen.norm, whole.norm[cols])
-    expanded = chosen.left @ chosen.right.T  # the expansion, within its cancellation error
-    np.testing.assert_allclose(
-        expanded, cdist(points, points) ** 2, atol=1e-12 * chosen.norm.max() * 1e4
+    scan_x, scan_y = scan_ordered(pool_trajectories(xs)), scan_ordered(pool_trajectories(ys))
+    # the scan order keeps every set's points, reordered
+    for points, start, length in zip(xs, scan_x.starts, scan_x.lengths):
+        np.testing.assert_array_equal(
+            np.sort(scan_x.points[start : start + length], axis=0), np.sort(points, axis=0)
+        )
+    rows = rng.integers(len(xs), size=60)
+    cols = rng.integers(len(ys), size=60)
+    expected = pairwise_hausdorff(xs, ys)[rows, cols]
+    squares = pair_squares(scan_x, scan_y, rows, cols)
+    np.testing.assert_array_equal(np.sqrt(squares), expected)
+    directed = np.array([scipy_directed(xs[r], ys[c])[0] for r, c in zip(rows, cols)])
+    np.testing.assert_array_equal(
+        np.sqrt(pair_squares(scan_x, scan_y, rows, cols, symmetric=False, n_jobs=2)), directed
     )
+    # a floor at or below the value changes nothing, one at the value itself included
+    for floors in (squares * rng.uniform(0, 1, 60), squares * (1 - BOUND_MARGIN), squares):
+        found = pair_squares(scan_x, scan_y, rows, cols, floors=floors)
+        np.testing.assert_array_equal(found, squares)
+    # below its ceiling a pair is exact; above it, any value in (ceiling, value]
+    ceilings = squares * rng.choice([0.5, 1.0, 2.0], 60)
+    found = pair_squares(scan_x, scan_y, rows, cols, ceilings=ceilings)
+    below = squares <= ceilings
+    np.testing.assert_array_equal(found[below], squares[below])
+    assert np.all(found[~below] > ceilings[~below])
+    assert np.all(found[~below] <= squares[~below])
+    assert (~below).sum() > 10
 
 
 def test_neighbors_of_more_than_the_references_and_bad_anchors():

@@ -3,13 +3,11 @@
 Time is ignored: a trajectory is the set of its samples, so two demonstrations of one grasp at different
 speeds are at distance zero when they pass through the same postures.
 
-:func:`pairwise_hausdorff` computes a whole distance matrix exactly: the squared distances between
-all points of blocks of whole trajectories are matrix products (BLAS), reduced per trajectory, and
-the few points that can attain each distance are measured again from their coordinates
-(:mod:`~workbench.recognition.set_distances`), so that the values are those of
-``scipy.spatial.distance.directed_hausdorff``. :func:`hausdorff_neighbors` finds the nearest
-trajectories without most of the matrix, from bounds given by a few landmark samples of every
-trajectory.
+:func:`pairwise_hausdorff` computes a whole distance matrix exactly, by early-break scans that
+start from lower bounds given by a few pivot trajectories (:mod:`~workbench.recognition.early_break`);
+the values are those of ``scipy.spatial.distance.directed_hausdorff``. :func:`hausdorff_neighbors`
+finds the nearest trajectories without most of the matrix, from bounds given by a few landmark
+samples of every trajectory.
 """
 
 from __future__ import annotations
@@ -20,16 +18,9 @@ import numpy as np
 from joblib import Parallel, delayed, effective_n_jobs
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
-from threadpoolctl import ThreadpoolController
 
 from .anchor_bounds import anchor_profiles, choose_anchors, pair_profile_bounds, profile_bounds
-from .set_distances import (
-    BLOCK_POINTS,
-    Blocks,
-    common_origin,
-    exact_hausdorff_squares,
-    exact_pair_squares,
-)
+from .early_break import BOUND_MARGIN, all_pair_squares, pair_squares, scan_ordered
 from .trajectories import PooledTrajectories, check_trajectories, pool_trajectories
 
 __all__ = [
@@ -59,9 +50,6 @@ _SCREEN_ANCHORS = 4
 _QUERY_CHUNK = 512
 # largest number of float64 values held by one temporary array of the mean pairwise distance
 _BLOCK_VALUES = 1 << 21
-# numpy's BLAS, found once: threadpool_limits looks for it again on every call (milliseconds, as
-# long as a neighbour search of one held-out trajectory)
-_THREADPOOLS = ThreadpoolController()
 
 
 def _mean_to_targets(
@@ -89,7 +77,6 @@ def pairwise_hausdorff(
     Y=None,
     *,
     metric: Metric = "hausdorff",
-    block_points: int = BLOCK_POINTS,
     n_jobs: int | None = None,
 ) -> np.ndarray:
     """Distances between every trajectory of ``X`` and every trajectory of ``Y``, as point sets.
@@ -107,12 +94,9 @@ def pairwise_hausdorff(
         the modified Hausdorff distance of [2]_. ``"mean_pairwise"``: the mean distance over all pairs of
         points, the alternative mentioned in Section 3 of [1]_. The last two look at every point and
         cost :math:`O(N_X \\log T_Y)` and :math:`O(N_X T_Y)` per target.
-    block_points : int, default 1024
-        Points per block of whole trajectories whose distances to another block are one matrix
-        product (the Hausdorff metrics); it changes the speed, never the values.
     n_jobs : int, optional
-        Threads sharing the pairs of blocks of the Hausdorff metrics (joblib convention: ``None`` is
-        one, ``-1`` all cores). The values do not depend on it.
+        Threads sharing the pairs of the Hausdorff metrics (joblib convention: ``None`` is one,
+        ``-1`` all cores). The values do not depend on it.
 
     Returns
     -------
@@ -127,19 +111,13 @@ def pairwise_hausdorff(
     """
     if metric not in METRICS:
         raise ValueError(f"metric must be one of {METRICS}; got {metric!r}")
-    if not isinstance(block_points, (int, np.integer)) or block_points < 1:
-        raise ValueError(f"block_points must be a positive integer; got {block_points!r}")
     xs = check_trajectories(X, name="X")
     ys = None if Y is None else check_trajectories(Y, name="Y", n_features=xs[0].shape[1])
-    return _pairwise(xs, ys, metric, int(block_points), n_jobs)
+    return _pairwise(xs, ys, metric, n_jobs)
 
 
 def _pairwise(
-    xs: list[np.ndarray],
-    ys: list[np.ndarray] | None,
-    metric: str,
-    block_points: int,
-    n_jobs: int | None,
+    xs: list[np.ndarray], ys: list[np.ndarray] | None, metric: str, n_jobs: int | None
 ) -> np.ndarray:
     """:func:`pairwise_hausdorff` on validated trajectories (``ys=None``: ``xs`` against itself)."""
     same = ys is None
@@ -152,15 +130,13 @@ def _pairwise(
         forward = _mean_to_targets(pool_x, ys, nearest=True)
         backward = forward if same else _mean_to_targets(pool_y, xs, nearest=True)
         return np.maximum(forward, backward.T)
-    origin = common_origin(pool_x) if same else common_origin(pool_x, pool_y)
-    blocks_x = Blocks.of(pool_x, origin, block_points)
-    blocks_y = blocks_x if same else Blocks.of(pool_y, origin, block_points)
-    # the products of blocks are small: more BLAS threads only contend; n_jobs shares the blocks
-    with _THREADPOOLS.limit(limits=1, user_api="blas"):
-        squares = exact_hausdorff_squares(
-            blocks_x, blocks_y, same=same, symmetric=metric == "hausdorff", n_jobs=n_jobs
-        )
-    return np.sqrt(squares)
+    scan_x = scan_ordered(pool_x)
+    scan_y = scan_x if same else scan_ordered(pool_y)
+    if metric == "hausdorff":
+        return np.sqrt(all_pair_squares(scan_x, None if same else scan_y, n_jobs=n_jobs))
+    rows, cols = (index.ravel() for index in np.indices((pool_x.n_sets, pool_y.n_sets)))
+    squares = pair_squares(scan_x, scan_y, rows, cols, symmetric=False, n_jobs=n_jobs)
+    return np.sqrt(squares.reshape(pool_x.n_sets, pool_y.n_sets))
 
 
 def hausdorff_neighbors(
@@ -175,8 +151,9 @@ def hausdorff_neighbors(
     (:mod:`~workbench.recognition.anchor_bounds`). The profiles of the first few anchors screen
     every pair; each query's ``k`` most promising references by that bound are measured exactly;
     their ``k``-th distance bounds the answer from above, and only the references whose bounds from
-    the screening anchors and then from all anchors do not exceed it are measured too, in batches of pairs of
-    about equal lengths (:func:`~workbench.recognition.set_distances.exact_pair_squares`).
+    the screening anchors and then from all anchors do not exceed it are measured too. Every scan
+    starts at its pair's bound, and the scans of the latter stop once they exceed the ``k``-th
+    distance (:func:`~workbench.recognition.early_break.pair_squares`).
 
     Parameters
     ----------
@@ -226,7 +203,7 @@ def pooled_hausdorff_neighbors(
     anchors = choose_anchors(pool_y.points, int(n_anchors))
     profile_x = anchor_profiles(pool_x, anchors)
     profile_y = anchor_profiles(pool_y, anchors)
-    origin = common_origin(pool_x, pool_y)
+    scan_x, scan_y = scan_ordered(pool_x), scan_ordered(pool_y)
     n_features = pool_x.points.shape[1]
     n_references = pool_y.n_sets
 
@@ -243,8 +220,11 @@ def pooled_hausdorff_neighbors(
             promising = np.broadcast_to(np.arange(n_references), bounds.shape)
         rows = np.repeat(np.arange(len(bounds)), k)
         cols = promising.ravel()
-        values = exact_pair_squares(pool_x, pool_y, origin, queries.start + rows, cols)
-        kth = np.sqrt(values.reshape(promising.shape).max(axis=1))
+        values = pair_squares(
+            scan_x, scan_y, queries.start + rows, cols, floors=_floors(bounds[rows, cols])
+        )
+        kth_squared = values.reshape(promising.shape).max(axis=1)
+        kth = np.sqrt(kth_squared)
         candidate = bounds <= kth[:, None]
         candidate[rows, cols] = False
         more_rows, more_cols = np.nonzero(candidate)
@@ -253,7 +233,15 @@ def pooled_hausdorff_neighbors(
         )
         kept = fine <= kth[more_rows]
         more_rows, more_cols = more_rows[kept], more_cols[kept]
-        more = exact_pair_squares(pool_x, pool_y, origin, queries.start + more_rows, more_cols)
+        # a reference farther than the k-th distance is never chosen: its scan may stop there
+        more = pair_squares(
+            scan_x,
+            scan_y,
+            queries.start + more_rows,
+            more_cols,
+            floors=_floors(fine[kept]),
+            ceilings=kth_squared[more_rows],
+        )
         rows = np.concatenate([rows, more_rows])
         cols = np.concatenate([cols, more_cols])
         values = np.sqrt(np.concatenate([values, more]))
@@ -267,13 +255,18 @@ def pooled_hausdorff_neighbors(
 
     chunks = range(0, pool_x.n_sets, _QUERY_CHUNK)
     n_workers = max(1, min(effective_n_jobs(n_jobs), len(chunks)))
-    with _THREADPOOLS.limit(limits=1, user_api="blas"):  # small products: see _pairwise
-        found = Parallel(n_jobs=n_workers, prefer="threads")(
-            delayed(search)(slice(start, start + _QUERY_CHUNK)) for start in chunks
-        )
+    found = Parallel(n_jobs=n_workers, prefer="threads")(
+        delayed(search)(slice(start, start + _QUERY_CHUNK)) for start in chunks
+    )
     distances = np.concatenate([d for d, _ in found])
     indices = np.concatenate([i for _, i in found])
     return distances, indices
+
+
+def _floors(bounds: np.ndarray) -> np.ndarray:
+    """Squared lower bounds of distances, lowered by the margin of
+    :data:`~workbench.recognition.early_break.BOUND_MARGIN`, for the scans to start at."""
+    return np.square(np.maximum(bounds, 0.0) * (1.0 - BOUND_MARGIN))
 
 
 def _single_pair(X, Y, metric: Metric) -> float:
