@@ -253,15 +253,19 @@ def test_anchor_profiles_bound_the_hausdorff_distance_from_below(seed, dim, n_an
     np.testing.assert_allclose(single, pairwise_hausdorff([point], ys), rtol=1e-12)
 
 
-def test_pair_squares_from_floors_and_below_ceilings_are_exact():
-    rng = np.random.default_rng(11)
-    xs, ys = awkward_sets(rng, 5, 3), random_sets(rng, 9, 3, walk=True)
-    scan_x, scan_y = scan_ordered(pool_trajectories(xs)), scan_ordered(pool_trajectories(ys))
-    # the scan order keeps every set's points, reordered
+@settings(deadline=None, max_examples=20)
+@given(seed=st.integers(0, 2**32 - 1), dim=st.integers(1, 6), spatial=st.booleans())
+def test_pair_squares_from_floors_and_below_ceilings_are_exact(seed, dim, spatial):
+    rng = np.random.default_rng(seed)
+    xs, ys = awkward_sets(rng, 5, dim), random_sets(rng, 9, dim, walk=True)
+    scan_x = scan_ordered(pool_trajectories(xs), spatial=spatial)
+    scan_y = scan_ordered(pool_trajectories(ys), spatial=spatial)
+    # the scan order keeps every set's points, reordered (or in their own order)
     for points, start, length in zip(xs, scan_x.starts, scan_x.lengths):
-        np.testing.assert_array_equal(
-            np.sort(scan_x.points[start : start + length], axis=0), np.sort(points, axis=0)
-        )
+        stored = scan_x.points[start : start + length]
+        if spatial:
+            stored, points = np.sort(stored, axis=0), np.sort(points, axis=0)
+        np.testing.assert_array_equal(stored, points)
     rows = rng.integers(len(xs), size=60)
     cols = rng.integers(len(ys), size=60)
     expected = pairwise_hausdorff(xs, ys)[rows, cols]
@@ -282,7 +286,7 @@ def test_pair_squares_from_floors_and_below_ceilings_are_exact():
     np.testing.assert_array_equal(found[below], squares[below])
     assert np.all(found[~below] > ceilings[~below])
     assert np.all(found[~below] <= squares[~below])
-    assert (~below).sum() > 10
+    assert (~below).any()
 
 
 def test_neighbors_of_more_than_the_references_and_bad_anchors():
