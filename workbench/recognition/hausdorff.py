@@ -203,8 +203,9 @@ def pooled_hausdorff_neighbors(
     anchors = choose_anchors(pool_y.points, int(n_anchors))
     profile_x = anchor_profiles(pool_x, anchors)
     profile_y = anchor_profiles(pool_y, anchors)
-    # the samples in time order: each query is measured against few references, so a spatial
-    # order of every reference would cost more than it saves (it would for sets in random order)
+    # the samples in their own (time) order: each query is measured against few references, and a
+    # k-d order of every reference cost more than it saved on trajectories (sets stored in random
+    # order are scanned more slowly, with the same results)
     scan_x, scan_y = scan_ordered(pool_x, spatial=False), scan_ordered(pool_y, spatial=False)
     n_features = pool_x.points.shape[1]
     n_references = pool_y.n_sets
