@@ -62,6 +62,8 @@ _ROWS_PER_TASK = 16
 _POINTS = array(float64, 2, True)
 _INDEX = array(int64, 1, True)
 _VALUES = array(float64, 1, True)
+# a pool as the kernels take it: points, first point and length of every set
+_POOL = (_POINTS, _INDEX, _INDEX)
 
 
 def scan_ordered(pool: PooledTrajectories, *, spatial: bool = True) -> PooledTrajectories:
@@ -107,7 +109,9 @@ def _nearest_below(xs, i, ys, y0, yn, start, cmax):  # pragma: no cover
     at the first ``j`` closer than ``cmax`` (squared), else ``(min, j)``, the nearest one.
 
     The squared distances of two points at a time are summed side by side, two independent
-    chains of additions (each in coordinate order), and then looked at in turn."""
+    chains of additions (each in coordinate order), and then looked at in turn. The two chains
+    are written out here and in :func:`_directed`: a helper returning both made the scans
+    1.4-1.8 times slower."""
     cmin = np.inf
     nearest = start
     for step in range(0, yn, 2):
@@ -168,62 +172,39 @@ def _directed(xs, x0, xn, ys, y0, yn, floor, ceiling):  # pragma: no cover
 
 
 @helper
-def _pair(xs, x0, xn, ys, y0, yn, floor, ceiling, symmetric):  # pragma: no cover
+def _pair(
+    xs, x_starts, x_lengths, a, ys, y_starts, y_lengths, b, floor, ceiling, symmetric
+):  # pragma: no cover
+    """The squared distance of set ``a`` of ``xs`` and set ``b`` of ``ys`` (as :func:`_directed`)."""
+    x0, xn, y0, yn = x_starts[a], x_lengths[a], y_starts[b], y_lengths[b]
     value = _directed(xs, x0, xn, ys, y0, yn, floor, ceiling)
     if symmetric and value <= ceiling:
         value = _directed(ys, y0, yn, xs, x0, xn, value, ceiling)
     return value
 
 
-@kernel(
-    _POINTS,
-    _INDEX,
-    _INDEX,
-    _POINTS,
-    _INDEX,
-    _INDEX,
-    _INDEX,
-    _INDEX,
-    _VALUES,
-    _VALUES,
-    boolean,
-    array(float64, 1),
-)
+@kernel(*_POOL, *_POOL, _INDEX, _INDEX, _VALUES, _VALUES, boolean, array(float64, 1))
 def _listed_pairs(
     xs, x_starts, x_lengths, ys, y_starts, y_lengths, rows, cols, floors, ceilings, symmetric, out
 ):  # pragma: no cover
     """``out[n]``: the squared distance of the sets ``rows[n]`` of ``xs`` and ``cols[n]`` of ``ys``."""
     for n in range(rows.shape[0]):
-        a, b = rows[n], cols[n]
         out[n] = _pair(
             xs,
-            x_starts[a],
-            x_lengths[a],
+            x_starts,
+            x_lengths,
+            rows[n],
             ys,
-            y_starts[b],
-            y_lengths[b],
+            y_starts,
+            y_lengths,
+            cols[n],
             floors[n],
             ceilings[n],
             symmetric,
         )
 
 
-@kernel(
-    _POINTS,
-    _INDEX,
-    _INDEX,
-    _POINTS,
-    _INDEX,
-    _INDEX,
-    _POINTS,
-    _POINTS,
-    _POINTS,
-    _INDEX,
-    boolean,
-    int64,
-    int64,
-    array(float64, 2),
-)
+@kernel(*_POOL, *_POOL, _POINTS, _POINTS, _POINTS, _INDEX, boolean, int64, int64, array(float64, 2))
 def _seeded_rows(
     xs,
     x_starts,
@@ -260,11 +241,13 @@ def _seeded_rows(
                         bound = gap
                 value = _pair(
                     xs,
-                    x_starts[a],
-                    x_lengths[a],
+                    x_starts,
+                    x_lengths,
+                    a,
                     ys,
-                    y_starts[b],
-                    y_lengths[b],
+                    y_starts,
+                    y_lengths,
+                    b,
                     bound * bound,
                     np.inf,
                     True,
