@@ -351,7 +351,6 @@ def all_pair_squares(
     same = y is None
     y = x if same else y
     pivots = np.unique(np.linspace(0, y.n_sets - 1, min(_PIVOTS, y.n_sets)).astype(np.int64))
-
     pivot_of = np.full(y.n_sets, -1, dtype=np.int64)
     pivot_of[pivots] = np.arange(len(pivots))
 
