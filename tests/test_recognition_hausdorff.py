@@ -61,6 +61,9 @@ def test_values_do_not_depend_on_threads_or_the_matrix_around_them():
     reference = pairwise_hausdorff(xs)
     np.testing.assert_array_equal(pairwise_hausdorff(xs, n_jobs=2), reference)
     np.testing.assert_array_equal(pairwise_hausdorff(xs, xs, n_jobs=2), reference)
+    # more threads than cores, each writing both halves of its rows' pairs
+    many = random_sets(rng, 90, 3, low=1, high=40, walk=True)
+    np.testing.assert_array_equal(pairwise_hausdorff(many, n_jobs=6), scipy_matrix(many, many))
     # other pivots (the bounds every scan starts at) change nothing
     for chosen in (slice(0, 9), slice(3, 30, 2), slice(None, None, -1)):
         np.testing.assert_array_equal(pairwise_hausdorff(xs[chosen]), reference[chosen][:, chosen])
