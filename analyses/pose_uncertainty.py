@@ -436,7 +436,12 @@ def run(ctx) -> None:
     )
     params = ctx.parameters(PARAMETERS)
     names = list(params["objects"])
-    selected = ctx.map(partial(plan_and_select, params=params), names, desc="planner and selection")
+    # the planner's contact queries and the nominal executions grow with an object's faces: the
+    # costliest objects start first, so that no long one starts last while the other workers wait
+    costs = [len(_object(name, params).mesh.faces) for name in names]
+    selected = ctx.map(
+        partial(plan_and_select, params=params), names, desc="planner and selection", costs=costs
+    )
     planner = pd.DataFrame([counts for _, counts in selected])
     ctx.table(
         "planner",

@@ -9,6 +9,7 @@ import textwrap
 
 import numpy as np
 import psutil
+import pytest
 from conftest import local_dask_scheduler, marked_pids, survivors_of_kill
 
 from workbench.parallel import parallel_map
@@ -31,6 +32,23 @@ def test_serial_and_process_runs_agree():
 def test_empty_and_single_item():
     assert parallel_map(seeded_work, [], n_jobs=2) == []
     assert parallel_map(seeded_work, ITEMS[:1], n_jobs=2) == [seeded_work(ITEMS[0])]
+
+
+def test_costliest_items_start_first_and_results_stay_in_item_order():
+    started = []
+
+    def work(item):
+        started.append(item[0])
+        return seeded_work(item)
+
+    costs = [5, 1, 9, 1, 3, 9, 0, 2, 7, 1, 4, 6]
+    found = parallel_map(work, ITEMS, n_jobs=1, costs=costs)
+    assert found == [seeded_work(item) for item in ITEMS]
+    # by cost, largest first; equal costs in item order
+    assert started == [2, 5, 8, 11, 0, 10, 4, 7, 1, 3, 9, 6]
+    assert parallel_map(seeded_work, ITEMS, n_jobs=2, costs=costs) == found
+    with pytest.raises(ValueError, match="one value per item"):
+        parallel_map(seeded_work, ITEMS, n_jobs=1, costs=costs[:-1])
 
 
 def test_local_cluster_gives_the_local_results(monkeypatch):

@@ -73,6 +73,7 @@ def parallel_map(
     scheduler: str | None = None,
     desc: str = "working",
     batch_size: int | str = "auto",
+    costs: Sequence[float] | None = None,
 ) -> list[R]:
     """Apply ``func`` to every item, in parallel, with a progress bar.
 
@@ -93,17 +94,41 @@ def parallel_map(
         Label of the progress bar.
     batch_size
         Items per task sent to a local worker (joblib's ``batch_size``).
+    costs
+        Estimated cost of every item, in any unit: the items are sent out costliest first (the
+        longest-processing-time rule, whose finish time is within 4/3 of the best schedule's;
+        Graham 1969), so that a long item does not start last while the other workers wait. Equal
+        costs keep item order. The results do not depend on it.
 
     Returns
     -------
     list
         ``[func(item) for item in items]``, in item order.
+
+    References
+    ----------
+    R. L. Graham, "Bounds on multiprocessing timing anomalies", SIAM J. Applied Mathematics 17(2), 1969.
     """
-    return list(
-        parallel_imap(
-            func, items, n_jobs=n_jobs, scheduler=scheduler, desc=desc, batch_size=batch_size
-        )
+    items = list(items)
+    order = list(range(len(items)))
+    if costs is not None:
+        if len(costs) != len(items):
+            raise ValueError(
+                f"costs must give one value per item: {len(costs)} for {len(items)} items"
+            )
+        order = sorted(order, key=lambda i: -costs[i])
+    results = parallel_imap(
+        func,
+        [items[i] for i in order],
+        n_jobs=n_jobs,
+        scheduler=scheduler,
+        desc=desc,
+        batch_size=batch_size,
     )
+    out: list = [None] * len(items)
+    for i, result in zip(order, results):
+        out[i] = result
+    return out
 
 
 def parallel_imap(

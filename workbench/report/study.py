@@ -177,9 +177,18 @@ class StudyContext:
         """
         return self.n_jobs or default_n_jobs()
 
-    def map(self, func: Callable[[Any], Any], items: Iterable[Any], desc: str) -> list[Any]:
-        """The parallel map with this run's ``n_jobs`` and ``scheduler``."""
-        return parallel_map(func, items, n_jobs=self.n_jobs, scheduler=self.scheduler, desc=desc)
+    def map(
+        self,
+        func: Callable[[Any], Any],
+        items: Iterable[Any],
+        desc: str,
+        costs: Sequence[float] | None = None,
+    ) -> list[Any]:
+        """The parallel map with this run's ``n_jobs`` and ``scheduler`` (``costs``: see
+        :func:`~workbench.parallel.parallel_map`)."""
+        return parallel_map(
+            func, items, n_jobs=self.n_jobs, scheduler=self.scheduler, desc=desc, costs=costs
+        )
 
     def map_recordings(
         self,
