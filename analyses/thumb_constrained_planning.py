@@ -462,15 +462,26 @@ def run(ctx) -> None:
     ].assign(robot_type=params["robustness_grasp_type"])
     keys = ["object", "grasp_type", "robot_type"]
     searches = pd.concat([pairs, robust]).drop_duplicates(keys).reset_index(drop=True)
+    # the searches' contact queries grow with an object's faces: the costliest start first
+    faces = {name: len(_object(name, params).mesh.faces) for name in set(searches.object)}
     found = ctx.map(
         partial(_search, params=params),
         [(r.object, r.robot_type, _point(r), _direction(r)) for _, r in searches.iterrows()],
         desc="thumb-constrained searches",
+        costs=[faces[name] for name in searches.object],
     )
     by_key = {tuple(r[keys]): res for (_, r), res in zip(searches.iterrows(), found)}
     names = sorted(set(pairs.object))
     baselines = dict(
-        zip(names, ctx.map(partial(_baseline, params=params), names, desc="unconstrained baseline"))
+        zip(
+            names,
+            ctx.map(
+                partial(_baseline, params=params),
+                names,
+                desc="unconstrained baseline",
+                costs=[faces[name] for name in names],
+            ),
+        )
     )
 
     thumb = BARRETT_BH8.thumb
