@@ -13,7 +13,8 @@ Outputs (``reports/thumb_constrained_planning/``)
     ``best_grasps.csv`` (per object and robot grasp type: candidates evaluated,
     those at a thumb flexion where the palm touches among them, best epsilon,
     time and thumb distance to the demonstration, for the thumb-constrained
-    search and the unconstrained baseline),
+    search and the unconstrained baseline, and the best epsilon of the baseline
+    of the pair's robot grasp type),
     ``stability_by_family.csv`` (per robot grasp family: the share of searches
     whose best grasp is stable, and why their candidates were rejected, with
     the penetrations of the preshaped hand apart),
@@ -42,13 +43,18 @@ from workbench.report.claims import AtLeast, Claim, Measured, outcome_sentence
 from workbench.report.replicates import Ablation
 from workbench.sim import (
     BARRETT_BH8,
+    UNCONSTRAINED,
     QualitySettings,
     SearchGrid,
+    SearchResult,
     SimObject,
+    closes_like_baseline,
+    grasp_type,
     size_robustness,
     thumb_constrained_search,
     thumb_position_robustness,
     unconstrained_search,
+    with_palm_rule,
 )
 from workbench.sim.closing import PALM_TOL
 from workbench.sim.demonstration import body_prefix, demonstrated_placement, placement_errors
@@ -259,13 +265,49 @@ def _search(item: tuple[str, str, np.ndarray, np.ndarray], params: dict):
     )
 
 
-def _baseline(name: str, params: dict):
+def _baseline(item: tuple[str, str | None], params: dict) -> SearchResult:
+    """The unconstrained baseline of an object (type None), or its baseline of one robot grasp type.
+
+    A type's baseline closes the type's fingers from its spread preshape and keeps
+    its palm rule, with the wrist anywhere on the baseline's rays: the same search
+    as the thumb-constrained one but for the demonstrated thumb placement (the
+    second-stage spread search of sphere types is not repeated).
+    """
+    name, robot_type = item
+    gtype = UNCONSTRAINED if robot_type is None else grasp_type(robot_type)
     return unconstrained_search(
         _object(name, params),
         n_directions=params["baseline_directions"],
         n_rolls=params["baseline_rolls"],
+        spreads_deg=(np.degrees(gtype.spread),),
+        gtype=gtype,
         settings=_settings(params),
     )
+
+
+def _baselines(ctx, names: list[str], types: list[tuple[str, str]], params: dict, faces: dict):
+    """The unconstrained baseline of every object and the baseline of every (object, robot type).
+
+    A type that closes the hand as the unconstrained baseline does (power and
+    precision: every finger from spread 0) only adds its palm rule, so its
+    baseline is the unconstrained one judged by that rule (:func:`with_palm_rule`);
+    the others (sphere types, lateral pinch) are searched, in one map with the
+    unconstrained baselines, largest mesh first.
+    """
+    searched = [key for key in types if not closes_like_baseline(key[1])]
+    items = [(name, None) for name in names] + searched
+    found = ctx.map(
+        partial(_baseline, params=params),
+        items,
+        desc="baselines",
+        costs=[faces[name] for name, _ in items],
+    )
+    unconstrained = dict(zip(names, found[: len(names)]))
+    by_type = dict(zip(searched, found[len(names) :]))
+    for name, robot_type in types:
+        if (name, robot_type) not in by_type:
+            by_type[name, robot_type] = with_palm_rule(unconstrained[name], robot_type)
+    return unconstrained, by_type
 
 
 def _robustness(
@@ -309,13 +351,21 @@ def recovery_table(placements: pd.DataFrame, catalog: pd.DataFrame, truth: dict)
     return table.assign(**dict(zip(names, errors)))
 
 
+def _best_epsilon(result: SearchResult) -> float:
+    return np.nan if result.best is None else result.best["epsilon"]
+
+
 def best_table(
-    pairs: pd.DataFrame, results: list, baselines: dict, baseline_offsets: list[float]
+    pairs: pd.DataFrame,
+    results: list,
+    baselines: dict,
+    type_baselines: dict,
+    baseline_offsets: list[float],
 ) -> pd.DataFrame:
-    """Per object and grasp type: the thumb-constrained search beside the unconstrained baseline."""
+    """Per object and grasp type: the thumb-constrained search beside the unconstrained and the type's baseline."""
     rows = []
     for (_, pair), result, baseline_offset in zip(pairs.iterrows(), results, baseline_offsets):
-        base = baselines[pair.object]
+        base, typed = baselines[pair.object], type_baselines[pair.object, pair.robot_type]
         rows.append(
             {
                 "object": pair.object,
@@ -325,8 +375,11 @@ def best_table(
                 **result.summary(),
                 "baseline_n_evaluated": base.n_evaluated,
                 "baseline_s": base.elapsed_s,
-                "baseline_best_epsilon": np.nan if base.best is None else base.best["epsilon"],
+                "baseline_best_epsilon": _best_epsilon(base),
                 "baseline_thumb_offset_mm": 1e3 * baseline_offset,
+                "type_baseline_searched": not closes_like_baseline(pair.robot_type),
+                "type_baseline_n_valid": int((typed.candidates["status"] == "ok").sum()),
+                "type_baseline_best_epsilon": _best_epsilon(typed),
             }
         )
     table = pd.DataFrame(rows)
@@ -391,6 +444,33 @@ def summary(
     )
 
 
+def _within(best: pd.DataFrame, baseline: str, share: float = 0.8) -> pd.Series:
+    """Per pair: the constrained best epsilon is at least ``share`` of a baseline's (no valid grasp: 0)."""
+    return best["best_epsilon"].fillna(0.0) >= share * best[baseline].fillna(0.0)
+
+
+def _pair_list(best: pd.DataFrame, mask: pd.Series) -> str:
+    return ", ".join(best.loc[mask, "label"]) or "none"
+
+
+def baseline_split(best: pd.DataFrame) -> str:
+    """How much of the gap to the unconstrained baseline is the thumb placement and how much the grasp type."""
+    near_any, near_type = (
+        _within(best, "baseline_best_epsilon"),
+        _within(best, "type_baseline_best_epsilon"),
+    )
+    return (
+        f"The constrained best ε is within 80 % of the unconstrained baseline's for {int(near_any.sum())} of "
+        f"{len(best)} pairs, and within 80 % of the baseline of the pair's own robot grasp type (its fingers, "
+        f"spread preshape and palm rule, the wrist anywhere on the baseline's rays) for {int(near_type.sum())}: "
+        f"the gap to the unconstrained baseline is the grasp type's for {int((near_type & ~near_any).sum())} "
+        f"pairs ({_pair_list(best, near_type & ~near_any)}); the thumb placement costs ε beyond the type's "
+        f"baseline for {int((~near_type).sum())} ({_pair_list(best, ~near_type)}). The type's baseline finds "
+        f"no valid grasp for "
+        f"{_pair_list(best, best['type_baseline_best_epsilon'].isna())}."
+    )
+
+
 def discussion(
     best: pd.DataFrame,
     recovery: pd.DataFrame,
@@ -417,6 +497,7 @@ def discussion(
         f"for the baseline, which finds the higher ε in {baseline_wins:.0%} of the pairs. The constrained best "
         f"grasp keeps its thumb {best['thumb_offset_mm'].median():.1f} mm (median) from the demonstrated "
         f"placement; the baseline's thumb lands {best['baseline_thumb_offset_mm'].median():.0f} mm away. "
+        f"{baseline_split(best)} "
         f"Stable best grasps per grasp family: {_family_text(families)}. Power types also close the hand at "
         f"the thumb flexions between grid values at which the palm touches "
         f"({best['n_palm_contact'].sum()} candidates); "
@@ -471,17 +552,12 @@ def run(ctx) -> None:
         costs=[faces[name] for name in searches.object],
     )
     by_key = {tuple(r[keys]): res for (_, r), res in zip(searches.iterrows(), found)}
-    names = sorted(set(pairs.object))
-    baselines = dict(
-        zip(
-            names,
-            ctx.map(
-                partial(_baseline, params=params),
-                names,
-                desc="unconstrained baseline",
-                costs=[faces[name] for name in names],
-            ),
-        )
+    baselines, type_baselines = _baselines(
+        ctx,
+        sorted(set(pairs.object)),
+        sorted(set(zip(pairs.object, pairs.robot_type))),
+        params,
+        faces,
     )
 
     thumb = BARRETT_BH8.thumb
@@ -497,12 +573,15 @@ def run(ctx) -> None:
         for _, r in pairs.iterrows()
     ]
     results = [by_key[tuple(r[keys])] for _, r in pairs.iterrows()]
-    best = best_table(pairs, results, baselines, offsets)
+    best = best_table(pairs, results, baselines, type_baselines, offsets)
     ctx.table(
         "best_grasps",
         best.drop(columns="label"),
         "Best grasp per object and robot grasp type (Table 2 of paper 003), thumb-constrained search beside "
-        "the unconstrained baseline: candidates evaluated, best epsilon, time, thumb distance to the demonstration",
+        "the unconstrained baseline (candidates evaluated, best epsilon, time, thumb distance to the demonstration) "
+        "and the baseline of the pair's robot grasp type (its fingers, spread preshape and palm rule, the wrist on "
+        "the baseline's rays; searched, or the unconstrained baseline judged by the palm rule where the type "
+        "closes the hand the same way)",
     )
     families = stability_by_family(
         best,

@@ -18,6 +18,7 @@ from workbench.sim import (
     SearchGrid,
     SearchResult,
     SimObject,
+    closes_like_baseline,
     grasp_quality,
     grasp_type,
     search_placement,
@@ -25,6 +26,7 @@ from workbench.sim import (
     thumb_constrained_search,
     thumb_position_robustness,
     unconstrained_search,
+    with_palm_rule,
     wrist_from_thumb,
 )
 from workbench.sim.kinematics import finger_frames
@@ -202,6 +204,24 @@ def test_baseline_planner_reports_candidates_and_thumb_distance(sphere):
     assert result.best["epsilon"] > 0
     offsets = c["thumb_offset_m"].dropna()
     assert len(offsets) and (offsets >= 0).all() and (offsets <= 2 * RADIUS + 1e-3).all()
+
+
+@pytest.mark.parametrize("name", ["power", "precision"])
+def test_the_baseline_under_a_palm_rule_is_the_baseline_searched_with_that_type(sphere, name):
+    grid = {"n_directions": 6, "n_rolls": 3, "standoffs_m": (0.0, 0.01)}
+    unconstrained = unconstrained_search(sphere, **grid)
+    judged = with_palm_rule(unconstrained, name)
+    searched = unconstrained_search(sphere, gtype=name, **grid)
+    pd.testing.assert_frame_equal(judged.candidates, searched.candidates)
+    assert judged.grasp_type == name
+    # the rule rejects some of the unconstrained baseline's valid grasps, and only those
+    rejected = judged.candidates["status"] == GRASP_TYPES[name].palm_rejection
+    assert 0 < rejected.sum() < (unconstrained.candidates["status"] == "ok").sum()
+    assert (judged.candidates.loc[rejected, "epsilon"] == 0).all()
+
+
+def test_only_types_closing_every_finger_from_spread_zero_close_like_the_baseline():
+    assert {name for name in GRASP_TYPES if closes_like_baseline(name)} == {"power", "precision"}
 
 
 def test_robustness_at_zero_error_reproduces_the_plan(precision, sphere):

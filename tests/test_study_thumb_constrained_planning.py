@@ -64,6 +64,17 @@ def test_best_grasps_and_counts(report):
     assert (best.loc[palm, "n_palm_contact"] > 0).all()
     assert (best.n_valid <= best.n_evaluated).all() and (best.n_stable <= best.n_valid).all()
     assert (best.baseline_n_evaluated <= 12).all()
+    # each pair's type baseline is searched where the type closes the hand otherwise than the
+    # unconstrained one; elsewhere it is that baseline under the palm rule, which it cannot beat
+    spread_or_pinch = best.robot_grasp_type.str.endswith("sphere") | (
+        best.robot_grasp_type == "lateral_pinch"
+    )
+    assert (best.type_baseline_searched == spread_or_pinch).all()
+    judged = best[~spread_or_pinch]
+    assert (
+        judged.type_baseline_best_epsilon.fillna(0) <= judged.baseline_best_epsilon.fillna(0)
+    ).all()
+    assert (best.type_baseline_n_valid <= 12).all()
     # the constrained thumb stays on the demonstration; the unconstrained one does not
     assert best.thumb_offset_mm.median() < 1.0
     assert best.baseline_thumb_offset_mm.median() > 5 * best.thumb_offset_mm.median()

@@ -24,7 +24,13 @@ Modules, from the description of the hand to the studies' building blocks:
   the execution at the nominal pose).
 """
 
-from workbench.sim.baseline import UNCONSTRAINED, approach_directions, unconstrained_search
+from workbench.sim.baseline import (
+    UNCONSTRAINED,
+    approach_directions,
+    closes_like_baseline,
+    unconstrained_search,
+    with_palm_rule,
+)
 from workbench.sim.closing import (
     ClosedGrasp,
     Contacts,
@@ -90,6 +96,7 @@ __all__ = [
     "approach_until_contact",
     "close_finger",
     "close_hand",
+    "closes_like_baseline",
     "convex_pieces",
     "dynamic_close",
     "finger_frames",
@@ -110,5 +117,6 @@ __all__ = [
     "thumb_position_robustness",
     "thumb_tip_transform",
     "unconstrained_search",
+    "with_palm_rule",
     "wrist_from_thumb",
 ]

@@ -67,8 +67,10 @@ __all__ = [
     "UNCONSTRAINED",
     "approach_directions",
     "approach_start",
+    "closes_like_baseline",
     "principal_directions",
     "unconstrained_search",
+    "with_palm_rule",
 ]
 
 #: Grasp type of the baseline: the hand's thumb, every finger closing, no palm rule.
@@ -323,3 +325,53 @@ def unconstrained_search(
     elapsed = time.perf_counter() - start
     frame = pd.concat(frames, ignore_index=True)
     return SearchResult(rank_candidates(frame), gtype.name, elapsed)
+
+
+def closes_like_baseline(gtype: str | GraspType, hand: HandSpec = BARRETT_BH8) -> bool:
+    """Whether a grasp type closes the hand as :data:`UNCONSTRAINED` does, so that only its palm rule differs.
+
+    That is: the hand's thumb, every other finger, and the spread preshape 0 of
+    :func:`unconstrained_search`'s default ``spreads_deg``. For such a type, the
+    baseline searched with it (``gtype=gtype``) closes every candidate of the
+    unconstrained one the same way and only judges it by the palm rule
+    (:func:`with_palm_rule`).
+    """
+    gtype = grasp_type(gtype)
+    thumb = gtype.thumb_finger(hand)
+    others = tuple(f for f in hand.finger_names if f != thumb)
+    return thumb == hand.thumb and gtype.closing_fingers(hand) == others and gtype.spread == 0.0
+
+
+def with_palm_rule(result: SearchResult, gtype: str | GraspType) -> SearchResult:
+    """An unconstrained baseline's candidates judged by a grasp type's palm rule, ranked again.
+
+    A power type must touch the palm, a precision type must not (paper 003,
+    Sec. 5.1); valid candidates that break the rule get the status and the zero
+    quality :func:`~workbench.sim.scoring.grasp_record` gives them. For a type
+    that :func:`closes_like_baseline`, this is the candidate table of
+    ``unconstrained_search(..., gtype=gtype)`` on the same object and grid,
+    without closing the hand again.
+
+    Parameters
+    ----------
+    result
+        Result of :func:`unconstrained_search` with the default :data:`UNCONSTRAINED` type.
+    gtype
+        The grasp type whose palm rule applies.
+
+    Returns
+    -------
+    SearchResult
+        Candidates in the search's own order (direction, roll, spread, standoff), ranked.
+    """
+    gtype = grasp_type(gtype)
+    candidates = result.candidates.sort_values(
+        ["direction", "roll_deg", "spread_deg", "standoff_m"], kind="stable"
+    ).drop(columns="rank")
+    broken = (candidates["status"] == "ok") & ~candidates["palm_contact"].map(gtype.palm_ok)
+    candidates.loc[broken, "status"] = gtype.palm_rejection
+    candidates.loc[broken, ["epsilon", "volume"]] = 0.0
+    candidates.loc[broken, ["force_closure", "stable"]] = False
+    return SearchResult(
+        rank_candidates(candidates.reset_index(drop=True)), gtype.name, result.elapsed_s
+    )

@@ -68,6 +68,11 @@ class GraspType:
         """Whether a grasp with (or without) palm contact obeys the palm rule."""
         return self.palm == "any" or (self.palm == "required") == bool(palm_contact)
 
+    @property
+    def palm_rejection(self) -> str:
+        """Status of a grasp that breaks the palm rule: ``"palm_required"`` or ``"palm_forbidden"``."""
+        return "palm_required" if self.palm == "required" else "palm_forbidden"
+
     def thumb_finger(self, hand) -> str:
         """The thumb finger on ``hand``."""
         return self.thumb or hand.thumb

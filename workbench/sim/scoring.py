@@ -98,7 +98,7 @@ def grasp_status(closed: ClosedGrasp, gtype: GraspType, settings: QualitySetting
     if closed.penetration > settings.penetration_tol:
         return "penetration"
     if not gtype.palm_ok(closed.palm_contact):
-        return "palm_required" if gtype.palm == "required" else "palm_forbidden"
+        return gtype.palm_rejection
     return "ok"
 
 

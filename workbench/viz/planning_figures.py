@@ -72,22 +72,35 @@ def planner_comparison(table: pd.DataFrame) -> Figure:
     ----------
     table
         One row per object and grasp type with ``label``, ``best_epsilon``,
-        ``baseline_best_epsilon``, ``thumb_offset_mm`` and ``baseline_thumb_offset_mm``.
+        ``baseline_best_epsilon``, ``type_baseline_best_epsilon`` (the baseline of the
+        row's robot grasp type), ``thumb_offset_mm`` and ``baseline_thumb_offset_mm``.
     """
     fig = Figure(figsize=(9, 6), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
     x = np.arange(len(table))
-    for ax, (ours, theirs, label) in zip(
-        axes,
-        (
-            ("best_epsilon", "baseline_best_epsilon", "best epsilon"),
-            ("thumb_offset_mm", "baseline_thumb_offset_mm", "thumb to demonstration (mm)"),
+    bars = {
+        "best epsilon": (
+            ("best_epsilon", "thumb-constrained (003)", "tab:blue"),
+            ("type_baseline_best_epsilon", "same grasp type, thumb anywhere", "tab:olive"),
+            ("baseline_best_epsilon", "unconstrained (002 Fig. 7)", "tab:gray"),
         ),
-    ):
-        ax.bar(x - 0.2, table[ours], 0.4, label="thumb-constrained (003)")
-        ax.bar(x + 0.2, table[theirs], 0.4, color="tab:gray", label="unconstrained (002 Fig. 7)")
+        "thumb to demonstration (mm)": (
+            ("thumb_offset_mm", "thumb-constrained (003)", "tab:blue"),
+            ("baseline_thumb_offset_mm", "unconstrained (002 Fig. 7)", "tab:gray"),
+        ),
+    }
+    for ax, (label, series) in zip(axes, bars.items()):
+        width = 0.8 / len(series)
+        for k, (column, name, color) in enumerate(series):
+            ax.bar(
+                x + (k - (len(series) - 1) / 2) * width,
+                table[column],
+                width,
+                color=color,
+                label=name,
+            )
         ax.set_ylabel(label)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, ncol=len(series), loc="lower left", bbox_to_anchor=(0.0, 1.0))
     axes[1].set_xticks(
         x, table["label"], rotation=60, ha="right", rotation_mode="anchor", fontsize=7
     )
