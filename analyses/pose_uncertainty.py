@@ -64,12 +64,10 @@ from workbench.report.replicates import Ablation
 from workbench.sim import (
     BARRETT_BH8,
     UNCONSTRAINED,
-    DynamicsSettings,
     QualitySettings,
     SimObject,
     Thresholds,
-    pose_uncertainty,
-    simulate_grasp,
+    pose_uncertainty_sweep,
     unconstrained_search,
 )
 from workbench.sim.execution_clearance import clear_grasps, grasp_descriptors
@@ -488,20 +486,27 @@ def run(ctx) -> None:
     errors, quality, thresholds = distribution(params), _quality(params), Thresholds()
     margin = np.radians(params["open_margin_deg"])
     seeds = np.random.SeedSequence(ctx.seed).spawn(len(grasps))
+    results = pose_uncertainty_sweep(
+        [
+            (
+                _object(g.object, params),
+                planned_grasp(g, UNCONSTRAINED).dynamic(BARRETT_BH8, margin),
+            )
+            for _, g in grasps.iterrows()
+        ],
+        errors,
+        params["n_samples"],
+        seeds=[np.random.default_rng(seed) for seed in seeds],
+        quality=quality,
+        thresholds=thresholds,
+        # a dynamic simulation's contact work grows with the object's faces, as the planner's
+        costs=[costs[names.index(name)] for name in grasps["object"]],
+        n_traced=params["n_recorded"],
+        n_jobs=ctx.n_jobs,
+        scheduler=ctx.scheduler,
+    )
     samples, rows = [], []
-    for (_, g), seed in zip(grasps.iterrows(), seeds):
-        dynamic = planned_grasp(g, UNCONSTRAINED).dynamic(BARRETT_BH8, margin)
-        result = pose_uncertainty(
-            _object(g.object, params),
-            dynamic,
-            errors,
-            params["n_samples"],
-            seed=np.random.default_rng(seed),
-            quality=quality,
-            thresholds=thresholds,
-            n_jobs=ctx.n_jobs,
-            scheduler=ctx.scheduler,
-        )
+    for (_, g), result in zip(grasps.iterrows(), results):
         samples.append(result.samples.reset_index().assign(label=g.label, object=g.object))
         rows.append(
             {
@@ -565,7 +570,6 @@ def run(ctx) -> None:
     ctx.text(overview(summary, comparison, params, ctx.claims_frame))
     ctx.text(discussion(summary, comparison, planner, undefined, params))
 
-    settings = DynamicsSettings()
     with ctx.rerun() as stream:
         log_markdown(stream, "notes", f"# Pose uncertainty\n\nParameters: `{params}`")
         send_blueprint(stream, sim_rerun.blueprint())
@@ -581,23 +585,11 @@ def run(ctx) -> None:
                     mu=quality.contact.mu,
                     n_edges=quality.contact.n_edges,
                 )
-        for _, g in grasps.iterrows():
-            dynamic = planned_grasp(g, UNCONSTRAINED).dynamic(BARRETT_BH8, margin)
-            logged = samples[samples["label"] == g.label].head(params["n_recorded"])
-            for _, sample in logged.iterrows():
-                simulation = (
-                    f"simulation/{g.label.replace(' #', '_')}/sample_{int(sample['sample'])}"
-                )
+        # the first samples of every grasp were traced as they ran (the sweep's n_traced)
+        for (_, g), result in zip(grasps.iterrows(), results):
+            for sample, trace in enumerate(result.traces):
+                simulation = f"simulation/{g.label.replace(' #', '_')}/sample_{sample}"
                 with stream.demonstration(simulation) as shown:
-                    simulate_grasp(
-                        (sample.x_m, sample.y_m, sample.phi_rad),
-                        hand=BARRETT_BH8,
-                        obj=_object(g.object, params),
-                        grasp=dynamic,
-                        settings=settings,
-                        quality=quality,
-                        thresholds=thresholds,
-                        recorder=sim_rerun.SimulationRecorder(
-                            shown, "world", mu=quality.contact.mu, n_edges=quality.contact.n_edges
-                        ),
-                    )
+                    sim_rerun.SimulationRecorder(
+                        shown, "world", mu=quality.contact.mu, n_edges=quality.contact.n_edges
+                    ).replay(trace, BARRETT_BH8, _object(g.object, params).mesh)

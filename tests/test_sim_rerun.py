@@ -20,6 +20,7 @@ from workbench.sim import (
 )
 from workbench.sim.closing import Contacts
 from workbench.sim.replay import record_configuration, replay_grasps
+from workbench.sim.trace import SimulationTrace
 from workbench.viz.rerun import read_rrd, study_recording
 from workbench.viz.sim_rerun import (
     SimulationRecorder,
@@ -214,3 +215,37 @@ def test_simulation_recorder_logs_the_lift(tmp_path):
     assert (heights[-1] - heights[0] > 0.05) == outcome["lifted"]
     assert "/sim/object/mesh" in chunks and "/sim/hand/F3_distal/geometry" in chunks
     assert any(len(p) for p in _column(chunks["/sim/hand/contacts"], "Points3D:positions") if p)
+
+
+def test_a_trace_replayed_logs_what_the_live_recorder_logs(tmp_path):
+    cylinder = SimObject.from_rigid(make_object("cylinder"))
+    wrist = np.eye(4)
+    wrist[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    wrist[2, 3] = cylinder.mesh.vertices[:, 2].max() + H.palm_height + 0.005
+    grasp, error = DynamicGrasp(wrist), (0.004, -0.003, 0.05)
+    live, replayed = tmp_path / "live.rrd", tmp_path / "replayed.rrd"
+    with study_recording("test", live) as stream:
+        recorder = SimulationRecorder(stream, "sim", mu=0.9)
+        outcome = simulate_grasp(error, hand=H, obj=cylinder, grasp=grasp, recorder=recorder)
+    trace = SimulationTrace()
+    traced = simulate_grasp(error, hand=H, obj=cylinder, grasp=grasp, recorder=trace)
+    assert traced == pytest.approx(
+        outcome, nan_ok=True
+    )  # tracing reads the world, never changes it
+    with study_recording("test", replayed) as stream:
+        again = SimulationRecorder(stream, "sim", mu=0.9)
+        again.replay(trace, H, cylinder.mesh)
+    assert again.calls == recorder.calls == len(trace.frames) > 10
+    first, second = read_rrd(live), read_rrd(replayed)
+    assert set(first) == set(second)
+    # rerun may write the same rows in other chunks: compare them in time order
+    for entity, name in (
+        ("/sim/object", "Transform3D:translation"),
+        ("/sim/hand/F1_distal", "Transform3D:translation"),
+        ("/sim/hand/contacts", "Points3D:positions"),
+    ):
+        rows = [
+            sorted(zip(_column(chunks[entity], "time"), _column(chunks[entity], name)))
+            for chunks in (first, second)
+        ]
+        assert rows[0] == rows[1] and len(rows[0]) > 10

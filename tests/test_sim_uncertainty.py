@@ -18,6 +18,7 @@ from workbench.sim import (
     SimObject,
     Thresholds,
     pose_uncertainty,
+    pose_uncertainty_sweep,
     simulate_grasp,
 )
 from workbench.sim.replay import planned_grasp
@@ -102,6 +103,37 @@ def test_sweep_is_repeatable_for_a_seed(cylinder, top_grasp):
             first.samples[column]
         )
         assert summary[f"{key}_low"] <= summary[key] <= summary[f"{key}_high"]
+
+
+def test_a_sweep_of_grasps_gives_each_grasp_its_own_samples(cylinder, top_grasp):
+    errors = PlanarPoseDistribution.from_std(0.005, 0.005, np.radians(5))
+    box = SimObject.from_rigid(make_object("box"))
+    over_box = np.eye(4)
+    over_box[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    over_box[2, 3] = box.mesh.vertices[:, 2].max() + H.palm_height + 0.005
+    trials = [(cylinder, top_grasp), (box, DynamicGrasp(over_box)), (cylinder, top_grasp)]
+    # the costs send the box's samples out first; the results keep the trials' order
+    swept = pose_uncertainty_sweep(
+        trials, errors, 2, seeds=[11, 5, 12], settings=FAST, costs=[1, 3, 1], n_jobs=2
+    )
+    assert len(swept) == 3
+    for (obj, grasp), seed, result in zip(trials, [11, 5, 12], swept):
+        alone = pose_uncertainty(obj, grasp, errors, 2, seed=seed, settings=FAST)
+        pd.testing.assert_frame_equal(result.samples, alone.samples)
+        assert result.traces == ()
+    # tracing the first sample of each trial keeps every outcome, and the trace ends lifted
+    traced = pose_uncertainty_sweep(
+        trials, errors, 2, seeds=[11, 5, 12], settings=FAST, n_traced=1, n_jobs=2
+    )
+    for result, plain in zip(traced, swept):
+        pd.testing.assert_frame_equal(result.samples, plain.samples)
+        (trace,) = result.traces
+        heights = [frame.object_pose[2, 3] for frame in trace.frames]
+        assert (heights[-1] - heights[0] > 0.5 * FAST.lift_height_m) == result.samples["lifted"][0]
+    with pytest.raises(ValueError, match="one seed per trial"):
+        pose_uncertainty_sweep(trials, errors, 2, seeds=[1], settings=FAST)
+    with pytest.raises(ValueError, match="one value per trial"):
+        pose_uncertainty_sweep(trials, errors, 2, seeds=[1, 2, 3], costs=[1], settings=FAST)
 
 
 def test_zero_spread_distribution_gives_the_nominal_pose(cylinder, top_grasp):

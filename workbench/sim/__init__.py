@@ -65,6 +65,7 @@ from workbench.sim.uncertainty import (
     Thresholds,
     UncertaintyResult,
     pose_uncertainty,
+    pose_uncertainty_sweep,
     simulate_grasp,
 )
 from workbench.sim.urdf import hand_urdf, hand_urdf_path
@@ -108,6 +109,7 @@ __all__ = [
     "hand_urdf_path",
     "placement_frame",
     "pose_uncertainty",
+    "pose_uncertainty_sweep",
     "reduce_hull",
     "search_placement",
     "simulate_grasp",

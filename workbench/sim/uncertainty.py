@@ -32,7 +32,7 @@ References
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import partial
 
@@ -46,6 +46,7 @@ from workbench.parallel import parallel_map
 from workbench.sim.dynamics import DynamicsSettings, DynamicWorld
 from workbench.sim.hand_spec import BARRETT_BH8, HandSpec
 from workbench.sim.scoring import QualitySettings, grasp_quality
+from workbench.sim.trace import SimulationTrace
 from workbench.sim.world import SimObject
 from workbench.stats import wilson_rate
 
@@ -57,6 +58,7 @@ __all__ = [
     "object_skewness",
     "planar_pose",
     "pose_uncertainty",
+    "pose_uncertainty_sweep",
     "simulate_grasp",
 ]
 
@@ -317,9 +319,13 @@ class UncertaintyResult:
     ----------
     samples
         One row per sample (:func:`simulate_grasp` columns).
+    traces
+        Traces of the first samples, in sample order (``n_traced`` of
+        :func:`pose_uncertainty_sweep`; empty by default).
     """
 
     samples: pd.DataFrame
+    traces: tuple[SimulationTrace, ...] = ()
 
     def summary(self, confidence: float = 0.95) -> pd.Series:
         """Probability of force closure, mean Q1, mean skewness, mean scores, lift and success rates.
@@ -347,6 +353,114 @@ class UncertaintyResult:
                 **rate("success", "success_rate"),
             }
         )
+
+
+#: Columns of the sample table, in the order of :func:`simulate_grasp`'s record.
+SAMPLE_COLUMNS = (
+    "x_m",
+    "y_m",
+    "phi_rad",
+    "q1",
+    "force_closure",
+    "n_contacts",
+    "skewness",
+    "delta_p_m",
+    "delta_o_rad",
+    "score_p",
+    "score_o",
+    "lifted",
+    "success",
+)
+
+
+def _simulate_item(
+    item: tuple[SimObject, DynamicGrasp, tuple[float, float, float], bool], **kwargs
+) -> tuple[dict, SimulationTrace | None]:
+    obj, grasp, error, traced = item
+    trace = SimulationTrace() if traced else None
+    return simulate_grasp(error, obj=obj, grasp=grasp, recorder=trace, **kwargs), trace
+
+
+def pose_uncertainty_sweep(
+    trials: Sequence[tuple[SimObject, DynamicGrasp]],
+    distribution: PlanarPoseDistribution,
+    n_samples: int,
+    *,
+    seeds: Sequence[int | np.random.Generator | None],
+    hand: HandSpec = BARRETT_BH8,
+    settings: DynamicsSettings = DynamicsSettings(),
+    quality: QualitySettings = QualitySettings(),
+    thresholds: Thresholds = Thresholds(),
+    costs: Sequence[float] | None = None,
+    n_traced: int = 0,
+    n_jobs: int | None = 1,
+    scheduler: str | None = None,
+) -> list[UncertaintyResult]:
+    """Simulate several grasps, each under ``n_samples`` pose errors, in one parallel map.
+
+    Every sample of every grasp is one work item, so no worker waits for the
+    last samples of one grasp before the next grasp starts; each grasp's
+    samples are those :func:`pose_uncertainty` draws from its own seed.
+
+    Parameters
+    ----------
+    trials
+        ``(object, grasp)`` pairs, each grasp planned for its object's nominal pose.
+    distribution, n_samples
+        Planar pose error distribution (paper 002 Sec. 3.2) and samples per grasp.
+    seeds
+        One seed or generator of the pose errors per trial.
+    hand, settings, quality, thresholds
+        As for :func:`simulate_grasp`.
+    costs
+        Estimated cost of one sample of each trial (e.g. the object's faces), passed to
+        :func:`~workbench.parallel.parallel_map`; the results do not depend on it.
+    n_traced
+        Samples of each trial (the first ones) simulated with a
+        :class:`~workbench.sim.trace.SimulationTrace`, kept in
+        :attr:`UncertaintyResult.traces`, to be drawn without simulating them again.
+    n_jobs, scheduler
+        Passed to :func:`~workbench.parallel.parallel_map` (one item per sample).
+
+    Returns
+    -------
+    list of UncertaintyResult
+        One per trial, in trial order.
+    """
+    if len(seeds) != len(trials):
+        raise ValueError(
+            f"seeds must give one seed per trial: {len(seeds)} for {len(trials)} trials"
+        )
+    if costs is not None and len(costs) != len(trials):
+        raise ValueError(
+            f"costs must give one value per trial: {len(costs)} for {len(trials)} trials"
+        )
+    items, item_costs = [], []
+    for k, ((obj, grasp), seed) in enumerate(zip(trials, seeds)):
+        x, y, phi = dq_to_planar(distribution.sample(int(n_samples), seed))
+        errors = list(zip(x.tolist(), y.tolist(), phi.tolist()))
+        items += [(obj, grasp, error, i < n_traced) for i, error in enumerate(errors)]
+        item_costs += [1.0 if costs is None else costs[k]] * len(errors)
+    work = partial(
+        _simulate_item, hand=hand, settings=settings, quality=quality, thresholds=thresholds
+    )
+    done = parallel_map(
+        work,
+        items,
+        n_jobs=n_jobs,
+        scheduler=scheduler,
+        desc="pose uncertainty",
+        costs=item_costs,
+    )
+    n = int(n_samples)
+    out = []
+    for k in range(len(trials)):
+        rows = [row for row, _ in done[k * n : (k + 1) * n]]
+        traces = tuple(trace for _, trace in done[k * n : (k + 1) * n] if trace is not None)
+        frame = pd.DataFrame(rows, columns=list(SAMPLE_COLUMNS))
+        frame.index.name = "sample"
+        out.append(UncertaintyResult(frame, traces))
+    return out
 
 
 def pose_uncertainty(
@@ -384,35 +498,16 @@ def pose_uncertainty(
     -------
     UncertaintyResult
     """
-    x, y, phi = dq_to_planar(distribution.sample(int(n_samples), seed))
-    errors = list(zip(x.tolist(), y.tolist(), phi.tolist()))
-    work = partial(
-        simulate_grasp,
+    (result,) = pose_uncertainty_sweep(
+        [(obj, grasp)],
+        distribution,
+        n_samples,
+        seeds=[seed],
         hand=hand,
-        obj=obj,
-        grasp=grasp,
         settings=settings,
         quality=quality,
         thresholds=thresholds,
+        n_jobs=n_jobs,
+        scheduler=scheduler,
     )
-    rows = parallel_map(work, errors, n_jobs=n_jobs, scheduler=scheduler, desc="pose uncertainty")
-    frame = pd.DataFrame(
-        rows,
-        columns=[
-            "x_m",
-            "y_m",
-            "phi_rad",
-            "q1",
-            "force_closure",
-            "n_contacts",
-            "skewness",
-            "delta_p_m",
-            "delta_o_rad",
-            "score_p",
-            "score_o",
-            "lifted",
-            "success",
-        ],
-    )
-    frame.index.name = "sample"
-    return UncertaintyResult(frame)
+    return result

@@ -39,6 +39,7 @@ from workbench.sim import HandSpec, hand_link_poses
 from workbench.sim.closing import Contacts
 from workbench.sim.dynamics import DynamicWorld
 from workbench.sim.replay import record_configuration, record_distals, replay_grasps
+from workbench.sim.trace import SimulationFrame, SimulationTrace, snapshot
 from workbench.sim.world import SimObject
 from workbench.viz.rerun import log_arrows, log_mesh, log_points
 
@@ -382,7 +383,8 @@ def log_replayed_search(
 class SimulationRecorder:
     """Recorder for :func:`workbench.sim.simulate_grasp`: logs a dynamic simulation on the ``time`` timeline.
 
-    At each call: the object's pose, every hand link's pose (from the
+    At each call (or each frame of a :class:`~workbench.sim.trace.SimulationTrace`
+    given to :meth:`replay`): the object's pose, every hand link's pose (from the
     measured motor values and spread) and the hand-object contacts with their
     friction cones, in the world frame (the table top is ``z = 0``).
 
@@ -412,43 +414,37 @@ class SimulationRecorder:
         self.calls = 0
 
     def __call__(self, time_s: float, world: DynamicWorld) -> None:
-        stream, hand = self.stream, world.hand.hand
+        self.log(snapshot(time_s, world), world.hand.hand, world.obj_spec.mesh)
+
+    def replay(self, trace: SimulationTrace, hand: HandSpec, mesh: trimesh.Trimesh) -> None:
+        """Log every frame of a simulation traced elsewhere (``hand`` and ``mesh``: what it simulated)."""
+        for frame in trace.frames:
+            self.log(frame, hand, mesh)
+
+    def log(self, frame: SimulationFrame, hand: HandSpec, mesh: trimesh.Trimesh) -> None:
+        """Log one frame; the first also logs the object's mesh and the hand's link geometry."""
+        stream = self.stream
         if self.calls == 0:
-            log_object(stream, self.root, world.obj_spec.mesh)
+            log_object(stream, self.root, mesh)
             log_hand_geometry(stream, self.root, hand)
         self.calls += 1
-        stream.set_time("time", duration=self.time_offset_s + float(time_s))
-        world_object = world.object.pose()
-        log_transform(stream, f"{self.root}/object", world_object)
-        # measured joints, clipped to the hand's limits (a driven joint overshoots them by solver tolerances)
-        spreads = [world.hand.joint_state(f.name, "spread") for f in hand.fingers if f.spreads]
-        spread = (
-            float(np.clip(np.mean(spreads), *hand.spread_limits))
-            if spreads
-            else hand.spread_limits[0]
-        )
-        thetas = {
-            f: float(np.clip(world.hand.theta(f), *hand.theta_limits)) for f in hand.finger_names
-        }
-        distals = {
-            f: float(np.clip(world.hand.joint_state(f, "distal"), *hand.distal_range))
-            for f in hand.finger_names
-        }
+        stream.set_time("time", duration=self.time_offset_s + frame.time_s)
+        log_transform(stream, f"{self.root}/object", frame.object_pose)
         log_hand_pose(
             stream,
             self.root,
             hand,
-            world.hand.pose(),
-            spread=spread,
-            thetas=thetas,
-            distals=distals,
+            frame.hand_pose,
+            spread=frame.spread,
+            thetas=frame.thetas,
+            distals=frame.distals,
         )
-        points, normals = world.contacts_in_object()
+        points = frame.contact_points
         log_contacts(
             stream,
             self.root,
-            Contacts(points, normals, ("hand",) * len(points), np.zeros(len(points))),
+            Contacts(points, frame.contact_normals, ("hand",) * len(points), np.zeros(len(points))),
             mu=self.mu,
             n_edges=self.n_edges,
-            pose=world_object,
+            pose=frame.object_pose,
         )
