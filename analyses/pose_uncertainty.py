@@ -51,8 +51,6 @@ Outputs (``reports/pose_uncertainty/``)
 
 from __future__ import annotations
 
-from functools import partial
-
 import numpy as np
 import pandas as pd
 
@@ -247,7 +245,7 @@ def _quality(params: dict) -> QualitySettings:
     return QualitySettings(contact=ContactModel(params["mu"], params["n_edges"]))
 
 
-def _plan(name: str, params: dict):
+def _plan(name: str, params: dict, n_jobs: int | None, scheduler: str | None):
     return unconstrained_search(
         _object(name, params),
         n_directions=params["n_directions"],
@@ -257,6 +255,8 @@ def _plan(name: str, params: dict):
         standoffs_m=params["standoffs_m"],
         min_table_clearance_m=params["min_table_clearance_m"],
         settings=_quality(params),
+        n_jobs=n_jobs,
+        scheduler=scheduler,
     )
 
 
@@ -271,16 +271,19 @@ def position_sigma(params: dict) -> float:
     return params["mean_position_error_m"] / np.sqrt(np.pi / 2)
 
 
-def plan_and_select(name: str, params: dict) -> tuple[pd.DataFrame, dict]:
+def plan_and_select(
+    name: str, params: dict, n_jobs: int | None = 1, scheduler: str | None = None
+) -> tuple[pd.DataFrame, dict]:
     """Plan one object, rank its candidates by the criteria of paper 002 and execute them at the nominal pose.
 
     Returns the candidate grasps (:func:`workbench.sim.grasp_selection.select_grasps`,
     ``selected`` marks the grasps to simulate) and the planner's counts
     (:func:`~workbench.sim.execution_clearance.clear_grasps`, the planned criteria, the
-    nominal executions).
+    nominal executions). The search's approach directions and the nominal executions are
+    the items of two parallel maps (``n_jobs``, ``scheduler``).
     """
     obj = _object(name, params)
-    plan = _plan(name, params)
+    plan = _plan(name, params, n_jobs, scheduler)
     margin = np.radians(params["open_margin_deg"])
     clear, counts = clear_grasps(
         obj,
@@ -297,6 +300,8 @@ def plan_and_select(name: str, params: dict) -> tuple[pd.DataFrame, dict]:
         open_margin=margin,
         quality=_quality(params),
         thresholds=Thresholds(),
+        n_jobs=n_jobs,
+        scheduler=scheduler,
     )
     counts = {
         "object": name,
@@ -434,12 +439,10 @@ def run(ctx) -> None:
     )
     params = ctx.parameters(PARAMETERS)
     names = list(params["objects"])
-    # the planner's contact queries and the nominal executions grow with an object's faces: the
-    # costliest objects start first, so that no long one starts last while the other workers wait
-    costs = [len(_object(name, params).mesh.faces) for name in names]
-    selected = ctx.map(
-        partial(plan_and_select, params=params), names, desc="planner and selection", costs=costs
-    )
+    # one object after another, each spreading its approach directions and nominal executions over
+    # the workers (an object's planning is a map: a whole object per worker left the largest mesh,
+    # 17,664 faces, running alone)
+    selected = [plan_and_select(name, params, ctx.n_jobs, ctx.scheduler) for name in names]
     planner = pd.DataFrame([counts for _, counts in selected])
     ctx.table(
         "planner",
@@ -499,8 +502,8 @@ def run(ctx) -> None:
         seeds=[np.random.default_rng(seed) for seed in seeds],
         quality=quality,
         thresholds=thresholds,
-        # a dynamic simulation's contact work grows with the object's faces, as the planner's
-        costs=[costs[names.index(name)] for name in grasps["object"]],
+        # a dynamic simulation's contact work grows with the object's faces: the costliest first
+        costs=[len(_object(name, params).mesh.faces) for name in grasps["object"]],
         n_traced=params["n_recorded"],
         n_jobs=ctx.n_jobs,
         scheduler=ctx.scheduler,

@@ -25,16 +25,19 @@ defeats the other.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 import pandas as pd
 
+from workbench.parallel import parallel_map
 from workbench.sim.baseline import UNCONSTRAINED
 from workbench.sim.dynamics import DynamicsSettings
 from workbench.sim.grasp_types import GraspType
 from workbench.sim.hand_spec import BARRETT_BH8, HandSpec
 from workbench.sim.replay import planned_grasp
 from workbench.sim.scoring import QualitySettings
-from workbench.sim.uncertainty import Thresholds, object_skewness, simulate_grasp
+from workbench.sim.uncertainty import DynamicGrasp, Thresholds, object_skewness, simulate_grasp
 from workbench.sim.world import SimObject
 
 __all__ = ["NOMINAL_OUTCOMES", "planned_criteria", "select_grasps"]
@@ -82,6 +85,10 @@ def planned_criteria(
     return ranked.sort_values("epsilon", ascending=False, kind="stable")
 
 
+def _nominal(grasp: DynamicGrasp, **kwargs) -> dict:
+    return simulate_grasp((0.0, 0.0, 0.0), grasp=grasp, **kwargs)
+
+
 def select_grasps(
     obj: SimObject,
     candidates: pd.DataFrame,
@@ -93,6 +100,8 @@ def select_grasps(
     hand: HandSpec = BARRETT_BH8,
     grasp: GraspType = UNCONSTRAINED,
     settings: DynamicsSettings = DynamicsSettings(),
+    n_jobs: int | None = 1,
+    scheduler: str | None = None,
 ) -> pd.DataFrame:
     """Rank candidates by the planned criteria, execute those that meet them at the nominal pose, keep the best.
 
@@ -111,6 +120,8 @@ def select_grasps(
     quality, thresholds, hand, grasp, settings
         As for :func:`~workbench.sim.uncertainty.simulate_grasp`; ``grasp`` is the
         grasp type the candidates were planned with.
+    n_jobs, scheduler
+        Passed to :func:`~workbench.parallel.parallel_map` (one item per execution).
 
     Returns
     -------
@@ -121,18 +132,15 @@ def select_grasps(
     """
     ranked = planned_criteria(obj, candidates, thresholds, grasp=grasp)
     tried = ranked[ranked["meets_planned"]]
-    outcomes = [
-        simulate_grasp(
-            (0.0, 0.0, 0.0),
-            hand=hand,
-            obj=obj,
-            grasp=planned_grasp(record, grasp).dynamic(hand, open_margin),
-            settings=settings,
-            quality=quality,
-            thresholds=thresholds,
-        )
-        for _, record in tried.iterrows()
-    ]
+    outcomes = parallel_map(
+        partial(
+            _nominal, hand=hand, obj=obj, settings=settings, quality=quality, thresholds=thresholds
+        ),
+        [planned_grasp(record, grasp).dynamic(hand, open_margin) for _, record in tried.iterrows()],
+        n_jobs=n_jobs,
+        scheduler=scheduler,
+        desc="nominal executions",
+    )
     columns = [f"nominal_{name}" for name in NOMINAL_OUTCOMES]
     nominal = pd.DataFrame(
         [[outcome[name] for name in NOMINAL_OUTCOMES] for outcome in outcomes],
