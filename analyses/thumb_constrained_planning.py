@@ -48,7 +48,7 @@ from workbench.sim import (
     SearchGrid,
     SearchResult,
     SimObject,
-    closes_like_baseline,
+    closes_same_fingers,
     grasp_type,
     size_robustness,
     thumb_constrained_search,
@@ -269,9 +269,10 @@ def _baseline(item: tuple[str, str | None], params: dict) -> SearchResult:
     """The unconstrained baseline of an object (type None), or its baseline of one robot grasp type.
 
     A type's baseline closes the type's fingers from its spread preshape and keeps
-    its palm rule, with the wrist anywhere on the baseline's rays: the same search
-    as the thumb-constrained one but for the demonstrated thumb placement (the
-    second-stage spread search of sphere types is not repeated).
+    its palm rule, with the wrist placed as the unconstrained baseline places it
+    (approach directions and rolls about them) instead of by the demonstrated thumb
+    placement. Its grid is the baseline's, not the thumb-constrained search's, and
+    the second-stage spread search of sphere types is not repeated.
     """
     name, robot_type = item
     gtype = UNCONSTRAINED if robot_type is None else grasp_type(robot_type)
@@ -285,16 +286,25 @@ def _baseline(item: tuple[str, str | None], params: dict) -> SearchResult:
     )
 
 
-def _baselines(ctx, names: list[str], types: list[tuple[str, str]], params: dict, faces: dict):
+def _judged(robot_type: str) -> bool:
+    """Whether a type's baseline is the unconstrained one judged by its palm rule (:func:`with_palm_rule`).
+
+    So it is for a type closing the same fingers from the same spread (power and
+    precision: every finger from spread 0); the others are searched.
+    """
+    return closes_same_fingers(robot_type) and grasp_type(robot_type).spread == UNCONSTRAINED.spread
+
+
+def _baselines(
+    ctx, names: list[str], types: list[tuple[str, str]], params: dict, faces: dict[str, int]
+) -> tuple[dict[str, SearchResult], dict[tuple[str, str], SearchResult]]:
     """The unconstrained baseline of every object and the baseline of every (object, robot type).
 
-    A type that closes the hand as the unconstrained baseline does (power and
-    precision: every finger from spread 0) only adds its palm rule, so its
-    baseline is the unconstrained one judged by that rule (:func:`with_palm_rule`);
-    the others (sphere types, lateral pinch) are searched, in one map with the
-    unconstrained baselines, largest mesh first.
+    A type's baseline is the unconstrained one judged by its palm rule where
+    :func:`_judged`; the others (sphere types, lateral pinch) are searched, in one map
+    with the unconstrained baselines, largest mesh first.
     """
-    searched = [key for key in types if not closes_like_baseline(key[1])]
+    searched = [key for key in types if not _judged(key[1])]
     items = [(name, None) for name in names] + searched
     found = ctx.map(
         partial(_baseline, params=params),
@@ -377,7 +387,7 @@ def best_table(
                 "baseline_s": base.elapsed_s,
                 "baseline_best_epsilon": _best_epsilon(base),
                 "baseline_thumb_offset_mm": 1e3 * baseline_offset,
-                "type_baseline_searched": not closes_like_baseline(pair.robot_type),
+                "type_baseline_searched": not _judged(pair.robot_type),
                 "type_baseline_n_valid": int((typed.candidates["status"] == "ok").sum()),
                 "type_baseline_best_epsilon": _best_epsilon(typed),
             }
@@ -444,30 +454,34 @@ def summary(
     )
 
 
-def _within(best: pd.DataFrame, baseline: str, share: float = 0.8) -> pd.Series:
-    """Per pair: the constrained best epsilon is at least ``share`` of a baseline's (no valid grasp: 0)."""
-    return best["best_epsilon"].fillna(0.0) >= share * best[baseline].fillna(0.0)
+def _at_least(best: pd.DataFrame, baseline: str, share: float = 0.8) -> pd.Series:
+    """Per pair: a constrained best grasp whose epsilon is at least ``share`` of a baseline's (no valid grasp: 0)."""
+    return best["best_epsilon"].notna() & (
+        best["best_epsilon"] >= share * best[baseline].fillna(0.0)
+    )
 
 
-def _pair_list(best: pd.DataFrame, mask: pd.Series) -> str:
-    return ", ".join(best.loc[mask, "label"]) or "none"
+def _pairs(best: pd.DataFrame, mask: pd.Series) -> str:
+    return f"{int(mask.sum())} ({', '.join(best.loc[mask, 'label'])})" if mask.any() else "none"
 
 
 def baseline_split(best: pd.DataFrame) -> str:
-    """How much of the gap to the unconstrained baseline is the thumb placement and how much the grasp type."""
-    near_any, near_type = (
-        _within(best, "baseline_best_epsilon"),
-        _within(best, "type_baseline_best_epsilon"),
-    )
+    """How much of the gap to the unconstrained baseline is the grasp type and how much the thumb placement."""
+    near_any = _at_least(best, "baseline_best_epsilon")
+    near_type = _at_least(best, "type_baseline_best_epsilon")
+    no_grasp = best["type_baseline_best_epsilon"].isna()
     return (
-        f"The constrained best ε is within 80 % of the unconstrained baseline's for {int(near_any.sum())} of "
-        f"{len(best)} pairs, and within 80 % of the baseline of the pair's own robot grasp type (its fingers, "
-        f"spread preshape and palm rule, the wrist anywhere on the baseline's rays) for {int(near_type.sum())}: "
-        f"the gap to the unconstrained baseline is the grasp type's for {int((near_type & ~near_any).sum())} "
-        f"pairs ({_pair_list(best, near_type & ~near_any)}); the thumb placement costs ε beyond the type's "
-        f"baseline for {int((~near_type).sum())} ({_pair_list(best, ~near_type)}). The type's baseline finds "
-        f"no valid grasp for "
-        f"{_pair_list(best, best['type_baseline_best_epsilon'].isna())}."
+        f"The constrained best ε is at least 80 % of the unconstrained baseline's for {int(near_any.sum())} of "
+        f"{len(best)} pairs, and at least 80 % of the baseline of the pair's own robot grasp type (its fingers, "
+        f"spread preshape and palm rule, the wrist where the unconstrained baseline puts it) for "
+        f"{int(near_type.sum())}. Of the pairs below 80 % of the unconstrained baseline, the grasp type "
+        f"accounts for the gap in {_pairs(best, near_type & ~near_any)}, which reach 80 % of their type's baseline; "
+        f"the thumb placement (with the search's own grid) costs ε in {_pairs(best, ~near_type & ~near_any)}."
+        + (
+            f" The type's baseline finds no valid grasp for {_pairs(best, no_grasp)}."
+            if no_grasp.any()
+            else ""
+        )
     )
 
 

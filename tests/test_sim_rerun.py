@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -232,6 +234,7 @@ def test_a_trace_replayed_logs_what_the_live_recorder_logs(tmp_path):
     assert traced == pytest.approx(
         outcome, nan_ok=True
     )  # tracing reads the world, never changes it
+    trace = pickle.loads(pickle.dumps(trace))  # as a worker sends it back
     with study_recording("test", replayed) as stream:
         again = SimulationRecorder(stream, "sim", mu=0.9)
         again.replay(trace, H, cylinder.mesh)

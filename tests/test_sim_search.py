@@ -12,13 +12,14 @@ from workbench.grasp import ContactModel
 from workbench.sim import (
     BARRETT_BH8,
     GRASP_TYPES,
+    GraspType,
     GraspWorld,
     PlannedGrasp,
     QualitySettings,
     SearchGrid,
     SearchResult,
     SimObject,
-    closes_like_baseline,
+    closes_same_fingers,
     grasp_quality,
     grasp_type,
     search_placement,
@@ -207,21 +208,45 @@ def test_baseline_planner_reports_candidates_and_thumb_distance(sphere):
 
 
 @pytest.mark.parametrize("name", ["power", "precision"])
-def test_the_baseline_under_a_palm_rule_is_the_baseline_searched_with_that_type(sphere, name):
-    grid = {"n_directions": 6, "n_rolls": 3, "standoffs_m": (0.0, 0.01)}
+@pytest.mark.parametrize(
+    "grid",
+    [{"standoffs_m": (0.01, 0.0)}, {"standoffs_m": (0.0,), "min_table_clearance_m": 0.005}],
+    ids=["standoffs", "table"],
+)
+def test_the_baseline_under_a_palm_rule_is_the_baseline_searched_with_that_type(sphere, name, grid):
+    grid = {"n_directions": 6, "n_rolls": 3, **grid}
     unconstrained = unconstrained_search(sphere, **grid)
     judged = with_palm_rule(unconstrained, name)
     searched = unconstrained_search(sphere, gtype=name, **grid)
-    pd.testing.assert_frame_equal(judged.candidates, searched.candidates)
     assert judged.grasp_type == name
+    # the valid candidates in the same ranks, ties in the search's order; the rest as the search rejects them
+    ok = judged.candidates["status"] == "ok"
+    n_valid = int(ok.sum())
+    pd.testing.assert_frame_equal(judged.candidates[:n_valid], searched.candidates[:n_valid])
+    keys = ["direction", "roll_deg", "spread_deg", "standoff_m"]
+    pd.testing.assert_frame_equal(
+        judged.candidates.sort_values(keys, ignore_index=True),
+        searched.candidates.sort_values(keys, ignore_index=True),
+    )
     # the rule rejects some of the unconstrained baseline's valid grasps, and only those
     rejected = judged.candidates["status"] == GRASP_TYPES[name].palm_rejection
     assert 0 < rejected.sum() < (unconstrained.candidates["status"] == "ok").sum()
     assert (judged.candidates.loc[rejected, "epsilon"] == 0).all()
+    with pytest.raises(ValueError, match="judges an unconstrained search"):
+        with_palm_rule(judged, name)
 
 
-def test_only_types_closing_every_finger_from_spread_zero_close_like_the_baseline():
-    assert {name for name in GRASP_TYPES if closes_like_baseline(name)} == {"power", "precision"}
+def test_types_closing_every_finger_against_the_thumb_close_the_same_fingers():
+    assert {name for name in GRASP_TYPES if closes_same_fingers(name)} == {
+        "power",
+        "power_sphere",
+        "precision",
+        "precision_sphere",
+    }
+    assert closes_same_fingers(GraspType("a", palm="any", thumb=H.thumb, closing=("F2", "F1")))
+    assert not closes_same_fingers(GraspType("b", palm="any", closing=("F1",)))
+    assert not closes_same_fingers(GraspType("c", palm="any", thumb="F1", closing=("F2", "F3")))
+    assert GraspType("d", palm="any").palm_rejection is None
 
 
 def test_robustness_at_zero_error_reproduces_the_plan(precision, sphere):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -121,19 +123,28 @@ def test_a_sweep_of_grasps_gives_each_grasp_its_own_samples(cylinder, top_grasp)
         alone = pose_uncertainty(obj, grasp, errors, 2, seed=seed, settings=FAST)
         pd.testing.assert_frame_equal(result.samples, alone.samples)
         assert result.traces == ()
-    # tracing the first sample of each trial keeps every outcome, and the trace ends lifted
-    traced = pose_uncertainty_sweep(
-        trials, errors, 2, seeds=[11, 5, 12], settings=FAST, n_traced=1, n_jobs=2
-    )
-    for result, plain in zip(traced, swept):
-        pd.testing.assert_frame_equal(result.samples, plain.samples)
-        (trace,) = result.traces
-        heights = [frame.object_pose[2, 3] for frame in trace.frames]
-        assert (heights[-1] - heights[0] > 0.5 * FAST.lift_height_m) == result.samples["lifted"][0]
+    # tracing the first samples of each trial keeps every outcome; a trace pickles, and it ends lifted
+    # as its sample does
+    for n_traced in (1, 3):
+        traced = pose_uncertainty_sweep(
+            trials, errors, 2, seeds=[11, 5, 12], settings=FAST, n_traced=n_traced, n_jobs=2
+        )
+        for result, plain in zip(traced, swept):
+            pd.testing.assert_frame_equal(result.samples, plain.samples)
+            assert len(result.traces) == min(n_traced, 2)
+            for sample, trace in enumerate(result.traces):
+                heights = [f.object_pose[2, 3] for f in pickle.loads(pickle.dumps(trace)).frames]
+                lifted = heights[-1] - heights[0] > 0.5 * FAST.lift_height_m
+                assert lifted == result.samples["lifted"][sample]
     with pytest.raises(ValueError, match="one seed per trial"):
         pose_uncertainty_sweep(trials, errors, 2, seeds=[1], settings=FAST)
     with pytest.raises(ValueError, match="one value per trial"):
         pose_uncertainty_sweep(trials, errors, 2, seeds=[1, 2, 3], costs=[1], settings=FAST)
+    for bad in ({"n_samples": 0}, {"n_samples": 2.5}, {"n_traced": -1}):
+        with pytest.raises(ValueError, match="must be a"):
+            pose_uncertainty_sweep(
+                trials, errors, **{"n_samples": 2, **bad}, seeds=[1, 2, 3], settings=FAST
+            )
 
 
 def test_zero_spread_distribution_gives_the_nominal_pose(cylinder, top_grasp):

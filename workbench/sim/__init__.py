@@ -27,7 +27,7 @@ Modules, from the description of the hand to the studies' building blocks:
 from workbench.sim.baseline import (
     UNCONSTRAINED,
     approach_directions,
-    closes_like_baseline,
+    closes_same_fingers,
     unconstrained_search,
     with_palm_rule,
 )
@@ -97,7 +97,7 @@ __all__ = [
     "approach_until_contact",
     "close_finger",
     "close_hand",
-    "closes_like_baseline",
+    "closes_same_fingers",
     "convex_pieces",
     "dynamic_close",
     "finger_frames",

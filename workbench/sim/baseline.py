@@ -58,7 +58,7 @@ from workbench.sim.closing import TOUCH_TOL, approach_until_contact, close_hand
 from workbench.sim.grasp_types import GraspType, grasp_type
 from workbench.sim.hand_spec import BARRETT_BH8, HandSpec
 from workbench.sim.kinematics import finger_frames
-from workbench.sim.scoring import QualitySettings, grasp_record
+from workbench.sim.scoring import REJECTED_QUALITY, QualitySettings, grasp_record
 from workbench.sim.table_clearance import table_clearance, table_top
 from workbench.sim.thumb_search import SearchResult, rank_candidates
 from workbench.sim.world import GraspWorld, SimObject
@@ -67,7 +67,7 @@ __all__ = [
     "UNCONSTRAINED",
     "approach_directions",
     "approach_start",
-    "closes_like_baseline",
+    "closes_same_fingers",
     "principal_directions",
     "unconstrained_search",
     "with_palm_rule",
@@ -218,13 +218,7 @@ def _baseline_item(
                         )
                         record["table_clearance_m"] = clearance
                         if clearance < min_clearance - TOUCH_TOL:
-                            record.update(
-                                status="table",
-                                epsilon=0.0,
-                                volume=0.0,
-                                force_closure=False,
-                                stable=False,
-                            )
+                            record.update(status="table", **REJECTED_QUALITY)
                     rows.append(
                         {
                             **record,
@@ -327,19 +321,18 @@ def unconstrained_search(
     return SearchResult(rank_candidates(frame), gtype.name, elapsed)
 
 
-def closes_like_baseline(gtype: str | GraspType, hand: HandSpec = BARRETT_BH8) -> bool:
-    """Whether a grasp type closes the hand as :data:`UNCONSTRAINED` does, so that only its palm rule differs.
+def closes_same_fingers(gtype: str | GraspType, hand: HandSpec = BARRETT_BH8) -> bool:
+    """Whether a grasp type closes the same fingers against the same thumb as :data:`UNCONSTRAINED`.
 
-    That is: the hand's thumb, every other finger, and the spread preshape 0 of
-    :func:`unconstrained_search`'s default ``spreads_deg``. For such a type, the
-    baseline searched with it (``gtype=gtype``) closes every candidate of the
-    unconstrained one the same way and only judges it by the palm rule
-    (:func:`with_palm_rule`).
+    That is the hand's thumb and every other finger (power and precision; not the
+    lateral pinch). :func:`unconstrained_search` with such a type closes every
+    candidate as the unconstrained search with the same ``spreads_deg`` does and
+    differs only by the palm rule (:func:`with_palm_rule`).
     """
     gtype = grasp_type(gtype)
     thumb = gtype.thumb_finger(hand)
-    others = tuple(f for f in hand.finger_names if f != thumb)
-    return thumb == hand.thumb and gtype.closing_fingers(hand) == others and gtype.spread == 0.0
+    others = {f for f in hand.finger_names if f != thumb}
+    return thumb == hand.thumb and set(gtype.closing_fingers(hand)) == others
 
 
 def with_palm_rule(result: SearchResult, gtype: str | GraspType) -> SearchResult:
@@ -347,10 +340,10 @@ def with_palm_rule(result: SearchResult, gtype: str | GraspType) -> SearchResult
 
     A power type must touch the palm, a precision type must not (paper 003,
     Sec. 5.1); valid candidates that break the rule get the status and the zero
-    quality :func:`~workbench.sim.scoring.grasp_record` gives them. For a type
-    that :func:`closes_like_baseline`, this is the candidate table of
-    ``unconstrained_search(..., gtype=gtype)`` on the same object and grid,
-    without closing the hand again.
+    quality :func:`~workbench.sim.scoring.grasp_record` gives them. For a type that
+    :func:`closes_same_fingers`, the valid candidates and their ranks are those of
+    ``unconstrained_search(..., gtype=gtype)`` on the same object, grid and spreads
+    (ties kept in the search's order), without closing the hand again.
 
     Parameters
     ----------
@@ -362,16 +355,17 @@ def with_palm_rule(result: SearchResult, gtype: str | GraspType) -> SearchResult
     Returns
     -------
     SearchResult
-        Candidates in the search's own order (direction, roll, spread, standoff), ranked.
+        The candidates ranked (the rejected ones after the valid ones), ``elapsed_s`` 0:
+        no search of its own.
     """
+    if result.grasp_type != UNCONSTRAINED.name:
+        raise ValueError(
+            f"with_palm_rule judges an unconstrained search, got one of type {result.grasp_type!r}"
+        )
     gtype = grasp_type(gtype)
-    candidates = result.candidates.sort_values(
-        ["direction", "roll_deg", "spread_deg", "standoff_m"], kind="stable"
-    ).drop(columns="rank")
+    candidates = result.candidates.drop(columns="rank")
     broken = (candidates["status"] == "ok") & ~candidates["palm_contact"].map(gtype.palm_ok)
     candidates.loc[broken, "status"] = gtype.palm_rejection
-    candidates.loc[broken, ["epsilon", "volume"]] = 0.0
-    candidates.loc[broken, ["force_closure", "stable"]] = False
-    return SearchResult(
-        rank_candidates(candidates.reset_index(drop=True)), gtype.name, result.elapsed_s
-    )
+    for column, value in REJECTED_QUALITY.items():
+        candidates.loc[broken, column] = value
+    return SearchResult(rank_candidates(candidates), gtype.name, 0.0)

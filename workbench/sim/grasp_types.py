@@ -69,9 +69,9 @@ class GraspType:
         return self.palm == "any" or (self.palm == "required") == bool(palm_contact)
 
     @property
-    def palm_rejection(self) -> str:
-        """Status of a grasp that breaks the palm rule: ``"palm_required"`` or ``"palm_forbidden"``."""
-        return "palm_required" if self.palm == "required" else "palm_forbidden"
+    def palm_rejection(self) -> str | None:
+        """Status of a grasp breaking the palm rule: ``"palm_required"``, ``"palm_forbidden"``, None for ``"any"``."""
+        return {"required": "palm_required", "forbidden": "palm_forbidden"}.get(self.palm)
 
     def thumb_finger(self, hand) -> str:
         """The thumb finger on ``hand``."""

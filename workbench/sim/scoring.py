@@ -24,7 +24,14 @@ from workbench.sim.closing import PALM_TOL, PENETRATION_TOL, ClosedGrasp
 from workbench.sim.grasp_types import GraspType
 from workbench.sim.world import SimObject
 
-__all__ = ["QualitySettings", "grasp_quality", "grasp_record", "grasp_status", "thumb_offset"]
+__all__ = [
+    "REJECTED_QUALITY",
+    "QualitySettings",
+    "grasp_quality",
+    "grasp_record",
+    "grasp_status",
+    "thumb_offset",
+]
 
 #: A task score plugged into the ranking: ``f(points, inward_normals) -> float``.
 ExtraScore = Callable[[np.ndarray, np.ndarray], float]
@@ -93,6 +100,10 @@ def grasp_quality(
     return float(hull.q1), float(hull.volume), bool(hull.force_closure)
 
 
+#: Quality of a candidate that is not valid (its status not ``"ok"``): no quality, not stable.
+REJECTED_QUALITY = {"epsilon": 0.0, "volume": 0.0, "force_closure": False, "stable": False}
+
+
 def grasp_status(closed: ClosedGrasp, gtype: GraspType, settings: QualitySettings) -> str:
     """``"ok"``, ``"penetration"``, ``"palm_required"`` or ``"palm_forbidden"``."""
     if closed.penetration > settings.penetration_tol:
@@ -139,11 +150,12 @@ def grasp_record(
     """
     status = grasp_status(closed, gtype, settings)
     contacts = closed.contacts
-    epsilon, volume, closure = (
-        grasp_quality(contacts.points, contacts.normals, obj, settings)
-        if status == "ok"
-        else (0.0, 0.0, False)
-    )
+    if status == "ok":
+        epsilon, volume, closure = grasp_quality(contacts.points, contacts.normals, obj, settings)
+    else:
+        epsilon, volume, closure = (
+            REJECTED_QUALITY[k] for k in ("epsilon", "volume", "force_closure")
+        )
     x, y, z = closed.wrist[:3, 3]
     qx, qy, qz, qw = Rotation.from_matrix(closed.wrist[:3, :3]).as_quat()
     record = {

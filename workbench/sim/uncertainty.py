@@ -35,6 +35,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import partial
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -374,7 +375,7 @@ SAMPLE_COLUMNS = (
 
 
 def _simulate_item(
-    item: tuple[SimObject, DynamicGrasp, tuple[float, float, float], bool], **kwargs
+    item: tuple[SimObject, DynamicGrasp, tuple[float, float, float], bool], **kwargs: Any
 ) -> tuple[dict, SimulationTrace | None]:
     obj, grasp, error, traced = item
     trace = SimulationTrace() if traced else None
@@ -416,7 +417,7 @@ def pose_uncertainty_sweep(
         Estimated cost of one sample of each trial (e.g. the object's faces), passed to
         :func:`~workbench.parallel.parallel_map`; the results do not depend on it.
     n_traced
-        Samples of each trial (the first ones) simulated with a
+        Samples of each trial (the first ones, at most ``n_samples``) simulated with a
         :class:`~workbench.sim.trace.SimulationTrace`, kept in
         :attr:`UncertaintyResult.traces`, to be drawn without simulating them again.
     n_jobs, scheduler
@@ -427,6 +428,11 @@ def pose_uncertainty_sweep(
     list of UncertaintyResult
         One per trial, in trial order.
     """
+    n = int(n_samples)
+    if n != n_samples or n < 1:
+        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
+    if int(n_traced) != n_traced or n_traced < 0:
+        raise ValueError(f"n_traced must be a non-negative integer, got {n_traced!r}")
     if len(seeds) != len(trials):
         raise ValueError(
             f"seeds must give one seed per trial: {len(seeds)} for {len(trials)} trials"
@@ -437,7 +443,7 @@ def pose_uncertainty_sweep(
         )
     items, item_costs = [], []
     for k, ((obj, grasp), seed) in enumerate(zip(trials, seeds)):
-        x, y, phi = dq_to_planar(distribution.sample(int(n_samples), seed))
+        x, y, phi = dq_to_planar(distribution.sample(n, seed))
         errors = list(zip(x.tolist(), y.tolist(), phi.tolist()))
         items += [(obj, grasp, error, i < n_traced) for i, error in enumerate(errors)]
         item_costs += [1.0 if costs is None else costs[k]] * len(errors)
@@ -452,7 +458,6 @@ def pose_uncertainty_sweep(
         desc="pose uncertainty",
         costs=item_costs,
     )
-    n = int(n_samples)
     out = []
     for k in range(len(trials)):
         rows = [row for row, _ in done[k * n : (k + 1) * n]]
