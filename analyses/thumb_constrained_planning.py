@@ -22,8 +22,8 @@ Outputs (``reports/thumb_constrained_planning/``)
     and ``volume_surface.csv`` (Fig. 21), ``robustness_size.csv`` and
     ``robustness_thumb.csv`` (Fig. 18 and 20, beside Sec. 5.4), figures, and
     ``thumb_constrained_planning.rrd`` (the Fig. 21 search candidate by
-    candidate, the best grasps of every search and of the baseline, on the
-    ``step`` timeline).
+    candidate, the best grasps of every search, of the unconstrained baseline
+    and of each pair's type baseline, on the ``step`` timeline).
 """
 
 from __future__ import annotations
@@ -779,15 +779,21 @@ def run(ctx) -> None:
                     mu=params["mu"],
                     n_edges=params["n_edges"],
                 )
-        for name, closed in baseline_best.items():
-            with stream.demonstration(f"baseline/{name}") as shown:
+        best_of = [(f"baseline/{n}", n, b) for n, b in baselines.items()] + [
+            (f"type_baseline/{n}_{t}", n, b) for (n, t), b in type_baselines.items()
+        ]
+        for path, name, result in best_of:
+            if result.best is None:  # no valid grasp: nothing to show
+                continue
+            obj = _object(name, params)
+            with stream.demonstration(path) as shown:
                 sim_rerun.log_search(
                     shown,
                     "world",
                     BARRETT_BH8,
-                    _object(name, params).mesh,
-                    baselines[name].candidates.head(1),
-                    [closed.contacts],
+                    obj.mesh,
+                    result.candidates.head(1),
+                    [replay_grasps(obj, [result.best])[0].contacts],
                     mu=params["mu"],
                     n_edges=params["n_edges"],
                 )

@@ -177,6 +177,7 @@ def test_rerun_recording(report):
             "search/*": searched,
             "best/*": searched,
             "baseline/*": searched,
+            "type_baseline/*": searched,
             "take/*": {
                 "/world/object": "Transform3D",
                 "/world/object/mesh": "Mesh3D",
@@ -190,3 +191,10 @@ def test_rerun_recording(report):
     steps = [s for batch in sweep["/world/hand/palm"] for s in batch.column("step").to_pylist()]
     assert steps == list(range(70))
     assert sum(i.startswith("thumb_constrained_planning/baseline/") for i in recordings) == 9
+    # one per (object, robot type) whose type baseline found a valid grasp
+    best = pd.read_csv(report / "best_grasps.csv")
+    shown = best.dropna(subset="type_baseline_best_epsilon")[["object", "robot_grasp_type"]]
+    assert {i for i in recordings if "/type_baseline/" in i} == {
+        f"thumb_constrained_planning/type_baseline/{o}_{t}"
+        for o, t in shown.itertuples(index=False)
+    }
