@@ -324,10 +324,11 @@ def unconstrained_search(
 def closes_same_fingers(gtype: str | GraspType, hand: HandSpec = BARRETT_BH8) -> bool:
     """Whether a grasp type closes the same fingers against the same thumb as :data:`UNCONSTRAINED`.
 
-    That is the hand's thumb and every other finger (power and precision; not the
-    lateral pinch). :func:`unconstrained_search` with such a type closes every
-    candidate as the unconstrained search with the same ``spreads_deg`` does and
-    differs only by the palm rule (:func:`with_palm_rule`).
+    That is the hand's thumb and every other finger (every type of
+    :data:`~workbench.sim.grasp_types.GRASP_TYPES` but the lateral pinch).
+    :func:`unconstrained_search` with such a type closes every candidate as the
+    unconstrained search with the same ``spreads_deg`` does and differs only by the
+    palm rule (:func:`with_palm_rule`).
     """
     gtype = grasp_type(gtype)
     thumb = gtype.thumb_finger(hand)

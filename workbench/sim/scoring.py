@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
+from types import MappingProxyType
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -101,7 +102,9 @@ def grasp_quality(
 
 
 #: Quality of a candidate that is not valid (its status not ``"ok"``): no quality, not stable.
-REJECTED_QUALITY = {"epsilon": 0.0, "volume": 0.0, "force_closure": False, "stable": False}
+REJECTED_QUALITY = MappingProxyType(
+    {"epsilon": 0.0, "volume": 0.0, "force_closure": False, "stable": False}
+)
 
 
 def grasp_status(closed: ClosedGrasp, gtype: GraspType, settings: QualitySettings) -> str:
