@@ -219,6 +219,17 @@ def test_simulation_recorder_logs_the_lift(tmp_path):
     assert any(len(p) for p in _column(chunks["/sim/hand/contacts"], "Points3D:positions") if p)
 
 
+def _timed_rows(batches, name: str) -> list[tuple]:
+    """``(time, value)`` of every row that logs ``name``, in time order, read batch by batch."""
+    return sorted(
+        (time, value)
+        for batch in batches
+        if name in batch.schema.names and "time" in batch.schema.names
+        for time, value in zip(batch.column("time").to_pylist(), batch.column(name).to_pylist())
+        if value is not None
+    )
+
+
 def test_a_trace_replayed_logs_what_the_live_recorder_logs(tmp_path):
     cylinder = SimObject.from_rigid(make_object("cylinder"))
     wrist = np.eye(4)
@@ -247,8 +258,5 @@ def test_a_trace_replayed_logs_what_the_live_recorder_logs(tmp_path):
         ("/sim/hand/F1_distal", "Transform3D:translation"),
         ("/sim/hand/contacts", "Points3D:positions"),
     ):
-        rows = [
-            sorted(zip(_column(chunks[entity], "time"), _column(chunks[entity], name)))
-            for chunks in (first, second)
-        ]
+        rows = [_timed_rows(chunks[entity], name) for chunks in (first, second)]
         assert rows[0] == rows[1] and len(rows[0]) > 10
