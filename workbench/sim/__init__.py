@@ -17,7 +17,8 @@ Modules, from the description of the hand to the studies' building blocks:
   :mod:`~workbench.sim.baseline` - the unconstrained planner.
 * :mod:`~workbench.sim.planned`, :mod:`~workbench.sim.robustness` - size and
   thumb-position errors (003 Sec. 5.4);
-  :mod:`~workbench.sim.uncertainty` - pose uncertainty by dynamic sampling (002).
+  :mod:`~workbench.sim.uncertainty` - pose uncertainty by dynamic sampling (002);
+  :mod:`~workbench.sim.trace` - a dynamic simulation's states kept to be drawn later.
 * :mod:`~workbench.sim.table_clearance`, :mod:`~workbench.sim.execution_clearance` - the hand
   above the table the object rests on, planned and executed; grasp descriptors (002);
   :mod:`~workbench.sim.grasp_selection` - grasps chosen by the criteria of 002 (Q1, skewness,
