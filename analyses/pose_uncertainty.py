@@ -245,9 +245,9 @@ def _quality(params: dict) -> QualitySettings:
     return QualitySettings(contact=ContactModel(params["mu"], params["n_edges"]))
 
 
-def _plan(name: str, params: dict, n_jobs: int | None, scheduler: str | None):
+def _plan(obj: SimObject, params: dict, n_jobs: int | None, scheduler: str | None):
     return unconstrained_search(
-        _object(name, params),
+        obj,
         n_directions=params["n_directions"],
         n_rolls=params["n_rolls"],
         spreads_deg=params["spreads_deg"],
@@ -272,18 +272,22 @@ def position_sigma(params: dict) -> float:
 
 
 def plan_and_select(
-    name: str, params: dict, n_jobs: int | None = 1, scheduler: str | None = None
+    name: str,
+    obj: SimObject,
+    params: dict,
+    n_jobs: int | None = 1,
+    scheduler: str | None = None,
 ) -> tuple[pd.DataFrame, dict]:
     """Plan one object, rank its candidates by the criteria of paper 002 and execute them at the nominal pose.
 
+    ``obj`` is the object ``name`` of the parameters (:func:`_object`), built once by the caller.
     Returns the candidate grasps (:func:`workbench.sim.grasp_selection.select_grasps`,
     ``selected`` marks the grasps to simulate) and the planner's counts
     (:func:`~workbench.sim.execution_clearance.clear_grasps`, the planned criteria, the
     nominal executions). The search's approach directions and the nominal executions are
     the items of two parallel maps (``n_jobs``, ``scheduler``).
     """
-    obj = _object(name, params)
-    plan = _plan(name, params, n_jobs, scheduler)
+    plan = _plan(obj, params, n_jobs, scheduler)
     margin = np.radians(params["open_margin_deg"])
     clear, counts = clear_grasps(
         obj,
@@ -442,7 +446,10 @@ def run(ctx) -> None:
     # one object after another, each spreading its approach directions and nominal executions over
     # the workers (an object's planning is a map: a whole object per worker left the largest mesh,
     # 17,664 faces, running alone)
-    selected = [plan_and_select(name, params, ctx.n_jobs, ctx.scheduler) for name in names]
+    objects = {name: _object(name, params) for name in names}
+    selected = [
+        plan_and_select(name, objects[name], params, ctx.n_jobs, ctx.scheduler) for name in names
+    ]
     planner = pd.DataFrame([counts for _, counts in selected])
     ctx.table(
         "planner",
@@ -492,7 +499,7 @@ def run(ctx) -> None:
     results = pose_uncertainty_sweep(
         [
             (
-                _object(g.object, params),
+                objects[g.object],
                 planned_grasp(g, UNCONSTRAINED).dynamic(BARRETT_BH8, margin),
             )
             for _, g in grasps.iterrows()
@@ -503,7 +510,7 @@ def run(ctx) -> None:
         quality=quality,
         thresholds=thresholds,
         # a dynamic simulation's contact work grows with the object's faces: the costliest first
-        costs=[len(_object(name, params).mesh.faces) for name in grasps["object"]],
+        costs=[len(objects[name].mesh.faces) for name in grasps["object"]],
         n_traced=params["n_recorded"],
         n_jobs=ctx.n_jobs,
         scheduler=ctx.scheduler,
@@ -568,7 +575,7 @@ def run(ctx) -> None:
         look_for="Whether the failures (red) gather at the larger position or rotation errors, or "
         "spread over all of them.",
     )
-    undefined = [n for n in names if least_inertia_axis(_object(n, params)) is None]
+    undefined = [n for n in names if least_inertia_axis(objects[n]) is None]
     ctx.claims(CLAIMS, claim_values(summary, samples, params, ctx.seed))
     ctx.text(overview(summary, comparison, params, ctx.claims_frame))
     ctx.text(discussion(summary, comparison, planner, undefined, params))
@@ -583,7 +590,7 @@ def run(ctx) -> None:
                     shown,
                     "world",
                     BARRETT_BH8,
-                    _object(name, params),
+                    objects[name],
                     chosen,
                     mu=quality.contact.mu,
                     n_edges=quality.contact.n_edges,
@@ -595,4 +602,4 @@ def run(ctx) -> None:
                 with stream.demonstration(simulation) as shown:
                     sim_rerun.SimulationRecorder(
                         shown, "world", mu=quality.contact.mu, n_edges=quality.contact.n_edges
-                    ).replay(trace, BARRETT_BH8, _object(g.object, params).mesh)
+                    ).replay(trace, BARRETT_BH8, objects[g.object].mesh)
