@@ -361,10 +361,6 @@ def recovery_table(placements: pd.DataFrame, catalog: pd.DataFrame, truth: dict)
     return table.assign(**dict(zip(names, errors)))
 
 
-def _best_epsilon(result: SearchResult) -> float:
-    return np.nan if result.best is None else result.best["epsilon"]
-
-
 def best_table(
     pairs: pd.DataFrame,
     results: list,
@@ -385,11 +381,11 @@ def best_table(
                 **result.summary(),
                 "baseline_n_evaluated": base.n_evaluated,
                 "baseline_s": base.elapsed_s,
-                "baseline_best_epsilon": _best_epsilon(base),
+                "baseline_best_epsilon": base.best_epsilon,
                 "baseline_thumb_offset_mm": 1e3 * baseline_offset,
                 "type_baseline_searched": not _judged(pair.robot_type),
                 "type_baseline_n_valid": int((typed.candidates["status"] == "ok").sum()),
-                "type_baseline_best_epsilon": _best_epsilon(typed),
+                "type_baseline_best_epsilon": typed.best_epsilon,
             }
         )
     table = pd.DataFrame(rows)

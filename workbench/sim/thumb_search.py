@@ -329,6 +329,12 @@ class SearchResult:
         valid = self.candidates[self.candidates["status"] == "ok"]
         return valid.iloc[0] if len(valid) else None
 
+    @property
+    def best_epsilon(self) -> float:
+        """Epsilon of the best valid candidate, NaN if no candidate is valid."""
+        best = self.best
+        return np.nan if best is None else float(best["epsilon"])
+
     def summary(self) -> dict[str, float | int | bool]:
         """The search in one row: candidates evaluated, valid and stable, time, and the best candidate.
 
@@ -348,7 +354,7 @@ class SearchResult:
             "n_valid": int((self.candidates["status"] == "ok").sum()),
             "n_stable": int(self.candidates["stable"].sum()),
             "search_s": self.elapsed_s,
-            "best_epsilon": np.nan if best is None else best["epsilon"],
+            "best_epsilon": self.best_epsilon,
             "best_volume": np.nan if best is None else best["volume"],
             "best_stable": False if best is None else bool(best["stable"]),
             "best_theta33_deg": np.nan if best is None else best["theta33_deg"],
