@@ -7,6 +7,7 @@ import pytest
 import trimesh
 
 from workbench.geometry import make_object, pose_matrix
+from workbench.geometry.mesh_proximity import MeshProximity
 from workbench.sim import BARRETT_BH8, GraspWorld, SimObject
 from workbench.sim.closing import penetration_depth
 from workbench.sim.engine import pybullet as p
@@ -158,7 +159,7 @@ def _unit(v) -> np.ndarray:
 def test_normals_are_projected_onto_the_normal_cone_of_a_box(point, inward, expected):
     points, normals = np.array([point], float), np.array([inward], float)
     _, depth, face = trimesh.proximity.closest_point(BOX, points)
-    out = cone_normals(BOX, points, normals, (depth, face))
+    out = cone_normals(MeshProximity(BOX), points, normals, (depth, face))
     np.testing.assert_allclose(out[0], expected, atol=1e-9)
 
 

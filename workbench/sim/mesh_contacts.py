@@ -39,10 +39,10 @@ References
 from __future__ import annotations
 
 import numpy as np
-import trimesh
 from scipy.optimize import nnls
 from scipy.sparse.csgraph import connected_components
 
+from workbench.geometry.mesh_proximity import MeshProximity
 from workbench.sim.world import SimObject
 
 __all__ = ["CONE_TOL", "INTERNAL_TOL", "MERGE_ANGLE_DEG", "MERGE_TOL", "contacts_on_mesh"]
@@ -59,7 +59,7 @@ MERGE_ANGLE_DEG = 10.0
 
 
 def cone_normals(
-    mesh: trimesh.Trimesh,
+    proximity: MeshProximity,
     points: np.ndarray,
     normals: np.ndarray,
     nearest: tuple[np.ndarray, np.ndarray],
@@ -75,13 +75,13 @@ def cone_normals(
 
     Parameters
     ----------
-    mesh
-        Closed mesh, m.
+    proximity
+        Closest-point queries on the closed mesh (m).
     points, normals
         ``(n, 3)`` contact points near the mesh and unit inward normals.
     nearest
         Distance from each point to the mesh, m, and the nearest face
-        (:func:`trimesh.proximity.closest_point`).
+        (:meth:`~workbench.geometry.mesh_proximity.MeshProximity.closest`).
     tol
         m.
 
@@ -91,23 +91,17 @@ def cone_normals(
         Unit inward normals.
     """
     offset, face = nearest
+    faces, starts, closest = proximity.faces_near(points, offset + tol)
+    owner = np.repeat(np.arange(len(points)), np.diff(starts))
+    gaps = np.linalg.norm(closest - points[owner], axis=1)
     out = np.empty_like(normals)
-    for i, (point, normal) in enumerate(zip(points, normals)):
-        reach = offset[i] + tol
-        faces = np.fromiter(
-            mesh.triangles_tree.intersection(np.concatenate([point - reach, point + reach])),
-            dtype=int,
-        )
-        corners = mesh.triangles[faces]
-        gap = np.linalg.norm(
-            trimesh.triangles.closest_point(corners, np.repeat(point[None], len(faces), 0)) - point,
-            axis=1,
-        )
-        span = mesh.face_normals[faces[gap <= gap.min() + tol]].T
+    for i, normal in enumerate(normals):
+        gap, near = gaps[starts[i] : starts[i + 1]], faces[starts[i] : starts[i + 1]]
+        span = proximity.face_normals[near[gap <= gap.min() + tol]].T
         weights, _ = nnls(span, -normal)
         projected = span @ weights
         length = np.linalg.norm(projected)
-        out[i] = -projected / length if length > 1e-9 else -mesh.face_normals[face[i]]
+        out[i] = -projected / length if length > 1e-9 else -proximity.face_normals[face[i]]
     return out
 
 
@@ -134,12 +128,12 @@ def merged_rows(
     keep = []
     for name in dict.fromkeys(links):
         rows = np.flatnonzero(names == name)
-        if len(rows) == 1:
-            keep.append(rows[0])
-            continue
         near = (np.linalg.norm(points[rows, None] - points[None, rows], axis=2) <= tol) & (
             normals[rows] @ normals[rows].T >= np.cos(np.radians(angle_deg))
         )
+        if np.count_nonzero(near) == len(rows):  # each contact its own only neighbour
+            keep.extend(rows)
+            continue
         _, group = connected_components(near, directed=False)
         for g in np.unique(group):
             members = rows[group == g]
@@ -176,9 +170,9 @@ def contacts_on_mesh(
     """
     if len(obj.pieces) == 1 or len(points) == 0:
         return points, normals, links, distances
-    surface, depth, face = trimesh.proximity.closest_point(obj.mesh, points)
-    inside = np.sum((points - surface) * obj.mesh.face_normals[face], axis=1) < 0
+    surface, depth, face = obj.proximity.closest(points)
+    inside = np.sum((points - surface) * obj.proximity.face_normals[face], axis=1) < 0
     distances = np.where(inside & (depth > INTERNAL_TOL), distances - depth, distances)
-    normals = cone_normals(obj.mesh, points, normals, (depth, face))
+    normals = cone_normals(obj.proximity, points, normals, (depth, face))
     keep = merged_rows(points, normals, links, distances)
     return points[keep], normals[keep], tuple(links[i] for i in keep), distances[keep]

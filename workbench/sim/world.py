@@ -38,6 +38,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from workbench.geometry import RigidObject, pose_matrix
+from workbench.geometry.mesh_proximity import MeshProximity
 from workbench.sim.cache import cached_file
 from workbench.sim.decomposition import convex_pieces, reduce_hull
 from workbench.sim.engine import pybullet as p
@@ -149,9 +150,11 @@ class SimObject:
         A trimesh cache holds an r-tree of the triangles once a proximity query
         has run, and an r-tree does not survive pickling: in the process that
         unpickles it, ``trimesh.proximity.closest_point`` finds no triangle and
-        fails. Copies rebuild their caches where they are used (a worker process).
+        fails. Copies rebuild their caches where they are used (a worker process),
+        and so does :attr:`proximity`, which holds the r-tree.
         """
         state = dict(self.__dict__)
+        state.pop("proximity", None)
         state["mesh"] = self.mesh.copy()
         state["pieces"] = tuple(piece.copy() for piece in self.pieces)
         return state
@@ -166,6 +169,11 @@ class SimObject:
         out[:3, :3] = axes
         out[:3, 3] = self.center_mass
         return out
+
+    @cached_property
+    def proximity(self) -> MeshProximity:
+        """Closest-point queries on :attr:`mesh`, built on first use (not pickled)."""
+        return MeshProximity(self.mesh)
 
     @cached_property
     def max_radius(self) -> float:
@@ -322,11 +330,16 @@ class HandBody:
         ``distal`` sets the distal joint of a finger whose clutch has slipped
         (:meth:`HandSpec.distal_angle`); None keeps the coupling.
         """
-        proximal = self.hand.joint_angles(self.hand.check_theta(theta))[0]
+        # Eq. 9 in scalar arithmetic (HandSpec.joint_angles takes arrays): the closing sets
+        # a finger at every step
+        theta = self.hand.check_theta(theta)
+        a, b = self.hand.coupling
         p.resetJointState(
-            self.id, self.joints[finger, "proximal"], float(proximal), physicsClientId=self.client
+            self.id, self.joints[finger, "proximal"], a * theta, physicsClientId=self.client
         )
-        self.set_distal(finger, self.hand.distal_angle(theta, distal))
+        self.set_distal(
+            finger, b * theta if distal is None else self.hand.distal_angle(theta, distal)
+        )
 
     def set_distal(self, finger: str, distal: float) -> None:
         """Set a finger's distal joint alone, rad (the proximal link holds its angle)."""
@@ -446,21 +459,26 @@ class GraspWorld(PybulletClient):
             )
             p.changeDynamics(self.table, -1, collisionMargin=0.0, physicsClientId=self.client)
 
-    def _piece_gaps(self, link: int) -> np.ndarray:
-        """Distance from one hand link's bounding box to each piece's, m (a lower bound of their distance).
+    def _piece_gaps(self, links) -> np.ndarray | None:
+        """Distance from each hand link's bounding box to each piece's, m (a lower bound of their distance).
 
-        An object of one piece gets 0, so that piece is always queried: the
-        query returns nothing beyond its distance bound anyway, and the boxes'
-        test costs more than the query it would save.
+        Returns
+        -------
+        numpy.ndarray or None
+            ``(len(links), n_pieces)``; None for an object of one piece, which is
+            always queried: the query returns nothing beyond its distance bound
+            anyway, and the boxes' test costs more than the query it would save.
         """
         if len(self.pieces) == 1:
-            return np.zeros(1)
-        low, high = np.array(p.getAABB(self.hand.id, link, physicsClientId=self.client))
+            return None
+        boxes = np.array(
+            [p.getAABB(self.hand.id, link, physicsClientId=self.client) for link in links]
+        )
         piece_low, piece_high = self._piece_boxes
-        gap = np.maximum(piece_low - high, low - piece_high)
+        gap = np.maximum(piece_low - boxes[:, None, 1], boxes[:, None, 0] - piece_high)
         np.maximum(gap, 0.0, out=gap)
         # the row norms, as numpy.linalg.norm computes them, without its dispatch
-        return np.sqrt(np.add.reduce(gap * gap, axis=1))
+        return np.sqrt(np.add.reduce(gap * gap, axis=2))
 
     def _rows(self, link: int, body: int, max_distance: float) -> list[tuple]:
         """pybullet closest points within ``max_distance`` between one hand link and one body."""
@@ -481,11 +499,17 @@ class GraspWorld(PybulletClient):
         points of some of them, penetrations of 20 mm included (a finger
         through a torus of 32 sector pieces, reported at +0.3 mm).
         """
-        links = self.hand.links if link is None else (link,)
+        links = tuple(self.hand.links) if link is None else (link,)
+        gaps = self._piece_gaps(links)
+        near = (
+            [range(1)] * len(links)
+            if gaps is None
+            else [np.flatnonzero(row <= max_distance) for row in gaps]
+        )
         return [
             row
-            for index in links
-            for piece in np.flatnonzero(self._piece_gaps(index) <= max_distance)
+            for index, pieces in zip(links, near)
+            for piece in pieces
             for row in self._rows(index, self.pieces[piece].id, max_distance)
         ]
 
@@ -498,13 +522,18 @@ class GraspWorld(PybulletClient):
         (every overlapping box is queried once a penetration is found).
         """
         best = max_distance
-        for index in self.hand.links if links is None else links:
+        links = tuple(self.hand.links) if links is None else links
+        gaps = self._piece_gaps(links)
+        for i, index in enumerate(links):
             if table and self.table is not None:
                 best = min([best, *(row[8] for row in self._rows(index, self.table, best))])
-            gaps = self._piece_gaps(index)
-            for piece in np.argsort(gaps, kind="stable"):
+            if gaps is None:
+                rows = self._rows(index, self.pieces[0].id, max(best, 0.0))
+                best = min([best, *(row[8] for row in rows)])
+                continue
+            for piece in np.argsort(gaps[i], kind="stable"):
                 reach = max(best, 0.0)  # a penetration is not bounded by the boxes' gap
-                if gaps[piece] > reach:
+                if gaps[i, piece] > reach:
                     break
                 rows = self._rows(index, self.pieces[piece].id, reach)
                 best = min([best, *(row[8] for row in rows)])
