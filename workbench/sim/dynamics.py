@@ -379,6 +379,8 @@ class DynamicWorld(PybulletClient):
         self.hand_spec, self.obj_spec, self.settings, self.friction = hand, obj, settings, friction
         self.recorder, self.record_every = recorder, max(1, int(record_every))
         self.steps_done = 0
+        self._target_rotation: bytes | None = None
+        self._target_quaternion: list[float] = []
 
     def _build(self) -> None:
         client = self.client
@@ -425,12 +427,21 @@ class DynamicWorld(PybulletClient):
         self.move_hand(world_wrist)
 
     def move_hand(self, world_wrist: np.ndarray) -> None:
-        """Set the constraint target of the hand to ``world_wrist``."""
-        position, quaternion = matrix_to_pose(world_wrist @ self.hand.wrist_inertial)
+        """Set the constraint target of the hand to ``world_wrist``.
+
+        A path that keeps the orientation (a lift) sets the same rotation at
+        every step: its quaternion is converted once (scipy converts one matrix
+        in about 0.1 ms), for as long as the rotation stays the same to the bit.
+        """
+        target = world_wrist @ self.hand.wrist_inertial
+        rotation = target[:3, :3].tobytes()
+        if rotation != self._target_rotation:
+            self._target_rotation = rotation
+            self._target_quaternion = matrix_to_pose(target)[1]
         p.changeConstraint(
             self.constraint,
-            jointChildPivot=position,
-            jointChildFrameOrientation=quaternion,
+            jointChildPivot=list(map(float, target[:3, 3])),
+            jointChildFrameOrientation=self._target_quaternion,
             maxForce=self.settings.hand_max_force_n,
             physicsClientId=self.client,
         )
