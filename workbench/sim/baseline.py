@@ -61,7 +61,7 @@ from workbench.sim.kinematics import finger_frames
 from workbench.sim.scoring import REJECTED_QUALITY, QualitySettings, grasp_record
 from workbench.sim.table_clearance import table_clearance, table_top
 from workbench.sim.thumb_search import SearchResult, rank_candidates
-from workbench.sim.world import GraspWorld, SimObject
+from workbench.sim.world import SimObject, planning_world
 
 __all__ = [
     "UNCONSTRAINED",
@@ -181,52 +181,52 @@ def _baseline_item(
     rows = []
     thumb = gtype.thumb_finger(hand)
     table = None if min_clearance is None else table_top(obj) + min_clearance
-    with GraspWorld(hand, obj, table_height=table) as world:
-        for roll in rolls:
-            for spread in spreads:
-                start = approach_start(hand, obj, direction, roll)
-                travel = 2.0 * float(np.linalg.norm(start[:3, 3] - obj.center_mass))
+    world = planning_world(hand, obj, table_height=table)
+    for roll in rolls:
+        for spread in spreads:
+            start = approach_start(hand, obj, direction, roll)
+            travel = 2.0 * float(np.linalg.norm(start[:3, 3] - obj.center_mass))
+            if min_clearance is not None:
+                start, travel = _table_start(hand, obj, start, spread, min_clearance, travel)
+            world.hand.set_configuration(spread, {})
+            touching, touched = approach_until_contact(world, start, max_travel=travel)
+            if not touched:
+                continue
+            for standoff in standoffs:
+                wrist = touching.copy()
+                wrist[:3, 3] -= standoff * wrist[:3, 2]
+                closed = close_hand(
+                    world,
+                    wrist,
+                    spread=spread,
+                    preshape={},
+                    closing=(thumb, *gtype.closing_fingers(hand)),
+                    palm_tol=settings.palm_tol,
+                    penetration_tol=settings.penetration_tol,
+                )
+                record = grasp_record(
+                    closed, gtype, obj, settings, thumb=thumb, thumb_point=thumb_point
+                )
                 if min_clearance is not None:
-                    start, travel = _table_start(hand, obj, start, spread, min_clearance, travel)
-                world.hand.set_configuration(spread, {})
-                touching, touched = approach_until_contact(world, start, max_travel=travel)
-                if not touched:
-                    continue
-                for standoff in standoffs:
-                    wrist = touching.copy()
-                    wrist[:3, 3] -= standoff * wrist[:3, 2]
-                    closed = close_hand(
-                        world,
+                    clearance = table_clearance(
+                        obj,
                         wrist,
                         spread=spread,
-                        preshape={},
-                        closing=(thumb, *gtype.closing_fingers(hand)),
-                        palm_tol=settings.palm_tol,
-                        penetration_tol=settings.penetration_tol,
+                        thetas=closed.thetas,
+                        distals=closed.distals,
+                        hand=hand,
                     )
-                    record = grasp_record(
-                        closed, gtype, obj, settings, thumb=thumb, thumb_point=thumb_point
-                    )
-                    if min_clearance is not None:
-                        clearance = table_clearance(
-                            obj,
-                            wrist,
-                            spread=spread,
-                            thetas=closed.thetas,
-                            distals=closed.distals,
-                            hand=hand,
-                        )
-                        record["table_clearance_m"] = clearance
-                        if clearance < min_clearance - TOUCH_TOL:
-                            record.update(status="table", **REJECTED_QUALITY)
-                    rows.append(
-                        {
-                            **record,
-                            "direction": index,
-                            "roll_deg": float(np.degrees(roll)),
-                            "standoff_m": float(standoff),
-                        }
-                    )
+                    record["table_clearance_m"] = clearance
+                    if clearance < min_clearance - TOUCH_TOL:
+                        record.update(status="table", **REJECTED_QUALITY)
+                rows.append(
+                    {
+                        **record,
+                        "direction": index,
+                        "roll_deg": float(np.degrees(roll)),
+                        "standoff_m": float(standoff),
+                    }
+                )
     return pd.DataFrame(rows)
 
 

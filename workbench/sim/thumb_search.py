@@ -54,7 +54,7 @@ from workbench.sim.kinematics import wrist_from_thumb
 from workbench.sim.palm_contact import palm_clearance, touching_flexions
 from workbench.sim.scoring import ExtraScore, QualitySettings, grasp_record
 from workbench.sim.surface import surface_points_normals
-from workbench.sim.world import GraspWorld, SimObject
+from workbench.sim.world import GraspWorld, SimObject, planning_world
 
 __all__ = [
     "SearchGrid",
@@ -285,17 +285,16 @@ def _search_item(
     extra_scores,
 ) -> pd.DataFrame:
     index, point, normal, direction = item
-    with GraspWorld(hand, obj) as world:
-        frame = search_placement(
-            world,
-            gtype,
-            point,
-            normal,
-            direction,
-            grid=grid,
-            settings=settings,
-            extra_scores=extra_scores,
-        )
+    frame = search_placement(
+        planning_world(hand, obj),
+        gtype,
+        point,
+        normal,
+        direction,
+        grid=grid,
+        settings=settings,
+        extra_scores=extra_scores,
+    )
     return frame.assign(placement=index, px_m=point[0], py_m=point[1], pz_m=point[2])
 
 

@@ -29,6 +29,7 @@ References
 from __future__ import annotations
 
 import hashlib
+from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from functools import cached_property
@@ -45,7 +46,15 @@ from workbench.sim.engine import pybullet as p
 from workbench.sim.hand_spec import HandSpec
 from workbench.sim.urdf import hand_urdf_path, joint_name, link_name
 
-__all__ = ["GraspWorld", "HandBody", "ObjectBody", "SimObject", "matrix_to_pose"]
+__all__ = [
+    "OPEN_WORLDS_KEPT",
+    "GraspWorld",
+    "HandBody",
+    "ObjectBody",
+    "SimObject",
+    "matrix_to_pose",
+    "planning_world",
+]
 
 PALM_LINK = -1
 
@@ -169,6 +178,22 @@ class SimObject:
         out[:3, :3] = axes
         out[:3, 3] = self.center_mass
         return out
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """A digest of everything the engine is given: name, mesh, pieces and mass properties."""
+        digest = hashlib.sha256(self.name.encode())
+        for mesh in (self.mesh, *self.pieces):
+            digest.update(np.ascontiguousarray(mesh.vertices, dtype=float).tobytes())
+            digest.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
+        for values in (
+            [self.mass],
+            self.center_mass,
+            self.principal_inertia,
+            self.principal_axes,
+        ):
+            digest.update(np.ascontiguousarray(values, dtype=float).tobytes())
+        return digest.hexdigest()
 
     @cached_property
     def proximity(self) -> MeshProximity:
@@ -538,3 +563,34 @@ class GraspWorld(PybulletClient):
                 rows = self._rows(index, self.pieces[piece].id, reach)
                 best = min([best, *(row[8] for row in rows)])
         return best
+
+
+#: Planning worlds :func:`planning_world` keeps open in a process, the last used first.
+OPEN_WORLDS_KEPT = 4
+_open_worlds: OrderedDict[tuple, GraspWorld] = OrderedDict()
+
+
+def planning_world(hand: HandSpec, obj: SimObject, table_height: float | None = None) -> GraspWorld:
+    """An open :class:`GraspWorld`, shared by the work items of a process that plan on the same object.
+
+    Building a world (connecting, loading the hand, making each piece's
+    collision shape) takes as long as closing the hand a few dozen times, and
+    every work item of a parallel map gets its own copy of the object. The
+    world is therefore found by the hand, the object's
+    :attr:`~SimObject.fingerprint` and the table height, and the last
+    :data:`OPEN_WORLDS_KEPT` stay open (the others are disconnected). Every
+    query sets the hand's pose and joints it depends on, and pybullet's closest
+    points do not depend on what a world was asked before, so a search gives
+    the same candidates in a shared world as in a new one (tested).
+
+    Do not close the world; it stays open until it is one of the least
+    recently used or the process ends.
+    """
+    key = (hand, obj.fingerprint, table_height)
+    world = _open_worlds.pop(key, None)
+    if world is None or world.client is None:
+        world = GraspWorld(hand, obj, table_height).open()
+    _open_worlds[key] = world
+    while len(_open_worlds) > OPEN_WORLDS_KEPT:
+        _open_worlds.popitem(last=False)[1].close()
+    return world

@@ -1,0 +1,76 @@
+"""Planning worlds shared by the work items of a process: found by content, searched as new ones."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+from workbench.geometry import make_object
+from workbench.sim import BARRETT_BH8, GraspWorld, SearchGrid, SimObject
+from workbench.sim import world as world_module
+from workbench.sim.surface import surface_points_normals
+from workbench.sim.thumb_search import search_placement
+from workbench.sim.world import OPEN_WORLDS_KEPT, planning_world
+
+GRID = SearchGrid(step_deg=10.0)
+
+
+@pytest.fixture
+def no_open_worlds():
+    for world in world_module._open_worlds.values():
+        world.close()
+    world_module._open_worlds.clear()
+    yield
+    for world in world_module._open_worlds.values():
+        world.close()
+    world_module._open_worlds.clear()
+
+
+@pytest.fixture(scope="module")
+def torus():
+    return SimObject.from_rigid(make_object("torus"))
+
+
+def test_a_copy_of_the_object_finds_the_same_open_world(no_open_worlds, torus):
+    world = planning_world(BARRETT_BH8, torus)
+    copy = pickle.loads(pickle.dumps(torus))
+    assert copy is not torus and copy.fingerprint == torus.fingerprint
+    assert planning_world(BARRETT_BH8, copy) is world
+    assert world.client is not None
+    assert planning_world(BARRETT_BH8, torus, table_height=-0.02) is not world
+    assert planning_world(BARRETT_BH8, torus.scaled(1.05)) is not world
+
+
+def test_the_least_recently_used_worlds_are_closed(no_open_worlds, torus):
+    worlds = [planning_world(BARRETT_BH8, torus, table_height=-0.1 * i) for i in range(6)]
+    assert len(world_module._open_worlds) == OPEN_WORLDS_KEPT
+    assert [w.client is None for w in worlds] == [True, True] + [False] * OPEN_WORLDS_KEPT
+    # a closed world asked for again is built anew
+    again = planning_world(BARRETT_BH8, torus, table_height=0.0)
+    assert again is not worlds[0] and again.client is not None
+
+
+@pytest.mark.parametrize(
+    "name, gtype", [("torus", "power"), ("hammer", "precision"), ("sphere", "power_sphere")]
+)
+def test_a_search_in_a_shared_world_equals_one_in_a_new_world(no_open_worlds, name, gtype):
+    obj = SimObject.from_rigid(make_object(name))
+    rng = np.random.default_rng(5)
+    points = obj.mesh.vertices[rng.choice(len(obj.mesh.vertices), 2, replace=False)] * 1.01
+    points, normals = surface_points_normals(obj.mesh, points)
+    directions = np.cross(normals, [0.3, 0.2, 1.0])
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    fresh = []
+    for point, normal, direction in zip(points, normals, directions):
+        with GraspWorld(BARRETT_BH8, obj) as world:
+            fresh.append(search_placement(world, gtype, point, normal, direction, grid=GRID))
+    shared = planning_world(BARRETT_BH8, obj)
+    # both placements, then the first again: each search starts where another left the hand
+    later = [
+        search_placement(shared, gtype, points[i], normals[i], directions[i], grid=GRID)
+        for i in (0, 1, 0)
+    ]
+    for new, reused in zip((*fresh, fresh[0]), later):
+        assert new.equals(reused)
