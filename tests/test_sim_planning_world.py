@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pickle
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -17,15 +18,18 @@ from workbench.sim.world import OPEN_WORLDS_KEPT, planning_world
 GRID = SearchGrid(step_deg=10.0)
 
 
+def _close_all() -> None:
+    worlds = world_module._open_worlds()
+    for world in worlds.values():
+        world.close()
+    worlds.clear()
+
+
 @pytest.fixture
 def no_open_worlds():
-    for world in world_module._open_worlds.values():
-        world.close()
-    world_module._open_worlds.clear()
+    _close_all()
     yield
-    for world in world_module._open_worlds.values():
-        world.close()
-    world_module._open_worlds.clear()
+    _close_all()
 
 
 @pytest.fixture(scope="module")
@@ -45,11 +49,19 @@ def test_a_copy_of_the_object_finds_the_same_open_world(no_open_worlds, torus):
 
 def test_the_least_recently_used_worlds_are_closed(no_open_worlds, torus):
     worlds = [planning_world(BARRETT_BH8, torus, table_height=-0.1 * i) for i in range(6)]
-    assert len(world_module._open_worlds) == OPEN_WORLDS_KEPT
+    assert len(world_module._open_worlds()) == OPEN_WORLDS_KEPT
     assert [w.client is None for w in worlds] == [True, True] + [False] * OPEN_WORLDS_KEPT
     # a closed world asked for again is built anew
     again = planning_world(BARRETT_BH8, torus, table_height=0.0)
     assert again is not worlds[0] and again.client is not None
+
+
+def test_each_thread_has_worlds_of_its_own(no_open_worlds, torus):
+    here = planning_world(BARRETT_BH8, torus)
+    with ThreadPoolExecutor(1) as pool:
+        there = pool.submit(planning_world, BARRETT_BH8, torus).result()
+    assert there is not here and here.client is not None
+    there.close()
 
 
 @pytest.mark.parametrize(

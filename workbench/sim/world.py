@@ -29,6 +29,7 @@ References
 from __future__ import annotations
 
 import hashlib
+import threading
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
@@ -565,32 +566,41 @@ class GraspWorld(PybulletClient):
         return best
 
 
-#: Planning worlds :func:`planning_world` keeps open in a process, the last used first.
+#: Planning worlds :func:`planning_world` keeps open in each thread of a process.
 OPEN_WORLDS_KEPT = 4
-_open_worlds: OrderedDict[tuple, GraspWorld] = OrderedDict()
+_threads = threading.local()
+
+
+def _open_worlds() -> OrderedDict[tuple, GraspWorld]:
+    """This thread's open planning worlds, the most recently used last."""
+    if not hasattr(_threads, "worlds"):
+        _threads.worlds = OrderedDict()
+    return _threads.worlds
 
 
 def planning_world(hand: HandSpec, obj: SimObject, table_height: float | None = None) -> GraspWorld:
-    """An open :class:`GraspWorld`, shared by the work items of a process that plan on the same object.
+    """An open :class:`GraspWorld`, shared by the work items of a thread that plan on the same object.
 
     Building a world (connecting, loading the hand, making each piece's
     collision shape) takes as long as closing the hand a few dozen times, and
     every work item of a parallel map gets its own copy of the object. The
     world is therefore found by the hand, the object's
-    :attr:`~SimObject.fingerprint` and the table height, and the last
-    :data:`OPEN_WORLDS_KEPT` stay open (the others are disconnected). Every
-    query sets the hand's pose and joints it depends on, and pybullet's closest
-    points do not depend on what a world was asked before, so a search gives
-    the same candidates in a shared world as in a new one (tested).
+    :attr:`~SimObject.fingerprint` and the table height, and each thread keeps
+    its last :data:`OPEN_WORLDS_KEPT` open (the others are disconnected), so no
+    two threads query one world. Every query sets the hand's pose and joints
+    it depends on, and pybullet's closest points do not depend on what a world
+    was asked before, so a search gives the same candidates in a shared world
+    as in a new one (tested).
 
     Do not close the world; it stays open until it is one of the least
     recently used or the process ends.
     """
+    worlds = _open_worlds()
     key = (hand, obj.fingerprint, table_height)
-    world = _open_worlds.pop(key, None)
+    world = worlds.pop(key, None)
     if world is None or world.client is None:
         world = GraspWorld(hand, obj, table_height).open()
-    _open_worlds[key] = world
-    while len(_open_worlds) > OPEN_WORLDS_KEPT:
-        _open_worlds.popitem(last=False)[1].close()
+    worlds[key] = world
+    while len(worlds) > OPEN_WORLDS_KEPT:
+        worlds.popitem(last=False)[1].close()
     return world
