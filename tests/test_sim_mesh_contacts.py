@@ -206,3 +206,19 @@ def test_a_closest_point_outside_the_mesh_keeps_its_distance(torus):
         torus, point, np.array([[0.0, 0.0, -1.0]]), ("F1_distal",), np.array([2.8e-4])
     )
     assert distances[0] == 2.8e-4
+
+
+def test_normals_of_a_batch_are_the_normals_of_each_point_alone():
+    torus = make_object("torus").mesh
+    proximity = MeshProximity(torus)
+    rng = np.random.default_rng(7)
+    points = torus.sample(12, seed=7) + rng.normal(size=(12, 3)) * 3e-4
+    normals = rng.normal(size=(12, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    _, depth, face = proximity.closest(points)
+    batch = cone_normals(proximity, points, normals, (depth, face))
+    for i in range(len(points)):
+        alone = cone_normals(
+            proximity, points[i : i + 1], normals[i : i + 1], (depth[i : i + 1], face[i : i + 1])
+        )
+        np.testing.assert_array_equal(batch[i], alone[0])

@@ -10,26 +10,19 @@ import pytest
 
 from workbench.geometry import make_object
 from workbench.sim import BARRETT_BH8, GraspWorld, SearchGrid, SimObject
-from workbench.sim import world as world_module
+from workbench.sim.baseline import unconstrained_search
 from workbench.sim.surface import surface_points_normals
 from workbench.sim.thumb_search import search_placement
-from workbench.sim.world import OPEN_WORLDS_KEPT, planning_world
+from workbench.sim.world import OPEN_WORLDS_KEPT, close_planning_worlds, planning_world
 
 GRID = SearchGrid(step_deg=10.0)
 
 
-def _close_all() -> None:
-    worlds = world_module._open_worlds()
-    for world in worlds.values():
-        world.close()
-    worlds.clear()
-
-
 @pytest.fixture
 def no_open_worlds():
-    _close_all()
+    close_planning_worlds()
     yield
-    _close_all()
+    close_planning_worlds()
 
 
 @pytest.fixture(scope="module")
@@ -48,12 +41,26 @@ def test_a_copy_of_the_object_finds_the_same_open_world(no_open_worlds, torus):
 
 
 def test_the_least_recently_used_worlds_are_closed(no_open_worlds, torus):
-    worlds = [planning_world(BARRETT_BH8, torus, table_height=-0.1 * i) for i in range(6)]
-    assert len(world_module._open_worlds()) == OPEN_WORLDS_KEPT
-    assert [w.client is None for w in worlds] == [True, True] + [False] * OPEN_WORLDS_KEPT
-    # a closed world asked for again is built anew
-    again = planning_world(BARRETT_BH8, torus, table_height=0.0)
-    assert again is not worlds[0] and again.client is not None
+    assert OPEN_WORLDS_KEPT == 4
+    a, b, c, d = (planning_world(BARRETT_BH8, torus, table_height=-0.1 * i) for i in range(4))
+    assert (
+        planning_world(BARRETT_BH8, torus, table_height=0.0) is a
+    )  # a used again: b is the oldest
+    e = planning_world(BARRETT_BH8, torus, table_height=-0.5)
+    assert b.client is None
+    assert all(w.client is not None for w in (a, c, d, e))
+    # a world asked for after it was closed is built anew
+    again = planning_world(BARRETT_BH8, torus, table_height=-0.1)
+    assert again is not b and again.client is not None
+    close_planning_worlds()
+    assert all(w.client is None for w in (a, c, d, e, again))
+
+
+def test_a_world_closed_by_its_user_is_built_anew(no_open_worlds, torus):
+    world = planning_world(BARRETT_BH8, torus)
+    world.close()
+    again = planning_world(BARRETT_BH8, torus)
+    assert again is not world and again.client is not None
 
 
 def test_each_thread_has_worlds_of_its_own(no_open_worlds, torus):
@@ -86,3 +93,16 @@ def test_a_search_in_a_shared_world_equals_one_in_a_new_world(no_open_worlds, na
     ]
     for new, reused in zip((*fresh, fresh[0]), later):
         assert new.equals(reused)
+
+
+@pytest.mark.parametrize("clearance", [None, 0.01])
+def test_a_baseline_in_a_shared_world_equals_one_in_new_worlds(no_open_worlds, clearance):
+    obj = SimObject.from_rigid(make_object("hammer"))
+    search = dict(n_directions=6, n_rolls=2, min_table_clearance_m=clearance, n_jobs=1)
+    first = unconstrained_search(obj, **search).candidates
+    # the same search again, every item in the world the first one left open
+    again = unconstrained_search(obj, **search).candidates
+    close_planning_worlds()
+    planning_world(BARRETT_BH8, obj).close()  # a closed world in the cache: built anew
+    fresh = unconstrained_search(obj, **search).candidates
+    assert first.equals(again) and first.equals(fresh)

@@ -10,19 +10,26 @@ while reading the contacts of a closing back on the object's mesh asks about
 a handful of points thousands of times per search.
 
 :class:`MeshProximity` keeps the r-tree and the triangles of one mesh and a
-k-d tree of points on its surface, whose nearest point to a query bounds the
-query's distance to the surface more tightly than the nearest vertex (the
-long faces of a tool's handle have vertices only at its ends, so the
-vertex bound makes most faces of the handle candidates: 1,224 for 8
-points on the hammer). It answers with the
-same numbers as trimesh: where a point's nearest face is
-unique and either within trimesh's tie margin of the point or nearer than
-every other candidate by twice that margin in squared distance, it takes that
-face, its closest point and distance from the same arithmetic (the
-candidates, :func:`trimesh.triangles.closest_point` and the squared distance
-of each pair do not depend on the other points of a query); the few points
-with a near-tie are passed to :func:`trimesh.proximity.closest_point`, whose
-tie rule then decides.
+k-d tree of points on its surface (the vertices that faces use and random
+points on the faces), whose nearest point to a query bounds the query's
+distance to the surface more tightly than the nearest vertex (the long faces
+of a tool's handle have vertices only at its ends, so the vertex bound makes
+most faces of the handle candidates: 1,224 for 8 points on the hammer). It
+answers with the same numbers as trimesh:
+
+* the candidates of a point are the faces whose bounding boxes meet the box
+  of half-width ``sqrt(b**2 + 2 m) + m`` around it, ``b`` the bound and ``m``
+  trimesh's margin (``tol.merge``, 1e-8): they include every face whose
+  squared distance is below ``b**2 + 2 m``, hence trimesh's nearest face and,
+  whenever trimesh's tie test could fire, its runner-up;
+* trimesh replaces its nearest face by the runner-up's (by their normals)
+  when the two squared distances differ by less than ``m`` and both exceed
+  ``m``; where that test cannot fire and the nearest face is unique, the face,
+  its closest point and its distance are taken here, from the same arithmetic
+  (:func:`trimesh.triangles.closest_point` and the row dot products give every
+  row the same bits whatever the rest of the batch);
+* every other point (a tie, or a face that could be replaced) is passed to
+  :func:`trimesh.proximity.closest_point`, whose rule then decides.
 
 References
 ----------
@@ -39,8 +46,8 @@ from trimesh.constants import tol as trimesh_tol
 
 __all__ = ["MeshProximity"]
 
-#: Squared-distance margin (m^2) beyond the bound within which faces are candidates: twice
-#: trimesh's tie margin, so that every face trimesh could find within its margin is one.
+#: Squared-distance margin (m^2) beyond the squared bound within which faces are candidates:
+#: twice trimesh's tie margin, so that a runner-up within that margin is always one.
 TIE_MARGIN = 2 * trimesh_tol.merge
 
 
@@ -53,7 +60,8 @@ class MeshProximity:
         The mesh (not changed afterwards).
     spacing
         Mean spacing of the points on the surface (the vertices and one random point per
-        ``spacing**2`` of area) whose nearest to a query bounds its distance to the surface, m.
+        ``spacing**2`` of area, at most 20 per face) whose nearest to a query bounds its
+        distance to the surface, m.
 
     Notes
     -----
@@ -66,9 +74,11 @@ class MeshProximity:
         self.triangles = np.array(mesh.triangles)
         self.face_normals = np.array(mesh.face_normals)
         self._faces = mesh.triangles_tree
-        count = int(np.ceil(mesh.area / spacing**2))
+        # at most 20 points per face: a larger object gets a looser bound, not a larger tree
+        count = min(int(np.ceil(mesh.area / spacing**2)), 20 * len(mesh.faces))
         samples = trimesh.sample.sample_surface(mesh, count, seed=0)[0]
-        self._samples = cKDTree(np.concatenate([mesh.vertices, samples]))
+        # only points on the surface bound the distance to it: not a vertex that no face uses
+        self._samples = cKDTree(np.concatenate([mesh.vertices[mesh.referenced_vertices], samples]))
 
     def faces_near(
         self, points: np.ndarray, reach: np.ndarray
@@ -120,11 +130,13 @@ class MeshProximity:
         points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         if len(points) == 0:
             return np.empty((0, 3)), np.empty(0), np.empty(0, dtype=np.int64)
-        # every face nearer than the bound plus the margin is a candidate
+        # every face nearer than the bound plus the margin is a candidate (module docstring)
         bound = np.sqrt(self._samples.query(points)[0] ** 2 + TIE_MARGIN) + trimesh_tol.merge
-        faces, starts, near = self.faces_near(points, bound)
+        faces, starts, on_face = self.faces_near(points, bound)
+        if np.any(np.diff(starts) == 0):  # no candidate: not a bound (a surface point off its face)
+            return trimesh.proximity.closest_point(self.mesh, points)
         owner = np.repeat(np.arange(len(points)), np.diff(starts))
-        offset = points[owner] - near
+        offset = points[owner] - on_face
         squared = trimesh.util.diagonal_dot(offset, offset)
         lowest = np.minimum.reduceat(squared, starts[:-1])
         nearest = squared == lowest[owner]
@@ -139,7 +151,7 @@ class MeshProximity:
         distance = np.empty(len(points))
         face = np.empty(len(points), dtype=np.int64)
         clear = ~tied
-        closest[clear], face[clear] = near[pick], faces[pick]
+        closest[clear], face[clear] = on_face[pick], faces[pick]
         distance[clear] = squared[pick] ** 0.5
         if tied.any():
             closest[tied], distance[tied], face[tied] = trimesh.proximity.closest_point(

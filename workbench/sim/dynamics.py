@@ -436,8 +436,8 @@ class DynamicWorld(PybulletClient):
         target = world_wrist @ self.hand.wrist_inertial
         rotation = target[:3, :3].tobytes()
         if rotation != self._target_rotation:
-            self._target_rotation = rotation
             self._target_quaternion = matrix_to_pose(target)[1]
+            self._target_rotation = rotation
         p.changeConstraint(
             self.constraint,
             jointChildPivot=list(map(float, target[:3, 3])),

@@ -90,14 +90,14 @@ def cone_normals(
     numpy.ndarray, shape (n, 3)
         Unit inward normals.
     """
-    offset, face = nearest
-    faces, starts, closest = proximity.faces_near(points, offset + tol)
+    depth, face = nearest
+    faces, starts, closest = proximity.faces_near(points, depth + tol)
     owner = np.repeat(np.arange(len(points)), np.diff(starts))
     gaps = np.linalg.norm(closest - points[owner], axis=1)
     out = np.empty_like(normals)
     for i, normal in enumerate(normals):
-        gap, near = gaps[starts[i] : starts[i + 1]], faces[starts[i] : starts[i + 1]]
-        span = proximity.face_normals[near[gap <= gap.min() + tol]].T
+        gap, candidates = gaps[starts[i] : starts[i + 1]], faces[starts[i] : starts[i + 1]]
+        span = proximity.face_normals[candidates[gap <= gap.min() + tol]].T
         weights, _ = nnls(span, -normal)
         projected = span @ weights
         length = np.linalg.norm(projected)
@@ -131,7 +131,7 @@ def merged_rows(
         near = (np.linalg.norm(points[rows, None] - points[None, rows], axis=2) <= tol) & (
             normals[rows] @ normals[rows].T >= np.cos(np.radians(angle_deg))
         )
-        if np.count_nonzero(near) == len(rows):  # each contact its own only neighbour
+        if not (near & ~np.eye(len(rows), dtype=bool)).any():  # no contact has a neighbour
             keep.extend(rows)
             continue
         _, group = connected_components(near, directed=False)

@@ -27,7 +27,8 @@ placement and the other fingers open, already penetrates the object
 (``preshape_penetrates``; such a candidate is not closed).
 
 Placements are independent and go through :func:`workbench.parallel.parallel_map`,
-one pybullet client per work item.
+one work item each, planned in the worker's open world of the object
+(:func:`~workbench.sim.world.planning_world`).
 
 References
 ----------

@@ -2,9 +2,10 @@
 
 Everything here runs in a DIRECT (headless) pybullet client that the caller
 owns: :class:`GraspWorld` connects on entry and always disconnects on exit, so
-each worker process of a sweep builds its own. The object's frame is the
-world frame in the static worlds used for planning, so poses returned there
-are object-frame poses.
+each worker process of a sweep builds its own; :func:`planning_world` keeps a
+few static worlds open per thread for the work items that plan on the same
+object. The object's frame is the world frame in the static worlds used for
+planning, so poses returned there are object-frame poses.
 
 * :class:`SimObject` is a picklable description of a rigid object for the
   engine (mesh, mass, centre of mass, principal inertia), built from a
@@ -28,6 +29,7 @@ References
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import threading
 from collections import OrderedDict
@@ -53,6 +55,7 @@ __all__ = [
     "HandBody",
     "ObjectBody",
     "SimObject",
+    "close_planning_worlds",
     "matrix_to_pose",
     "planning_world",
 ]
@@ -183,8 +186,9 @@ class SimObject:
     @cached_property
     def fingerprint(self) -> str:
         """A digest of everything the engine is given: name, mesh, pieces and mass properties."""
-        digest = hashlib.sha256(self.name.encode())
+        digest = hashlib.sha256(f"{self.name}|{len(self.pieces)}".encode())
         for mesh in (self.mesh, *self.pieces):
+            digest.update(np.array([*mesh.vertices.shape, *mesh.faces.shape], np.int64).tobytes())
             digest.update(np.ascontiguousarray(mesh.vertices, dtype=float).tobytes())
             digest.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
         for values in (
@@ -438,6 +442,12 @@ class PybulletClient:
             p.disconnect(self.client)
             self.client = None
 
+    def __del__(self) -> None:
+        # a client still connected when its owner is dropped (a thread's planning worlds, once
+        # the thread has ended) is disconnected; at interpreter exit pybullet may be gone already
+        with contextlib.suppress(Exception):
+            self.close()
+
 
 class GraspWorld(PybulletClient):
     """A static planning world: the object fixed with its frame at the origin, a fixed-base hand.
@@ -527,14 +537,14 @@ class GraspWorld(PybulletClient):
         """
         links = tuple(self.hand.links) if link is None else (link,)
         gaps = self._piece_gaps(links)
-        near = (
-            [range(1)] * len(links)
+        within = (
+            [range(1) if max_distance >= 0 else range(0)] * len(links)
             if gaps is None
             else [np.flatnonzero(row <= max_distance) for row in gaps]
         )
         return [
             row
-            for index, pieces in zip(links, near)
+            for index, pieces in zip(links, within)
             for piece in pieces
             for row in self._rows(index, self.pieces[piece].id, max_distance)
         ]
@@ -548,18 +558,15 @@ class GraspWorld(PybulletClient):
         (every overlapping box is queried once a penetration is found).
         """
         best = max_distance
-        links = tuple(self.hand.links) if links is None else links
+        links = tuple(self.hand.links if links is None else links)
         gaps = self._piece_gaps(links)
         for i, index in enumerate(links):
             if table and self.table is not None:
                 best = min([best, *(row[8] for row in self._rows(index, self.table, best))])
-            if gaps is None:
-                rows = self._rows(index, self.pieces[0].id, max(best, 0.0))
-                best = min([best, *(row[8] for row in rows)])
-                continue
-            for piece in np.argsort(gaps[i], kind="stable"):
+            order = range(1) if gaps is None else np.argsort(gaps[i], kind="stable")
+            for piece in order:
                 reach = max(best, 0.0)  # a penetration is not bounded by the boxes' gap
-                if gaps[i, piece] > reach:
+                if gaps is not None and gaps[i, piece] > reach:
                     break
                 rows = self._rows(index, self.pieces[piece].id, reach)
                 best = min([best, *(row[8] for row in rows)])
@@ -586,14 +593,18 @@ def planning_world(hand: HandSpec, obj: SimObject, table_height: float | None = 
     every work item of a parallel map gets its own copy of the object. The
     world is therefore found by the hand, the object's
     :attr:`~SimObject.fingerprint` and the table height, and each thread keeps
-    its last :data:`OPEN_WORLDS_KEPT` open (the others are disconnected), so no
-    two threads query one world. Every query sets the hand's pose and joints
-    it depends on, and pybullet's closest points do not depend on what a world
-    was asked before, so a search gives the same candidates in a shared world
-    as in a new one (tested).
+    its last :data:`OPEN_WORLDS_KEPT` open (the least recently used are
+    disconnected), so no two threads query one world. pybullet's closest
+    points do not depend on what a world was asked before, so a search gives
+    the same candidates in a shared world as in a new one (tested), provided
+    every user keeps to the rules below.
 
-    Do not close the world; it stays open until it is one of the least
-    recently used or the process ends.
+    Rules for the caller: do not close the world (:func:`close_planning_worlds`
+    closes them all) and do not step it (no dynamics, no motors); set the
+    hand's pose, spread and fingers before a query that depends on them (as
+    :func:`~workbench.sim.closing.close_hand` does); ask for no other world
+    while using this one, since asking for :data:`OPEN_WORLDS_KEPT` others may
+    close it.
     """
     worlds = _open_worlds()
     key = (hand, obj.fingerprint, table_height)
@@ -604,3 +615,10 @@ def planning_world(hand: HandSpec, obj: SimObject, table_height: float | None = 
     while len(worlds) > OPEN_WORLDS_KEPT:
         worlds.popitem(last=False)[1].close()
     return world
+
+
+def close_planning_worlds() -> None:
+    """Disconnect the planning worlds this thread keeps open (:func:`planning_world`)."""
+    worlds = _open_worlds()
+    while worlds:
+        worlds.popitem()[1].close()
